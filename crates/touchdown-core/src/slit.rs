@@ -1,0 +1,72 @@
+//! The flow passage a rheology is evaluated on.
+
+use crate::{ParamError, check_positive};
+
+/// A plane slit of width `b`, height (gap) `h` and length `l`, through which a fluid flows
+/// along `l`. An annular gap of mean diameter `d` is treated as a slit of width `b = π d`,
+/// which holds when `h << d`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Slit {
+    width: f64,
+    height: f64,
+    length: f64,
+}
+
+impl Slit {
+    /// A slit of `width` [m], `height` [m] and `length` [m], all positive and finite.
+    pub fn new(width: f64, height: f64, length: f64) -> Result<Self, ParamError> {
+        Ok(Self {
+            width: check_positive("slit width", width)?,
+            height: check_positive("slit height", height)?,
+            length: check_positive("slit length", length)?,
+        })
+    }
+
+    /// The annular gap of mean diameter `diameter` [m] and gap `gap` [m] as a slit of width π d.
+    pub fn annulus(diameter: f64, gap: f64, length: f64) -> Result<Self, ParamError> {
+        check_positive("valve diameter", diameter)?;
+        Ok(Self {
+            width: std::f64::consts::PI * diameter,
+            height: check_positive("gap", gap)?,
+            length: check_positive("length", length)?,
+        })
+    }
+
+    /// Width `b` [m].
+    pub fn width(&self) -> f64 {
+        self.width
+    }
+
+    /// Height (gap) `h` [m].
+    pub fn height(&self) -> f64 {
+        self.height
+    }
+
+    /// Length `l` along the flow [m].
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+
+    /// Newtonian (Poiseuille) pressure drop per unit viscosity and flow, `12 l / (b h³)`
+    /// [Pa / (Pa·s · m³/s)]: `Δp = 12 μ l Q / (b h³)`.
+    pub fn poiseuille_resistance(&self) -> f64 {
+        12.0 * self.length / (self.width * self.height.powi(3))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn annulus_is_a_slit_of_width_pi_d() {
+        let s = Slit::annulus(0.05, 0.0078, 0.024).unwrap();
+        approx::assert_relative_eq!(s.width(), std::f64::consts::PI * 0.05);
+        approx::assert_relative_eq!(
+            s.poiseuille_resistance(),
+            12.0 * 0.024 / (std::f64::consts::PI * 0.05 * 0.0078_f64.powi(3))
+        );
+        assert!(Slit::annulus(0.05, 0.0, 0.024).is_err());
+        assert!(Slit::new(1.0, 1.0, f64::NAN).is_err());
+    }
+}

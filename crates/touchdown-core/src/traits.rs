@@ -1,0 +1,164 @@
+//! The component traits. Each has one job, is object safe, and is implemented for `&T` and
+//! `Box<T>` so a model picked at run time (`Box<dyn Damper>`) works wherever a static one does.
+
+use crate::Slit;
+
+/// A fluid's constitutive law, expressed as its flow relation through a plane [`Slit`].
+///
+/// The forward relation (flow from pressure drop) is explicit for the usual viscoplastic models,
+/// so it is the one required method. A model with an exact inverse provides
+/// [`Rheology::slit_pressure_drop`]; without one the valve solves the forward relation itself,
+/// so a new model (Herschel-Bulkley, bi-viscous) joins without any change to the valve.
+pub trait Rheology {
+    /// Volumetric flow [m³/s] through `slit` under `pressure_drop` [Pa] at `yield_stress` [Pa]
+    /// (negative values count as zero; a model without yield ignores it). Odd in
+    /// `pressure_drop`, zero while `|pressure_drop| <= slit_yield_pressure`, strictly
+    /// increasing beyond it.
+    fn slit_flow(&self, slit: &Slit, pressure_drop: f64, yield_stress: f64) -> f64;
+
+    /// The pressure drop [Pa] below which the fluid in `slit` does not flow (0 without yield).
+    fn slit_yield_pressure(&self, slit: &Slit, yield_stress: f64) -> f64;
+
+    /// The pressure drop [Pa] that drives `flow` [m³/s], when the model has an exact solve;
+    /// `None` asks the caller to invert [`Rheology::slit_flow`]. Odd in `flow`; tends to
+    /// `± slit_yield_pressure` as `flow -> 0±`.
+    fn slit_pressure_drop(&self, slit: &Slit, flow: f64, yield_stress: f64) -> Option<f64> {
+        let _ = (slit, flow, yield_stress);
+        None
+    }
+}
+
+/// The hydraulic part of a strut: the force of the fluid forced through its orifice or valve.
+pub trait Damper {
+    /// Hydraulic force [N] at stroke rate `rate` [m/s] (compression positive) under the applied
+    /// `yield_stress` [Pa]. Positive when `rate > 0`; for a yield-stress fluid it tends to
+    /// `± breakaway_force` as `rate -> 0±`.
+    fn force(&self, rate: f64, yield_stress: f64) -> f64;
+
+    /// The force [N] the fluid holds without flowing at `yield_stress` [Pa] (0 without yield):
+    /// the half-width of the stick band of a strut at rest.
+    fn breakaway_force(&self, yield_stress: f64) -> f64;
+}
+
+/// The pneumatic part of a strut: a gas spring over a finite stroke.
+pub trait GasSpring {
+    /// Gas force [N] at stroke `stroke` [m] (compression positive). Increasing in stroke.
+    fn force(&self, stroke: f64) -> f64;
+
+    /// Stiffness `dF/ds` [N/m] at `stroke` [m].
+    fn stiffness(&self, stroke: f64) -> f64;
+
+    /// Work [J] done on the gas from full extension to `stroke`: `∫₀ˢ F ds`.
+    fn energy(&self, stroke: f64) -> f64;
+
+    /// Total stroke `S_tot` [m]: the strut moves in `[0, S_tot]`.
+    fn stroke_limit(&self) -> f64;
+}
+
+/// The tyre: the force between the ground and the wheel.
+pub trait Tyre {
+    /// Ground force on the wheel [N], positive upward, at `deflection` [m] (the wheel's
+    /// downward displacement from first contact) and its rate [m/s].
+    fn force(&self, deflection: f64, rate: f64) -> f64;
+
+    /// A continuous function [m] that is positive while the tyre carries load and crosses zero
+    /// where the force law switches (touch-down, lift-off). An integrator locates its zeros.
+    fn contact_margin(&self, deflection: f64, rate: f64) -> f64;
+
+    /// Elastic energy [J] stored in the tyre's spring at `deflection` [m] (0 off the ground).
+    /// `∫ force · rate dt` minus its change is the tyre's dissipation, never negative.
+    fn stored_energy(&self, deflection: f64) -> f64;
+}
+
+/// The aerodynamic lift on the aircraft as a function of time since touch-down.
+pub trait Lift {
+    /// Lift [N], positive upward, at `time` [s] after first contact.
+    fn force(&self, time: f64) -> f64;
+
+    /// Times [s] where the schedule is not smooth (table breakpoints); an integrator steps to
+    /// them exactly. Empty for a smooth schedule.
+    fn breakpoints(&self) -> &[f64] {
+        &[]
+    }
+}
+
+/// What a controller can measure on the gear at an instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Measurement {
+    /// Time since first contact [s].
+    pub time: f64,
+    /// Stroke `s` [m], compression positive.
+    pub stroke: f64,
+    /// Stroke rate `ṡ` [m/s].
+    pub stroke_rate: f64,
+    /// Upper (sprung) mass velocity [m/s], positive downward.
+    pub upper_velocity: f64,
+    /// Lower (unsprung) mass velocity [m/s], positive downward.
+    pub lower_velocity: f64,
+}
+
+/// A semi-active control law: the yield stress to apply to the valve.
+pub trait Control {
+    /// Yield stress [Pa] to apply at this measurement; never negative.
+    fn yield_stress(&self, measurement: &Measurement) -> f64;
+}
+
+macro_rules! forward {
+    ($tr:ident { $( fn $m:ident(&self $(, $a:ident : $t:ty)*) -> $r:ty; )* }) => {
+        impl<T: $tr + ?Sized> $tr for &T {
+            $( fn $m(&self $(, $a: $t)*) -> $r { (**self).$m($($a),*) } )*
+        }
+        impl<T: $tr + ?Sized> $tr for Box<T> {
+            $( fn $m(&self $(, $a: $t)*) -> $r { (**self).$m($($a),*) } )*
+        }
+    };
+}
+
+forward!(Rheology {
+    fn slit_flow(&self, slit: &Slit, pressure_drop: f64, yield_stress: f64) -> f64;
+    fn slit_yield_pressure(&self, slit: &Slit, yield_stress: f64) -> f64;
+    fn slit_pressure_drop(&self, slit: &Slit, flow: f64, yield_stress: f64) -> Option<f64>;
+});
+forward!(Damper {
+    fn force(&self, rate: f64, yield_stress: f64) -> f64;
+    fn breakaway_force(&self, yield_stress: f64) -> f64;
+});
+forward!(GasSpring {
+    fn force(&self, stroke: f64) -> f64;
+    fn stiffness(&self, stroke: f64) -> f64;
+    fn energy(&self, stroke: f64) -> f64;
+    fn stroke_limit(&self) -> f64;
+});
+forward!(Tyre {
+    fn force(&self, deflection: f64, rate: f64) -> f64;
+    fn contact_margin(&self, deflection: f64, rate: f64) -> f64;
+    fn stored_energy(&self, deflection: f64) -> f64;
+});
+forward!(Lift {
+    fn force(&self, time: f64) -> f64;
+    fn breakpoints(&self) -> &[f64];
+});
+forward!(Control {
+    fn yield_stress(&self, measurement: &Measurement) -> f64;
+});
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Flat(f64);
+    impl Lift for Flat {
+        fn force(&self, _time: f64) -> f64 {
+            self.0
+        }
+    }
+
+    #[test]
+    fn references_and_boxes_forward_to_the_model() {
+        let boxed: Box<dyn Lift> = Box::new(Flat(3.0));
+        let by_ref: &dyn Lift = &Flat(4.0);
+        approx::assert_relative_eq!(boxed.force(1.0), 3.0);
+        approx::assert_relative_eq!(by_ref.force(1.0), 4.0);
+        assert!(boxed.breakpoints().is_empty());
+    }
+}

@@ -1,0 +1,232 @@
+//! The pneumatic spring of a hydro-pneumatic strut, as a [`touchdown_core::GasSpring`].
+//!
+//! [`Polytropic`]: the gas, at pressure `p0` and volume `V0` with the strut fully extended, is
+//! compressed by the pneumatic area `A_a` over the stroke `s`:
+//! `F_g(s) = A_a p0 (V0 / (V0 - A_a s))^n` (seed eq. 6, with `A_a = A_u`, see REFERENCE.md),
+//! `0 <= s <= S_tot`. `n = 1` is isothermal (slow), `n = 1.1` gas and oil mixed, `n = 1.35` gas
+//! separated in an accumulator; any `n >= 1` is accepted. The full stroke must leave gas:
+//! `V0 > A_a S_tot`.
+//!
+//! # Example
+//! ```
+//! use touchdown_core::GasSpring;
+//! use touchdown_gas::Polytropic;
+//!
+//! // The reference strut: A_a = 0.0182 m², p0 = 662 kPa, V0 = 10 l, n = 1.1, S_tot = 0.3 m.
+//! let gas = Polytropic::new(0.0182, 662_324.17, 0.010, 1.1, 0.30)?;
+//! approx::assert_relative_eq!(gas.force(0.0), 0.0182 * 662_324.17); // preload, 12.05 kN
+//! assert!(gas.force(0.2) > gas.force(0.1));
+//! // A volume the stroke would exhaust is refused, naming the parameter.
+//! let err = Polytropic::new(0.0182, 662_324.17, 0.005, 1.1, 0.30).unwrap_err();
+//! assert!(err.to_string().contains("gas volume"));
+//! # Ok::<(), touchdown_core::ParamError>(())
+//! ```
+
+use touchdown_core::{GasSpring, ParamError, check_at_least, check_positive};
+
+/// A polytropic gas spring. Outside `[0, S_tot]` it is continued smoothly (C¹, linear beyond
+/// `S_tot`) so that an integrator's trial stages stay finite; a strut never rests there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Polytropic {
+    area: f64,
+    pressure: f64,
+    volume: f64,
+    index: f64,
+    stroke: f64,
+}
+
+impl Polytropic {
+    /// A spring of pneumatic `area` A_a [m²], extended `pressure` p0 [Pa] and `volume` V0 [m³],
+    /// polytropic `index` n >= 1, over total `stroke` S_tot [m]; `V0 > A_a S_tot`.
+    pub fn new(
+        area: f64,
+        pressure: f64,
+        volume: f64,
+        index: f64,
+        stroke: f64,
+    ) -> Result<Self, ParamError> {
+        let area = check_positive("pneumatic area", area)?;
+        let pressure = check_positive("gas pressure", pressure)?;
+        let volume = check_positive("gas volume", volume)?;
+        let index = check_at_least("polytropic index", index, 1.0)?;
+        let stroke = check_positive("stroke", stroke)?;
+        let swept = area * stroke;
+        if volume <= swept {
+            return Err(ParamError::BelowLimit {
+                name: "gas volume",
+                value: volume,
+                limit: swept,
+                reason: "the volume the full stroke sweeps, pneumatic area × stroke",
+            });
+        }
+        Ok(Self {
+            area,
+            pressure,
+            volume,
+            index,
+            stroke,
+        })
+    }
+
+    /// Pneumatic area A_a [m²].
+    pub fn area(&self) -> f64 {
+        self.area
+    }
+
+    /// Gas pressure at full extension p0 [Pa].
+    pub fn pressure(&self) -> f64 {
+        self.pressure
+    }
+
+    /// Gas volume at full extension V0 [m³].
+    pub fn volume(&self) -> f64 {
+        self.volume
+    }
+
+    /// Polytropic index n [-].
+    pub fn index(&self) -> f64 {
+        self.index
+    }
+
+    /// Compression ratio `V0 / V(s)` [-] within `s <= S_tot`.
+    fn ratio(&self, stroke: f64) -> f64 {
+        self.volume / (self.volume - self.area * stroke)
+    }
+
+    fn force_inside(&self, s: f64) -> f64 {
+        self.area * self.pressure * self.ratio(s).powf(self.index)
+    }
+
+    fn stiffness_inside(&self, s: f64) -> f64 {
+        self.force_inside(s) * self.index * self.area / (self.volume - self.area * s)
+    }
+
+    fn energy_inside(&self, s: f64) -> f64 {
+        // p0 V0 ∫ (V0/V)^n dV/V0 = p0 V0 ((V0/V)^(n-1) - 1) / (n - 1), -> p0 V0 ln(V0/V) at n = 1.
+        let log_ratio = self.ratio(s).ln();
+        let m = self.index - 1.0;
+        let factor = if m == 0.0 {
+            log_ratio
+        } else {
+            (m * log_ratio).exp_m1() / m
+        };
+        self.pressure * self.volume * factor
+    }
+}
+
+impl GasSpring for Polytropic {
+    fn force(&self, stroke: f64) -> f64 {
+        let excess = stroke - self.stroke;
+        if excess > 0.0 {
+            self.force_inside(self.stroke) + self.stiffness_inside(self.stroke) * excess
+        } else {
+            self.force_inside(stroke)
+        }
+    }
+
+    fn stiffness(&self, stroke: f64) -> f64 {
+        self.stiffness_inside(stroke.min(self.stroke))
+    }
+
+    fn energy(&self, stroke: f64) -> f64 {
+        let excess = stroke - self.stroke;
+        if excess > 0.0 {
+            self.energy_inside(self.stroke)
+                + self.force_inside(self.stroke) * excess
+                + 0.5 * self.stiffness_inside(self.stroke) * excess * excess
+        } else {
+            self.energy_inside(stroke)
+        }
+    }
+
+    fn stroke_limit(&self) -> f64 {
+        self.stroke
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+    use proptest::prelude::*;
+
+    fn reference() -> Polytropic {
+        Polytropic::new(0.0182, 662_324.17, 0.010, 1.1, 0.30).unwrap()
+    }
+
+    #[test]
+    fn known_values() {
+        let gas = reference();
+        assert_relative_eq!(gas.force(0.0), 12_054.3, max_relative = 1e-5);
+        // s = 0.3: V = 0.010 - 0.00546 = 0.00454, ratio 2.2026…, F = 12 054.3 · 2.2026^1.1.
+        let ratio: f64 = 0.010 / (0.010 - 0.0182 * 0.3);
+        assert_relative_eq!(
+            gas.force(0.3),
+            12_054.3 * ratio.powf(1.1),
+            max_relative = 1e-5
+        );
+        // Isothermal energy closed form: p0 V0 ln(V0/V).
+        let iso = Polytropic::new(0.0182, 662_324.17, 0.010, 1.0, 0.30).unwrap();
+        assert_relative_eq!(
+            iso.energy(0.3),
+            662_324.17 * 0.010 * ratio.ln(),
+            max_relative = 1e-14
+        );
+    }
+
+    #[test]
+    fn rejects_non_physical_values() {
+        let ok = |a, p, v, n, s| Polytropic::new(a, p, v, n, s);
+        assert!(ok(0.0, 1e5, 0.01, 1.1, 0.3).is_err());
+        assert!(ok(0.0182, -1e5, 0.01, 1.1, 0.3).is_err());
+        assert!(ok(0.0182, 1e5, f64::NAN, 1.1, 0.3).is_err());
+        assert_eq!(
+            ok(0.0182, 1e5, 0.01, 0.9, 0.3),
+            Err(ParamError::BelowMinimum {
+                name: "polytropic index",
+                value: 0.9,
+                min: 1.0
+            })
+        );
+        assert!(ok(0.0182, 1e5, 0.01, 1.1, 0.0).is_err());
+        // V0 equal to the swept volume: the gas would vanish at full stroke.
+        assert!(matches!(
+            ok(0.0182, 1e5, 0.0182 * 0.3, 1.1, 0.3),
+            Err(ParamError::BelowLimit {
+                name: "gas volume",
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn continuation_beyond_stroke_is_c1() {
+        let gas = reference();
+        let (s, d) = (0.3, 1e-9);
+        assert_relative_eq!(gas.force(s + d), gas.force(s - d), max_relative = 1e-7);
+        assert_relative_eq!(gas.stiffness(s + d), gas.stiffness(s), max_relative = 1e-7);
+        assert!(gas.force(10.0).is_finite());
+    }
+
+    proptest! {
+        /// Over n in [1, 1.4], strokes in [0, S_tot), struts with V0 / (A_a S_tot) in (1.05, 5):
+        /// force increases, stiffness equals a central difference, energy's derivative is force.
+        #[test]
+        fn stiffness_and_energy_are_derivatives(
+            n in 1.0..1.4_f64, frac in 0.0..0.999_f64, spare in 1.05..5.0_f64, area in 1e-3..0.05_f64,
+        ) {
+            let stroke = 0.3;
+            let gas = Polytropic::new(area, 6.6e5, spare * area * stroke, n, stroke).unwrap();
+            let s = frac * stroke;
+            let h = 1e-6 * stroke;
+            let s0 = (s - h).max(0.0);
+            let s1 = s0 + 2.0 * h;
+            let fd_force = (gas.force(s1) - gas.force(s0)) / (s1 - s0);
+            let fd_energy = (gas.energy(s1) - gas.energy(s0)) / (s1 - s0);
+            let mid = 0.5 * (s0 + s1);
+            prop_assert!(gas.force(s1) > gas.force(s0));
+            prop_assert!((fd_force - gas.stiffness(mid)).abs() <= 1e-5 * gas.stiffness(mid));
+            prop_assert!((fd_energy - gas.force(mid)).abs() <= 1e-7 * gas.force(mid));
+        }
+    }
+}

@@ -1,0 +1,49 @@
+//! Strut valves: the hydraulic force of the fluid driven through the strut's orifice, as a
+//! [`touchdown_core::Damper`].
+//!
+//! - [`MrValve`]: the seed's MR valve. The annular gap of mean diameter `d` and height `h` is a
+//!   slit of width `b = π d`; the flow `Q = A_h ṡ` crosses an inactive length `l_i` (no field,
+//!   Poiseuille, seed eq. 3) and an active length `l_mr` (the applied yield stress, seed eq. 4),
+//!   so `F_h = A_h (Δp_i(Q) + Δp_mr(Q, τ_y))` (eq. 2). The pressure drops come from any
+//!   [`touchdown_core::Rheology`]: its exact solve when it has one (Bingham's Buckingham root),
+//!   otherwise a bracketed Brent inversion of its forward flow law (`roots`).
+//!   With Bingham and `F_τ = l_mr A_h τ_y / h`, `F_μ = 12 μ_p l_mr A_h² |ṡ| / (b h³)` the active
+//!   force is the largest root of `F³ - (3F_τ + F_μ) F² + 4F_τ³ = 0`.
+//! - [`Orifice`]: the classic oleo, `F_h = ρ A_h³ / (2 (C_d A_o)²) ṡ|ṡ|`, with a separate recoil
+//!   area for extension.
+//!
+//! # Example
+//! The valve takes any rheology; here a fluid defined on the spot by its forward slit-flow
+//! law only (a Bingham plastic), which the valve inverts itself. `touchdown-rheology` has the
+//! ready-made models, with exact solves.
+//! ```
+//! use touchdown_core::{Damper, Rheology, Slit};
+//! use touchdown_valve::MrValve;
+//!
+//! struct Plastic { mu: f64 }
+//! impl Rheology for Plastic {
+//!     fn slit_flow(&self, slit: &Slit, dp: f64, tau: f64) -> f64 {
+//!         let x = (self.slit_yield_pressure(slit, tau) / dp.abs()).min(1.0);
+//!         let newtonian = dp / (self.mu * slit.poiseuille_resistance());
+//!         newtonian * (1.0 - x).powi(2) * (2.0 + x) / 2.0
+//!     }
+//!     fn slit_yield_pressure(&self, slit: &Slit, tau: f64) -> f64 {
+//!         2.0 * tau * slit.length() / slit.height()
+//!     }
+//! }
+//!
+//! // The seed's valve: A_h = 0.0165 m², l_i = l_mr = 24 mm, h = 7.8 mm, d = 50 mm.
+//! let valve = MrValve::new(Plastic { mu: 0.1 }, 0.0165, 0.024, 0.024, 0.0078, 0.05)?;
+//! let tau = 25.0e3; // [Pa]
+//! // At rest the fluid holds 2 F_τ = 2 l_mr A_h τ_y / h without flowing.
+//! approx::assert_relative_eq!(valve.breakaway_force(tau), 2.0 * 0.024 * 0.0165 * tau / 0.0078);
+//! assert!(valve.force(0.5, tau) > valve.breakaway_force(tau));
+//! assert_eq!(valve.force(-0.5, tau).to_bits(), (-valve.force(0.5, tau)).to_bits()); // odd
+//! # Ok::<(), touchdown_core::ParamError>(())
+//! ```
+
+mod mr;
+mod orifice;
+
+pub use mr::MrValve;
+pub use orifice::Orifice;
