@@ -1,0 +1,305 @@
+//! The gear: the two masses, the strut's parts, the tyre, the lift and the control law, and
+//! the right-hand side of its equations of motion in each mode.
+
+use nalgebra::SVector;
+use touchdown_core::{
+    Control, Damper, GasSpring, Lift, Measurement, ParamError, Tyre, check_non_negative,
+    check_positive,
+};
+
+/// Mechanical state `[x_u, ẋ_u, x_l, ẋ_l]` [m, m/s], positive downward from first contact.
+pub type State = SVector<f64, 4>;
+
+/// The aircraft as the gear sees it: the two masses, the sink speed at touch-down, gravity.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Aircraft {
+    upper_mass: f64,
+    lower_mass: f64,
+    sink_speed: f64,
+    gravity: f64,
+}
+
+impl Aircraft {
+    /// Sprung `upper_mass` m_u [kg] and unsprung `lower_mass` m_l [kg] (positive), vertical
+    /// `sink_speed` v0 [m/s] at touch-down (downward, non-negative), `gravity` g [m/s²].
+    pub fn new(
+        upper_mass: f64,
+        lower_mass: f64,
+        sink_speed: f64,
+        gravity: f64,
+    ) -> Result<Self, ParamError> {
+        Ok(Self {
+            upper_mass: check_positive("upper mass", upper_mass)?,
+            lower_mass: check_positive("lower mass", lower_mass)?,
+            sink_speed: check_non_negative("sink speed", sink_speed)?,
+            gravity: check_positive("gravity", gravity)?,
+        })
+    }
+
+    /// Upper (sprung) mass m_u [kg].
+    pub fn upper_mass(&self) -> f64 {
+        self.upper_mass
+    }
+
+    /// Lower (unsprung) mass m_l [kg].
+    pub fn lower_mass(&self) -> f64 {
+        self.lower_mass
+    }
+
+    /// Sink speed v0 [m/s].
+    pub fn sink_speed(&self) -> f64 {
+        self.sink_speed
+    }
+
+    /// Gravity g [m/s²].
+    pub fn gravity(&self) -> f64 {
+        self.gravity
+    }
+
+    /// Total mass m_u + m_l [kg].
+    pub fn total_mass(&self) -> f64 {
+        self.upper_mass + self.lower_mass
+    }
+
+    /// Total weight (m_u + m_l) g [N].
+    pub fn total_weight(&self) -> f64 {
+        self.total_mass() * self.gravity
+    }
+
+    /// Reduced mass m_u m_l / (m_u + m_l) [kg]: the inertia of the stroke.
+    pub fn reduced_mass(&self) -> f64 {
+        self.upper_mass * self.lower_mass / self.total_mass()
+    }
+
+    /// Kinetic energy at touch-down ½ (m_u + m_l) v0² [J].
+    pub fn touchdown_energy(&self) -> f64 {
+        0.5 * self.total_mass() * self.sink_speed * self.sink_speed
+    }
+}
+
+/// Direction of a stroking strut.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Direction {
+    /// Stroke growing, `ṡ > 0`.
+    Compression,
+    /// Stroke shrinking, `ṡ < 0`.
+    Extension,
+}
+
+impl Direction {
+    /// `+1` in compression, `-1` in extension.
+    pub fn sign(self) -> f64 {
+        match self {
+            Self::Compression => 1.0,
+            Self::Extension => -1.0,
+        }
+    }
+
+    /// The direction of a signed quantity (compression for `>= 0`).
+    pub fn of(value: f64) -> Self {
+        if value >= 0.0 {
+            Self::Compression
+        } else {
+            Self::Extension
+        }
+    }
+}
+
+/// The strut's discrete state. The wheel's contact is a separate switch (the tyre's law).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Mode {
+    /// At full extension (`s = 0`), held by the top stop until the load exceeds breakout.
+    LockedTop,
+    /// Fluid flowing through the valve in the given direction.
+    Stroking(Direction),
+    /// At rest inside the stroke, the fluid below its yield force (pre-yield stick).
+    Stuck,
+    /// At full compression (`s = S_tot`), on the bottom stop.
+    LockedBottom,
+}
+
+impl Mode {
+    /// Whether the two masses move together.
+    pub fn is_locked(self) -> bool {
+        !matches!(self, Self::Stroking(_))
+    }
+
+    /// A short name for tables and files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::LockedTop => "locked-top",
+            Self::Stroking(Direction::Compression) => "compressing",
+            Self::Stroking(Direction::Extension) => "extending",
+            Self::Stuck => "stuck",
+            Self::LockedBottom => "locked-bottom",
+        }
+    }
+}
+
+/// Every force at an instant [N]. Strut forces push the masses apart; tyre and lift push up.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Forces {
+    /// Gas spring force F_g.
+    pub gas: f64,
+    /// Hydraulic force F_h. In a locked mode: what the fluid and the stop carry beyond the gas.
+    pub hydraulic: f64,
+    /// Strut force F_s = F_g + F_h; in a locked mode the constraint force that keeps `s̈ = 0`.
+    pub strut: f64,
+    /// Tyre force F_t.
+    pub tyre: f64,
+    /// Lift F_L.
+    pub lift: f64,
+    /// The strut force that would keep the stroke from changing (`s̈ = 0`), in every mode.
+    pub locking: f64,
+    /// The breakaway (yield) force of the valve at the applied yield stress.
+    pub breakaway: f64,
+}
+
+/// The right-hand side at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    /// `[ẋ_u, ẍ_u, ẋ_l, ẍ_l]`.
+    pub derivative: State,
+    /// The forces.
+    pub forces: Forces,
+    /// The applied yield stress [Pa].
+    pub yield_stress: f64,
+}
+
+/// A main landing gear: aircraft masses, a strut (gas spring and damper), a tyre, a lift
+/// schedule and a control law for the valve's yield stress.
+#[derive(Debug, Clone)]
+pub struct Gear<G, D, T, L, C> {
+    aircraft: Aircraft,
+    gas: G,
+    damper: D,
+    tyre: T,
+    lift: L,
+    control: C,
+}
+
+impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> {
+    /// Assemble a gear from validated parts.
+    pub fn new(aircraft: Aircraft, gas: G, damper: D, tyre: T, lift: L, control: C) -> Self {
+        Self {
+            aircraft,
+            gas,
+            damper,
+            tyre,
+            lift,
+            control,
+        }
+    }
+
+    /// The aircraft.
+    pub fn aircraft(&self) -> &Aircraft {
+        &self.aircraft
+    }
+
+    /// The gas spring.
+    pub fn gas(&self) -> &G {
+        &self.gas
+    }
+
+    /// The damper.
+    pub fn damper(&self) -> &D {
+        &self.damper
+    }
+
+    /// The tyre.
+    pub fn tyre(&self) -> &T {
+        &self.tyre
+    }
+
+    /// The lift schedule.
+    pub fn lift(&self) -> &L {
+        &self.lift
+    }
+
+    /// The control law.
+    pub fn control(&self) -> &C {
+        &self.control
+    }
+
+    /// Total stroke S_tot [m].
+    pub fn stroke_limit(&self) -> f64 {
+        self.gas.stroke_limit()
+    }
+
+    /// The state at first contact: both masses at 0, moving down at the sink speed.
+    pub fn initial_state(&self) -> State {
+        let v0 = self.aircraft.sink_speed;
+        State::new(0.0, v0, 0.0, v0)
+    }
+
+    /// The yield stress the control law applies at `(t, y)` [Pa]; a non-finite or negative
+    /// command counts as zero (field off).
+    pub fn yield_stress(&self, t: f64, y: &State) -> f64 {
+        let m = Measurement {
+            time: t,
+            stroke: y[0] - y[2],
+            stroke_rate: y[1] - y[3],
+            upper_velocity: y[1],
+            lower_velocity: y[3],
+        };
+        let tau = self.control.yield_stress(&m);
+        if tau > 0.0 && tau.is_finite() {
+            tau
+        } else {
+            0.0
+        }
+    }
+
+    /// The right-hand side of the equations of motion (seed eq. 7) in `mode` at `(t, y)`:
+    /// `m_u ẍ_u = W_u - F_L - F_s`, `m_l ẍ_l = W_l + F_s - F_t`. Stroking, the strut force is
+    /// `F_g(s) + F_h(ṡ)` with the valve law continued at its breakaway value past `ṡ = 0` (so an
+    /// integrator may overshoot the stop of the stroke smoothly); locked, the masses move
+    /// together and `F_s` is the constraint force. Total: any finite input gives finite output.
+    pub fn evaluate(&self, mode: Mode, t: f64, y: &State) -> Evaluation {
+        let a = &self.aircraft;
+        let (m_u, m_l, g) = (a.upper_mass, a.lower_mass, a.gravity);
+        let (w_u, w_l) = (m_u * g, m_l * g);
+        let stroke = y[0] - y[2];
+        let rate = y[1] - y[3];
+        let tau = self.yield_stress(t, y);
+        let breakaway = self.damper.breakaway_force(tau);
+        let tyre = self.tyre.force(y[2], y[3]);
+        let lift = self.lift.force(t);
+        let gas = self.gas.force(stroke);
+        let locking = a.reduced_mass() * ((w_u - lift) / m_u - (w_l - tyre) / m_l);
+        let (strut, acc_u, acc_l) = match mode {
+            Mode::Stroking(direction) => {
+                let sign = direction.sign();
+                let speed = (sign * rate).max(0.0);
+                let hydraulic = if speed > 0.0 {
+                    self.damper.force(sign * speed, tau)
+                } else {
+                    sign * breakaway
+                };
+                let strut = gas + hydraulic;
+                (
+                    strut,
+                    (w_u - lift - strut) / m_u,
+                    (w_l + strut - tyre) / m_l,
+                )
+            }
+            _ => {
+                let acc = (w_u + w_l - lift - tyre) / a.total_mass();
+                (locking, acc, acc)
+            }
+        };
+        Evaluation {
+            derivative: State::new(y[1], acc_u, y[3], acc_l),
+            forces: Forces {
+                gas,
+                hydraulic: strut - gas,
+                strut,
+                tyre,
+                lift,
+                locking,
+                breakaway,
+            },
+            yield_stress: tau,
+        }
+    }
+}

@@ -1,0 +1,243 @@
+//! The touchdown of a main landing gear as a hybrid ODE (Milwitzky & Cook's 2-DOF gear,
+//! NACA TR 1154, 1953, with the seed's MR strut), integrated exactly through every switch.
+//!
+//! The gear ([`Gear`]) composes, through the traits of `touchdown-core` only, a gas spring, a
+//! damper (valve), a tyre, a lift schedule and a control law. Its state is
+//! `[x_u, ẋ_u, x_l, ẋ_l]` (positive downward from first contact) and its equations are
+//! `m_u ẍ_u = W_u - F_L - F_s`, `m_l ẍ_l = W_l + F_s - F_t` with `F_s = F_g(s) + F_h(ṡ)`.
+//!
+//! The strut has four modes ([`Mode`]): locked at the top stop until the load exceeds the
+//! breakout force `F_g(0) + F_b` (`F_b` the valve's breakaway force `2F_τ`), stroking,
+//! stuck (pre-yield: `ṡ = 0` while `|F_lock - F_g| <= F_b`, `F_lock` the force that keeps
+//! `s̈ = 0`), and locked at the bottom stop. [`simulate`] integrates each mode with an
+//! adaptive Dormand-Prince 5(4) step ([`rk`]), locates every switch (breakout, stick, slip,
+//! reversal, top-out, bottoming, rebound, tyre lift-off and contact) on the dense output with
+//! Brent's method, redoes the step up to it, and applies it: a stop is a plastic impact that
+//! keeps momentum. Nothing is regularised.
+//!
+//! The low-level right-hand side, [`Gear::evaluate`], is public for use with another
+//! integrator.
+//!
+//! # Example
+//! A rigid (locked) strut on a linear tyre, built from parts defined on the spot:
+//! ```
+//! use touchdown_core::{Control, Damper, GasSpring, Lift, Measurement, Tyre};
+//! use touchdown_dynamics::{Aircraft, Gear, Settings, simulate};
+//!
+//! struct Spring;     // a stiff gas spring with a high preload: the strut never breaks out
+//! impl GasSpring for Spring {
+//!     fn force(&self, s: f64) -> f64 { 1.0e6 + 1.0e6 * s }
+//!     fn stiffness(&self, _s: f64) -> f64 { 1.0e6 }
+//!     fn energy(&self, s: f64) -> f64 { 1.0e6 * s + 0.5e6 * s * s }
+//!     fn stroke_limit(&self) -> f64 { 0.3 }
+//! }
+//! struct NoValve;
+//! impl Damper for NoValve {
+//!     fn force(&self, rate: f64, _tau: f64) -> f64 { 100.0 * rate }
+//!     fn breakaway_force(&self, _tau: f64) -> f64 { 0.0 }
+//! }
+//! struct Ground;
+//! impl Tyre for Ground {
+//!     fn force(&self, x: f64, v: f64) -> f64 { if x < 0.0 { 0.0 } else { (5e5 * x + 500.0 * v).max(0.0) } }
+//!     fn contact_margin(&self, x: f64, v: f64) -> f64 { x.min(x + 1e-3 * v) }
+//!     fn stored_energy(&self, x: f64) -> f64 { 0.5 * 5e5 * x.max(0.0).powi(2) }
+//! }
+//! struct NoLift;
+//! impl Lift for NoLift { fn force(&self, _t: f64) -> f64 { 0.0 } }
+//! struct Off;
+//! impl Control for Off { fn yield_stress(&self, _m: &Measurement) -> f64 { 0.0 } }
+//!
+//! let aircraft = Aircraft::new(1000.0, 20.0, 2.0, 9.81)?;
+//! let gear = Gear::new(aircraft, Spring, NoValve, Ground, NoLift, Off);
+//! let run = simulate(&gear, &Settings::new(0.5)).expect("integrates");
+//! assert_eq!(run.metrics.stroke_max, 0.0);        // never broke out
+//! assert!(run.metrics.tyre_force_max > 1.0e4);
+//! assert!(run.energy.residual.abs() < 1e-8);
+//! # Ok::<(), touchdown_core::ParamError>(())
+//! ```
+
+mod gear;
+pub mod rk;
+mod settings;
+mod simulate;
+
+pub use gear::{Aircraft, Direction, Evaluation, Forces, Gear, Mode, State};
+pub use settings::{Settings, SolveError};
+pub use simulate::simulate;
+
+/// A switch of the hybrid system.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum EventKind {
+    /// First tyre contact, t = 0.
+    Touchdown,
+    /// The load exceeded `F_g(0) + F_b`: the strut leaves the top stop.
+    Breakout,
+    /// The stroke rate reached zero inside the stick band: the fluid locks.
+    Stick,
+    /// The load left the stick band: the strut strokes in this direction.
+    Slip(Direction),
+    /// The stroke rate reached zero outside the stick band: the stroke turns.
+    Reversal(Direction),
+    /// The strut reached full extension (plastic impact on the top stop).
+    TopOut,
+    /// The strut reached full compression (plastic impact on the bottom stop).
+    Bottoming,
+    /// The strut left the bottom stop.
+    Rebound,
+    /// The tyre stopped carrying load (wheel off the ground).
+    LiftOff,
+    /// The tyre carries load again.
+    Contact,
+}
+
+impl EventKind {
+    /// A short name for tables and files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Touchdown => "touchdown",
+            Self::Breakout => "breakout",
+            Self::Stick => "stick",
+            Self::Slip(Direction::Compression) => "slip-compression",
+            Self::Slip(Direction::Extension) => "slip-extension",
+            Self::Reversal(Direction::Compression) => "reversal-compression",
+            Self::Reversal(Direction::Extension) => "reversal-extension",
+            Self::TopOut => "top-out",
+            Self::Bottoming => "bottoming",
+            Self::Rebound => "rebound",
+            Self::LiftOff => "lift-off",
+            Self::Contact => "contact",
+        }
+    }
+}
+
+/// One located event.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Event {
+    /// Time [s].
+    pub time: f64,
+    /// What switched.
+    pub kind: EventKind,
+    /// Stroke [m].
+    pub stroke: f64,
+    /// Stroke rate [m/s], after the switch.
+    pub stroke_rate: f64,
+    /// Strut force [N], after the switch.
+    pub strut_force: f64,
+    /// Tyre force [N].
+    pub tyre_force: f64,
+}
+
+/// One point of the time history.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time [s].
+    pub time: f64,
+    /// x_u [m], positive down.
+    pub upper_displacement: f64,
+    /// ẋ_u [m/s].
+    pub upper_velocity: f64,
+    /// x_l [m].
+    pub lower_displacement: f64,
+    /// ẋ_l [m/s].
+    pub lower_velocity: f64,
+    /// ẍ_u [m/s²].
+    pub upper_acceleration: f64,
+    /// ẍ_l [m/s²].
+    pub lower_acceleration: f64,
+    /// s [m].
+    pub stroke: f64,
+    /// ṡ [m/s].
+    pub stroke_rate: f64,
+    /// F_g [N].
+    pub gas_force: f64,
+    /// F_h [N].
+    pub hydraulic_force: f64,
+    /// F_s [N].
+    pub strut_force: f64,
+    /// F_t [N].
+    pub tyre_force: f64,
+    /// F_L [N].
+    pub lift_force: f64,
+    /// Applied yield stress [Pa].
+    pub yield_stress: f64,
+    /// Strut mode.
+    pub mode: Mode,
+    /// Whether the tyre carries load.
+    pub on_ground: bool,
+    /// Whether this point is an event (or the start) rather than a regular sample.
+    pub event_point: bool,
+}
+
+/// Drop-test metrics, as REFERENCE.md defines them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Metrics {
+    /// Largest stroke over the run [m].
+    pub stroke_max: f64,
+    /// First time the stroke reaches its maximum [s].
+    pub time_of_stroke_max: f64,
+    /// Peak strut force over the first compression stroke [N] (over the run if it never
+    /// strokes).
+    pub strut_force_max: f64,
+    /// Peak tyre force over the run [N].
+    pub tyre_force_max: f64,
+    /// Largest x_u over the run [m].
+    pub upper_displacement_max: f64,
+    /// Smallest ẋ_u over the run [m/s] (negative: upward, a bounce).
+    pub upper_velocity_min: f64,
+    /// `∫F_s ds / (F_s,max s_max)` over the first compression stroke; `None` if the strut
+    /// never strokes.
+    pub efficiency: Option<f64>,
+    /// Peak tyre force over total weight [-].
+    pub load_factor: f64,
+    /// When the first compression stroke ended [s], if it did.
+    pub first_stroke_end: Option<f64>,
+    /// Largest |energy residual| seen over the run, relative to the energy scale [-].
+    pub energy_residual_max: f64,
+}
+
+/// Where the touch-down energy went, at the end of the run [J].
+///
+/// `kinetic + potential + gas + tyre_stored + lift_work + valve_dissipation +
+/// tyre_dissipation + impact_loss = initial_kinetic`, up to `residual`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EnergyAccount {
+    /// Kinetic energy at touch-down.
+    pub initial_kinetic: f64,
+    /// Kinetic energy now.
+    pub kinetic: f64,
+    /// Gravitational potential relative to first contact (negative below it).
+    pub potential: f64,
+    /// Energy stored in the gas.
+    pub gas: f64,
+    /// Elastic energy stored in the tyre.
+    pub tyre_stored: f64,
+    /// Work done against lift, `∫F_L ẋ_u dt`.
+    pub lift_work: f64,
+    /// Energy dissipated in the valve, `∫F_h ṡ dt`.
+    pub valve_dissipation: f64,
+    /// Energy dissipated in the tyre.
+    pub tyre_dissipation: f64,
+    /// Kinetic energy lost in plastic impacts at the stops.
+    pub impact_loss: f64,
+    /// Imbalance over the energy scale `max(½ M v0², W S_tot)` [-].
+    pub residual: f64,
+}
+
+/// The result of one landing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Simulation {
+    /// Samples at the output interval plus every event point, in time order.
+    pub samples: Vec<Sample>,
+    /// Located events, in time order.
+    pub events: Vec<Event>,
+    /// Drop-test metrics.
+    pub metrics: Metrics,
+    /// Energy account at the end.
+    pub energy: EnergyAccount,
+    /// Accepted steps.
+    pub steps: usize,
+    /// Rejected steps.
+    pub rejected_steps: usize,
+    /// Right-hand-side evaluations.
+    pub evaluations: usize,
+}

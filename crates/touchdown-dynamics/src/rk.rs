@@ -1,0 +1,204 @@
+//! Dormand-Prince 5(4) with its 4th-order dense output (Hairer, Nørsett & Wanner, *Solving
+//! Ordinary Differential Equations I*, §II.5 and §II.6), as a single-step kernel.
+//!
+//! The kernel takes one trial step and reports its error norm; the caller owns step-size
+//! control and the loop, because the hybrid driver must cut steps at events, redo them, and
+//! switch vector fields between steps.
+
+use nalgebra::SVector;
+
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// The embedded pair's order for step-size control (the error estimate is of order 4).
+pub const ERROR_ORDER: f64 = 5.0;
+
+/// One completed trial step: the new state, its derivative (first stage of the next step),
+/// the scaled error norm (accept when `<= 1`), and the dense-output polynomial.
+#[derive(Debug, Clone)]
+pub struct Step<const N: usize> {
+    /// Start time [s].
+    pub t0: f64,
+    /// Step size [s].
+    pub h: f64,
+    /// State at `t0 + h`.
+    pub y1: SVector<f64, N>,
+    /// Derivative at `t0 + h`.
+    pub f1: SVector<f64, N>,
+    /// RMS error norm relative to the tolerances.
+    pub error: f64,
+    dense: [SVector<f64, N>; 5],
+}
+
+impl<const N: usize> Step<N> {
+    /// End time [s].
+    pub fn t1(&self) -> f64 {
+        self.t0 + self.h
+    }
+
+    /// Dense output at `t0 + θ h`, `θ ∈ [0, 1]`, 4th order.
+    pub fn interpolate(&self, theta: f64) -> SVector<f64, N> {
+        let [r1, r2, r3, r4, r5] = &self.dense;
+        let s = 1.0 - theta;
+        r1 + (r2 + (r3 + (r4 + r5 * s) * theta) * s) * theta
+    }
+
+    /// Dense output at time `t` [s] within the step.
+    pub fn at(&self, t: f64) -> SVector<f64, N> {
+        let theta = if self.h == 0.0 {
+            1.0
+        } else {
+            ((t - self.t0) / self.h).clamp(0.0, 1.0)
+        };
+        self.interpolate(theta)
+    }
+}
+
+/// Take one Dormand-Prince step of size `h` from `(t0, y0)` with `f0 = f(t0, y0)`.
+/// `scale[i]` is the error scale of component `i` is `atol[i] + rtol max(|y0_i|, |y1_i|)`.
+pub fn step<const N: usize>(
+    f: &mut impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    t0: f64,
+    y0: &SVector<f64, N>,
+    f0: &SVector<f64, N>,
+    h: f64,
+    rtol: f64,
+    atol: &SVector<f64, N>,
+) -> Step<N> {
+    let k1 = f0;
+    let k2 = f(t0 + C2 * h, &(y0 + k1 * (h * A21)));
+    let k3 = f(t0 + C3 * h, &(y0 + (k1 * A31 + k2 * A32) * h));
+    let k4 = f(t0 + C4 * h, &(y0 + (k1 * A41 + k2 * A42 + k3 * A43) * h));
+    let k5 = f(
+        t0 + C5 * h,
+        &(y0 + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h),
+    );
+    let k6 = f(
+        t0 + h,
+        &(y0 + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h),
+    );
+    let y1 = y0 + (k1 * A71 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
+    let k7 = f(t0 + h, &y1);
+    let err = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
+    let mut sum = 0.0;
+    for i in 0..N {
+        let sc = atol[i] + rtol * y0[i].abs().max(y1[i].abs());
+        sum += (err[i] / sc).powi(2);
+    }
+    let error = (sum / N as f64).sqrt();
+    let ydiff = y1 - y0;
+    let bspl = k1 * h - ydiff;
+    let dense = [
+        *y0,
+        ydiff,
+        bspl,
+        ydiff - k7 * h - bspl,
+        (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h,
+    ];
+    Step {
+        t0,
+        h,
+        y1,
+        f1: k7,
+        error,
+        dense,
+    }
+}
+
+/// The step-size factor after a step with error norm `error`: the standard controller with
+/// safety 0.9, bounded to [0.2, 5].
+pub fn step_factor(error: f64) -> f64 {
+    if error == 0.0 {
+        return 5.0;
+    }
+    if !error.is_finite() {
+        return 0.2;
+    }
+    (0.9 * error.powf(-1.0 / ERROR_ORDER)).clamp(0.2, 5.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+    use nalgebra::Vector2;
+
+    /// Harmonic oscillator y'' = -y with fixed steps: global error falls as h⁵ and the dense
+    /// output is accurate to 4th order between steps.
+    #[test]
+    fn fifth_order_and_dense_output_on_the_oscillator() {
+        let mut f = |_t: f64, y: &Vector2<f64>| Vector2::new(y[1], -y[0]);
+        let atol = Vector2::repeat(1e-12);
+        let run = |n: usize, f: &mut dyn FnMut(f64, &Vector2<f64>) -> Vector2<f64>| {
+            let h = 1.0 / n as f64;
+            let (mut t, mut y) = (0.0, Vector2::new(1.0, 0.0));
+            let mut mid_error: f64 = 0.0;
+            for _ in 0..n {
+                let f0 = f(t, &y);
+                let mut g = |t: f64, y: &Vector2<f64>| f(t, y);
+                let s = step(&mut g, t, &y, &f0, h, 1e-12, &atol);
+                let ym = s.interpolate(0.37);
+                mid_error = mid_error.max((ym[0] - (t + 0.37 * h).cos()).abs());
+                t += h;
+                y = s.y1;
+            }
+            ((y[0] - 1.0_f64.cos()).abs(), mid_error)
+        };
+        let (e1, d1) = run(10, &mut f);
+        let (e2, d2) = run(20, &mut f);
+        let order = (e1 / e2).log2();
+        assert!((4.7..5.6).contains(&order), "order {order}");
+        let dense_order = (d1 / d2).log2();
+        assert!(dense_order > 3.7, "dense order {dense_order}");
+        assert!(e2 < 1e-8);
+    }
+
+    #[test]
+    fn error_estimate_vanishes_on_polynomials_it_integrates_exactly() {
+        // y' = t⁴ is integrated exactly by a 5th-order method (and by the 4th-order embedded
+        // one only approximately): a cubic y' = t³ gives error zero.
+        let mut f = |t: f64, _y: &Vector2<f64>| Vector2::new(t.powi(3), 0.0);
+        let y0 = Vector2::zeros();
+        let f0 = f(0.0, &y0);
+        let s = step(&mut f, 0.0, &y0, &f0, 1.0, 1e-9, &Vector2::repeat(1e-9));
+        assert_relative_eq!(s.y1[0], 0.25, max_relative = 1e-14);
+        assert!(s.error < 1e-3);
+        assert_relative_eq!(s.at(0.5)[0], 0.5_f64.powi(4) / 4.0, max_relative = 1e-12);
+        assert_relative_eq!(step_factor(0.0), 5.0);
+        assert_relative_eq!(step_factor(f64::NAN), 0.2);
+    }
+}

@@ -1,0 +1,125 @@
+//! Integration settings and the solver's errors.
+
+/// How a landing is integrated and sampled.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// Simulated time from first contact [s].
+    pub duration: f64,
+    /// Interval of the sampled history [s]; every event point is added to it.
+    pub output_interval: f64,
+    /// Relative tolerance of the local error [-].
+    pub rtol: f64,
+    /// Absolute tolerance on displacements [m] and velocities [m/s]; energies get
+    /// `atol` times the touch-down energy per metre.
+    pub atol: f64,
+    /// Largest step [s].
+    pub max_step: f64,
+    /// Bound on accepted plus rejected steps, so no input makes the solve hang.
+    pub max_steps: usize,
+    /// Bound on located events.
+    pub max_events: usize,
+}
+
+impl Settings {
+    /// The defaults over `duration` [s]: 1 ms output, `rtol = 1e-9`, `atol = 1e-10`.
+    pub fn new(duration: f64) -> Self {
+        Self {
+            duration,
+            output_interval: 1.0e-3,
+            rtol: 1.0e-9,
+            atol: 1.0e-10,
+            max_step: 0.01,
+            max_steps: 2_000_000,
+            max_events: 100_000,
+        }
+    }
+
+    /// Checks every field, naming the first bad one.
+    pub fn validate(&self) -> Result<(), SolveError> {
+        let bad = |name: &'static str, value: f64| Err(SolveError::InvalidSetting { name, value });
+        let positive = [
+            ("duration", self.duration),
+            ("output_interval", self.output_interval),
+            ("rtol", self.rtol),
+            ("atol", self.atol),
+            ("max_step", self.max_step),
+        ];
+        for (name, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return bad(name, value);
+            }
+        }
+        if self.rtol > 0.1 {
+            return bad("rtol", self.rtol);
+        }
+        if self.rtol < 1e-14 {
+            return bad("rtol", self.rtol);
+        }
+        if self.duration / self.output_interval > 1.0e7 {
+            return bad("output_interval", self.output_interval);
+        }
+        if self.max_steps == 0 {
+            return bad("max_steps", 0.0);
+        }
+        if self.max_events == 0 {
+            return bad("max_events", 0.0);
+        }
+        Ok(())
+    }
+}
+
+/// Why a landing could not be integrated. Each variant carries the numbers that explain it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SolveError {
+    /// A setting is out of range.
+    #[error("setting {name} is out of range: {value}")]
+    InvalidSetting {
+        /// Setting name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The step size fell below what the time's precision resolves.
+    #[error(
+        "step size {step:e} s too small at t = {time} s (the model is too stiff or discontinuous here)"
+    )]
+    StepSizeTooSmall {
+        /// Time [s].
+        time: f64,
+        /// Step size [s].
+        step: f64,
+    },
+    /// The step bound was reached before the end.
+    #[error(
+        "gave up after {steps} steps at t = {time} s (raise max_steps or loosen the tolerances)"
+    )]
+    TooManySteps {
+        /// Time [s].
+        time: f64,
+        /// Steps taken.
+        steps: usize,
+    },
+    /// Events repeat without time advancing.
+    #[error("{events} events at t = {time} s without time advancing (event chatter)")]
+    EventChatter {
+        /// Time [s].
+        time: f64,
+        /// Events in the burst.
+        events: usize,
+    },
+    /// The event bound was reached before the end.
+    #[error("gave up after {events} events at t = {time} s (raise max_events)")]
+    TooManyEvents {
+        /// Time [s].
+        time: f64,
+        /// Events located.
+        events: usize,
+    },
+    /// The state became NaN or infinite.
+    #[error("the state became non-finite at t = {time} s")]
+    NonFinite {
+        /// Time [s].
+        time: f64,
+    },
+}

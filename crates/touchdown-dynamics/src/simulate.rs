@@ -1,0 +1,757 @@
+//! The hybrid driver: integrates one mode at a time, locates every switch on the dense output,
+//! redoes the step up to it, applies the transition, and records history, events and metrics.
+
+use nalgebra::SVector;
+use roots::{Convergency, find_root_brent};
+use touchdown_core::{Control, Damper, GasSpring, Lift, Tyre};
+
+use crate::gear::{Direction, Evaluation, Gear, Mode, State};
+use crate::rk;
+use crate::settings::{Settings, SolveError};
+use crate::{EnergyAccount, Event, EventKind, Metrics, Sample, Simulation};
+
+/// Integrated state: `[x_u, ẋ_u, x_l, ẋ_l, valve dissipation, tyre work, work against lift]`.
+type Full = SVector<f64, 7>;
+
+/// Events closer in time than this fraction of the duration count as one burst.
+const BURST_WINDOW: f64 = 1e-11;
+/// Events in one burst beyond which the solve reports chatter.
+const BURST_LIMIT: usize = 64;
+
+/// Which switch a guard watches. A guard is positive while its mode holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Guard {
+    /// Locked at the top: breakout load minus the locking force.
+    Breakout,
+    /// Stroking: the stroke rate in the stroking direction.
+    RateZero,
+    /// Extending: the stroke.
+    TopStop,
+    /// Compressing: the stroke left.
+    BottomStop,
+    /// Stuck: the stick band minus the load on the fluid.
+    Slip,
+    /// On the bottom stop: the locking force minus the rebound load.
+    Release,
+    /// The tyre's contact margin, signed so that it is positive in the current contact state.
+    Contact,
+}
+
+/// Guard values, by slot: the mode's guard, the stop guard, the contact guard.
+type Guards = [(Guard, f64); 3];
+
+/// Simulate one landing from first contact.
+pub fn simulate<G, D, T, L, C>(
+    gear: &Gear<G, D, T, L, C>,
+    settings: &Settings,
+) -> Result<Simulation, SolveError>
+where
+    G: GasSpring,
+    D: Damper,
+    T: Tyre,
+    L: Lift,
+    C: Control,
+{
+    settings.validate()?;
+    Driver::new(gear, settings).run()
+}
+
+struct Driver<'a, G, D, T, L, C> {
+    gear: &'a Gear<G, D, T, L, C>,
+    settings: &'a Settings,
+    atol: Full,
+    force_tol: f64,
+    t: f64,
+    y: Full,
+    mode: Mode,
+    on_ground: bool,
+    impact_loss: f64,
+    samples: Vec<Sample>,
+    events: Vec<Event>,
+    next_output: usize,
+    tracker: Tracker,
+    steps: usize,
+    rejected: usize,
+    evaluations: usize,
+    burst: (f64, usize),
+    breakpoints: Vec<f64>,
+}
+
+impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D, T, L, C> {
+    fn new(gear: &'a Gear<G, D, T, L, C>, settings: &'a Settings) -> Self {
+        let a = gear.aircraft();
+        let energy_scale = a
+            .touchdown_energy()
+            .max(a.total_weight() * gear.stroke_limit());
+        let mut atol = Full::repeat(settings.atol);
+        for i in 4..7 {
+            atol[i] = settings.atol * energy_scale;
+        }
+        let y0 = gear.initial_state();
+        let mut y = Full::zeros();
+        y.fixed_rows_mut::<4>(0).copy_from(&y0);
+        let mut breakpoints: Vec<f64> = gear
+            .lift()
+            .breakpoints()
+            .iter()
+            .copied()
+            .filter(|&b| b > 0.0 && b < settings.duration)
+            .collect();
+        breakpoints.reverse();
+        Self {
+            gear,
+            settings,
+            atol,
+            force_tol: 1e-10 * (a.total_weight() + gear.gas().force(0.0)),
+            t: 0.0,
+            y,
+            mode: Mode::LockedTop,
+            on_ground: true,
+            impact_loss: 0.0,
+            samples: Vec::new(),
+            events: Vec::new(),
+            next_output: 0,
+            tracker: Tracker {
+                upper_velocity_min: f64::INFINITY,
+                ..Tracker::default()
+            },
+            steps: 0,
+            rejected: 0,
+            evaluations: 0,
+            burst: (0.0, 0),
+            breakpoints,
+        }
+    }
+
+    fn mech(y: &Full) -> State {
+        y.fixed_rows::<4>(0).into_owned()
+    }
+
+    /// The full right-hand side in `mode`.
+    fn rhs(&self, mode: Mode, t: f64, y: &Full) -> (Full, Evaluation) {
+        let ev = self.gear.evaluate(mode, t, &Self::mech(y));
+        let d = ev.derivative;
+        let rate = y[1] - y[3];
+        let valve_power = if mode.is_locked() {
+            0.0
+        } else {
+            ev.forces.hydraulic * rate
+        };
+        let full = Full::from_column_slice(&[
+            d[0],
+            d[1],
+            d[2],
+            d[3],
+            valve_power,
+            ev.forces.tyre * y[3],
+            ev.forces.lift * y[1],
+        ]);
+        (full, ev)
+    }
+
+    fn guards(&self, mode: Mode, on_ground: bool, y: &Full, ev: &Evaluation) -> Guards {
+        let f = &ev.forces;
+        let stroke = y[0] - y[2];
+        let rate = y[1] - y[3];
+        let never = (Guard::BottomStop, f64::INFINITY);
+        let (first, second) = match mode {
+            Mode::LockedTop => ((Guard::Breakout, f.gas + f.breakaway - f.locking), never),
+            Mode::Stuck => (
+                (Guard::Slip, f.breakaway - (f.locking - f.gas).abs()),
+                never,
+            ),
+            Mode::LockedBottom => ((Guard::Release, f.locking - (f.gas - f.breakaway)), never),
+            Mode::Stroking(dir) => {
+                let stop = match dir {
+                    Direction::Compression => {
+                        (Guard::BottomStop, self.gear.stroke_limit() - stroke)
+                    }
+                    Direction::Extension => (Guard::TopStop, stroke),
+                };
+                ((Guard::RateZero, dir.sign() * rate), stop)
+            }
+        };
+        let margin = self.gear.tyre().contact_margin(y[2], y[3]);
+        [
+            first,
+            second,
+            (Guard::Contact, if on_ground { margin } else { -margin }),
+        ]
+    }
+
+    /// How far below zero an unarmed guard (one that starts a phase at or below zero) may go
+    /// before it counts as crossed: guards that start at zero must first rise.
+    fn slack(&self, guard: Guard) -> f64 {
+        match guard {
+            Guard::Breakout | Guard::Slip | Guard::Release => self.force_tol,
+            Guard::RateZero | Guard::TopStop | Guard::BottomStop | Guard::Contact => {
+                self.settings.atol
+            }
+        }
+    }
+
+    fn offsets(&self, g: &Guards) -> [f64; 3] {
+        g.map(|(kind, value)| if value > 0.0 { 0.0 } else { self.slack(kind) })
+    }
+
+    fn run(mut self) -> Result<Simulation, SolveError> {
+        let (_, ev0) = self.rhs(self.mode, 0.0, &self.y);
+        self.push_event(EventKind::Touchdown, &ev0)?;
+        self.settle()?;
+        let duration = self.settings.duration;
+        let mut h = (1.0e-4_f64).min(duration).min(self.settings.max_step);
+        let (mut f0, mut ev) = self.rhs(self.mode, self.t, &self.y);
+        self.evaluations += 1;
+        self.record(self.t, &self.y.clone(), &ev.clone(), true);
+        self.tracker.observe_point(self.t, &self.y, &ev, self.mode);
+        let mut guards = self.guards(self.mode, self.on_ground, &self.y, &ev);
+        let mut offsets = self.offsets(&guards);
+        while self.t < duration {
+            if self.steps + self.rejected >= self.settings.max_steps {
+                return Err(SolveError::TooManySteps {
+                    time: self.t,
+                    steps: self.steps + self.rejected,
+                });
+            }
+            let limit = self
+                .breakpoints
+                .last()
+                .copied()
+                .unwrap_or(duration)
+                .min(duration);
+            let h_try = h.min(limit - self.t).min(self.settings.max_step);
+            let min_step = 1e-13 * self.t.abs().max(duration);
+            if h_try < min_step && limit - self.t > min_step {
+                return Err(SolveError::StepSizeTooSmall {
+                    time: self.t,
+                    step: h_try,
+                });
+            }
+            let (t0, y0) = (self.t, self.y);
+            let trial = self.step(t0, &y0, &f0, h_try.max(min_step.min(limit - t0)));
+            let accepted = trial.error <= 1.0; // false for NaN too
+            if !accepted {
+                self.rejected += 1;
+                h = h_try * rk::step_factor(trial.error);
+                if !trial.y1.iter().all(|v| v.is_finite()) && h < min_step {
+                    return Err(SolveError::NonFinite { time: self.t });
+                }
+                continue;
+            }
+            self.steps += 1;
+            h = h_try * rk::step_factor(trial.error);
+            let (_, ev1) = self.rhs(self.mode, trial.t1(), &trial.y1);
+            self.evaluations += 1;
+            let new_guards = self.guards(self.mode, self.on_ground, &trial.y1, &ev1);
+            match self.earliest_crossing(&trial, &guards, &new_guards, &offsets) {
+                None => {
+                    self.finish_step(&trial, &f0, &ev, &ev1);
+                    if self.breakpoints.last().is_some_and(|&b| b <= self.t) {
+                        self.breakpoints.pop();
+                    }
+                    f0 = trial.f1;
+                    ev = ev1;
+                    guards = new_guards;
+                }
+                Some((slot, t_event)) => {
+                    // Redo the step to the event so that no stage sees the next mode's field.
+                    let t0 = self.t;
+                    let (y0, f_start, ev_start) = (self.y, f0, ev);
+                    let cut = if t_event > t0 {
+                        self.step(t0, &y0, &f_start, t_event - t0)
+                    } else {
+                        trial.clone()
+                    };
+                    let (y_event, ev_event) = if t_event > t0 {
+                        let (_, e) = self.rhs(self.mode, cut.t1(), &cut.y1);
+                        self.finish_step(&cut, &f_start, &ev_start, &e);
+                        (cut.y1, e)
+                    } else {
+                        (y0, ev_start)
+                    };
+                    self.t = t_event;
+                    self.y = y_event;
+                    self.transition(guards[slot].0, &ev_event)?;
+                    let (f, e) = self.rhs(self.mode, self.t, &self.y);
+                    self.evaluations += 1;
+                    f0 = f;
+                    ev = e;
+                    self.record(self.t, &self.y.clone(), &ev.clone(), true);
+                    self.tracker.observe_point(self.t, &self.y, &ev, self.mode);
+                    guards = self.guards(self.mode, self.on_ground, &self.y, &ev);
+                    offsets = self.offsets(&guards);
+                    // Restart prudently: the new field may be far stiffer than the old one.
+                    h = h.min((t_event - t0).max(1e-6 * duration));
+                }
+            }
+        }
+        // A stroke still growing at the end of the run ends there.
+        if self.mode == Mode::Stroking(Direction::Compression) {
+            self.end_first_stroke();
+        }
+        Ok(self.finish())
+    }
+
+    fn step(&mut self, t0: f64, y0: &Full, f0: &Full, h: f64) -> rk::Step<7> {
+        let mode = self.mode;
+        let mut count = 0;
+        let mut f = |t: f64, y: &Full| {
+            count += 1;
+            self.rhs(mode, t, y).0
+        };
+        let s = rk::step(&mut f, t0, y0, f0, h, self.settings.rtol, &self.atol);
+        self.evaluations += count;
+        s
+    }
+
+    /// The first guard that crosses within the step, and when.
+    fn earliest_crossing(
+        &self,
+        step: &rk::Step<7>,
+        before: &Guards,
+        after: &Guards,
+        offsets: &[f64; 3],
+    ) -> Option<(usize, f64)> {
+        let mut best: Option<(usize, f64)> = None;
+        for slot in 0..3 {
+            let (g0, g1) = (
+                before[slot].1 + offsets[slot],
+                after[slot].1 + offsets[slot],
+            );
+            if !(g0 > 0.0 && g1 <= 0.0) {
+                continue;
+            }
+            let offset = offsets[slot];
+            let value = |theta: f64| {
+                let y = step.interpolate(theta);
+                let (_, ev) = self.rhs(self.mode, step.t0 + theta * step.h, &y);
+                self.guards(self.mode, self.on_ground, &y, &ev)[slot].1 + offset
+            };
+            let theta = locate(&value, g1);
+            let t = step.t0 + theta * step.h;
+            if best.is_none_or(|(_, tb)| t < tb) {
+                best = Some((slot, t));
+            }
+        }
+        best
+    }
+
+    /// Bookkeeping for an accepted step that ends without a switch: extrema inside it, the
+    /// sampled history, and the step's end point.
+    fn finish_step(&mut self, step: &rk::Step<7>, f0: &Full, ev0: &Evaluation, ev1: &Evaluation) {
+        self.observe_extrema(step, f0, ev0);
+        let dt = self.settings.output_interval;
+        loop {
+            let t_out = self.next_output as f64 * dt;
+            if t_out > step.t1() || t_out > self.settings.duration * (1.0 + 1e-12) {
+                break;
+            }
+            if t_out >= step.t0 {
+                let y = step.at(t_out);
+                let (_, ev) = self.rhs(self.mode, t_out, &y);
+                self.record(t_out, &y, &ev, false);
+            }
+            self.next_output += 1;
+        }
+        self.t = step.t1();
+        self.y = step.y1;
+        self.tracker.observe_point(self.t, &self.y, ev1, self.mode);
+    }
+
+    /// Locate and record the interior maxima and minima the metrics need: max x_u (ẋ_u = 0),
+    /// min ẋ_u (ẍ_u = 0), peak tyre force and, during the first compression stroke, peak strut
+    /// force (zero of their rate along the flow).
+    fn observe_extrema(&mut self, step: &rk::Step<7>, f0: &Full, ev0: &Evaluation) {
+        let mode = self.mode;
+        let y0 = step.interpolate(0.0);
+        let at = |theta: f64| {
+            let y = step.interpolate(theta);
+            let t = step.t0 + theta * step.h;
+            let (f, ev) = self.rhs(mode, t, &y);
+            (t, y, f, ev)
+        };
+        let mut found: [Option<f64>; 4] = [None; 4];
+        // Max x_u: ẋ_u from + to -.
+        let (v0, v1) = (y0[1], step.y1[1]);
+        if v0 > 0.0 && v1 <= 0.0 {
+            found[0] = Some(locate(&|th| step.interpolate(th)[1], v1));
+        }
+        // Min ẋ_u: ẍ_u from - to +.
+        let (a0, a1) = (f0[1], step.f1[1]);
+        if a0 < 0.0 && a1 >= 0.0 {
+            found[1] = Some(locate(&|th| -at(th).2[1], -a1));
+        }
+        // Peaks of tyre and strut force: their rates along the flow from + to -.
+        let tyre_rate =
+            |t: f64, y: &Full, f: &Full| self.rate_along(mode, t, y, f, |e| e.forces.tyre);
+        let (r0, r1) = (
+            tyre_rate(step.t0, &y0, f0),
+            tyre_rate(step.t1(), &step.y1, &step.f1),
+        );
+        if r0 > 0.0 && r1 <= 0.0 && ev0.forces.tyre > 0.0 {
+            let rate = |th: f64| {
+                let (t, y, f, _) = at(th);
+                tyre_rate(t, &y, &f)
+            };
+            found[2] = Some(locate(&rate, r1));
+        }
+        if self.tracker.first_stroke_open() {
+            let strut_rate =
+                |t: f64, y: &Full, f: &Full| self.rate_along(mode, t, y, f, |e| e.forces.strut);
+            let (r0, r1) = (
+                strut_rate(step.t0, &y0, f0),
+                strut_rate(step.t1(), &step.y1, &step.f1),
+            );
+            if r0 > 0.0 && r1 <= 0.0 {
+                let rate = |th: f64| {
+                    let (t, y, f, _) = at(th);
+                    strut_rate(t, &y, &f)
+                };
+                found[3] = Some(locate(&rate, r1));
+            }
+        }
+        let points = found.map(|theta| theta.map(at));
+        for (t, y, _, ev) in points.into_iter().flatten() {
+            self.tracker.observe_point(t, &y, &ev, mode);
+        }
+    }
+
+    /// Rate of change of a force along the flow, by a central difference in time along the
+    /// vector field (second order; the first-order terms of the Taylor shift cancel).
+    fn rate_along(
+        &self,
+        mode: Mode,
+        t: f64,
+        y: &Full,
+        f: &Full,
+        q: impl Fn(&Evaluation) -> f64,
+    ) -> f64 {
+        let delta = 1e-7 * self.settings.duration.min(1.0);
+        let yp = y + f * delta;
+        let ym = y - f * delta;
+        let ep = self.rhs(mode, t + delta, &yp).1;
+        let em = self.rhs(mode, t - delta, &ym).1;
+        (q(&ep) - q(&em)) / (2.0 * delta)
+    }
+
+    /// Apply the switch a guard reported, then settle into a consistent mode.
+    fn transition(&mut self, guard: Guard, ev: &Evaluation) -> Result<(), SolveError> {
+        match guard {
+            Guard::Breakout => {
+                self.mode = Mode::Stroking(Direction::Compression);
+                self.push_event(EventKind::Breakout, ev)?;
+            }
+            Guard::Release => {
+                self.mode = Mode::Stroking(Direction::Extension);
+                self.push_event(EventKind::Rebound, ev)?;
+            }
+            Guard::Slip => {
+                let dir = Direction::of(ev.forces.locking - ev.forces.gas);
+                self.mode = Mode::Stroking(dir);
+                self.push_event(EventKind::Slip(dir), ev)?;
+            }
+            Guard::RateZero => {
+                let was = self.mode;
+                self.lock_velocities(false);
+                if was == Mode::Stroking(Direction::Compression) {
+                    self.end_first_stroke();
+                }
+                let (_, e) = self.rhs(Mode::Stuck, self.t, &self.y);
+                let load = e.forces.locking - e.forces.gas;
+                if load.abs() <= e.forces.breakaway + self.force_tol && e.forces.breakaway > 0.0 {
+                    self.mode = Mode::Stuck;
+                    self.push_event(EventKind::Stick, &e)?;
+                } else {
+                    let dir = Direction::of(load);
+                    self.mode = Mode::Stroking(dir);
+                    if Mode::Stroking(dir) != was {
+                        self.push_event(EventKind::Reversal(dir), &e)?;
+                    }
+                }
+            }
+            Guard::TopStop | Guard::BottomStop => {
+                let (kind, mode) = if guard == Guard::TopStop {
+                    (EventKind::TopOut, Mode::LockedTop)
+                } else {
+                    self.end_first_stroke();
+                    (EventKind::Bottoming, Mode::LockedBottom)
+                };
+                // Pre-impact sample, then the plastic impact: momentum kept, relative motion lost.
+                self.record(self.t, &self.y.clone(), ev, true);
+                self.lock_velocities(true);
+                let stroke = if mode == Mode::LockedTop {
+                    0.0
+                } else {
+                    self.gear.stroke_limit()
+                };
+                self.y[0] = self.y[2] + stroke;
+                self.mode = mode;
+                let (_, e) = self.rhs(self.mode, self.t, &self.y);
+                self.push_event(kind, &e)?;
+            }
+            Guard::Contact => {
+                self.on_ground = !self.on_ground;
+                let kind = if self.on_ground {
+                    EventKind::Contact
+                } else {
+                    EventKind::LiftOff
+                };
+                self.push_event(kind, ev)?;
+            }
+        }
+        self.settle()
+    }
+
+    fn end_first_stroke(&mut self) {
+        let gas = self.gear.gas().energy(self.y[0] - self.y[2]);
+        self.tracker.end_first_stroke(self.t, &self.y, gas);
+    }
+
+    /// Give both masses their common, momentum-weighted velocity; books the kinetic energy
+    /// lost (an impact) or checks it is negligible (a stick at zero rate).
+    fn lock_velocities(&mut self, impact: bool) {
+        let a = self.gear.aircraft();
+        let (m_u, m_l) = (a.upper_mass(), a.lower_mass());
+        let v = (m_u * self.y[1] + m_l * self.y[3]) / a.total_mass();
+        let rate = self.y[1] - self.y[3];
+        let loss = 0.5 * a.reduced_mass() * rate * rate;
+        if impact || loss > 0.0 {
+            self.impact_loss += loss;
+        }
+        self.y[1] = v;
+        self.y[3] = v;
+    }
+
+    /// Leave a locked mode at once when the load already exceeds its band (e.g. a top-out
+    /// under a load beyond breakout); repeated for chains of such switches.
+    fn settle(&mut self) -> Result<(), SolveError> {
+        for _ in 0..4 {
+            let (_, e) = self.rhs(self.mode, self.t, &self.y);
+            let f = e.forces;
+            let tol = self.force_tol;
+            let next = match self.mode {
+                Mode::LockedTop if f.locking > f.gas + f.breakaway + tol => {
+                    Some((Mode::Stroking(Direction::Compression), EventKind::Breakout))
+                }
+                Mode::LockedBottom if f.locking < f.gas - f.breakaway - tol => {
+                    Some((Mode::Stroking(Direction::Extension), EventKind::Rebound))
+                }
+                Mode::Stuck if (f.locking - f.gas).abs() > f.breakaway + tol => {
+                    let dir = Direction::of(f.locking - f.gas);
+                    Some((Mode::Stroking(dir), EventKind::Slip(dir)))
+                }
+                _ => None,
+            };
+            match next {
+                Some((mode, kind)) => {
+                    self.mode = mode;
+                    self.push_event(kind, &e)?;
+                }
+                None => return Ok(()),
+            }
+        }
+        Ok(())
+    }
+
+    fn push_event(&mut self, kind: EventKind, ev: &Evaluation) -> Result<(), SolveError> {
+        let window = BURST_WINDOW * self.settings.duration;
+        if self.t - self.burst.0 <= window && !self.events.is_empty() {
+            self.burst.1 += 1;
+            if self.burst.1 > BURST_LIMIT {
+                return Err(SolveError::EventChatter {
+                    time: self.t,
+                    events: self.burst.1,
+                });
+            }
+        } else {
+            self.burst = (self.t, 1);
+        }
+        if self.events.len() >= self.settings.max_events {
+            return Err(SolveError::TooManyEvents {
+                time: self.t,
+                events: self.events.len(),
+            });
+        }
+        self.events.push(Event {
+            time: self.t,
+            kind,
+            stroke: self.y[0] - self.y[2],
+            stroke_rate: self.y[1] - self.y[3],
+            strut_force: ev.forces.strut,
+            tyre_force: ev.forces.tyre,
+        });
+        Ok(())
+    }
+
+    fn record(&mut self, t: f64, y: &Full, ev: &Evaluation, event_point: bool) {
+        let residual = self.account(y).residual;
+        self.tracker.residual_max = self.tracker.residual_max.max(residual.abs());
+        self.samples.push(Sample {
+            time: t,
+            upper_displacement: y[0],
+            upper_velocity: y[1],
+            lower_displacement: y[2],
+            lower_velocity: y[3],
+            upper_acceleration: ev.derivative[1],
+            lower_acceleration: ev.derivative[3],
+            stroke: y[0] - y[2],
+            stroke_rate: y[1] - y[3],
+            gas_force: ev.forces.gas,
+            hydraulic_force: ev.forces.hydraulic,
+            strut_force: ev.forces.strut,
+            tyre_force: ev.forces.tyre,
+            lift_force: ev.forces.lift,
+            yield_stress: ev.yield_stress,
+            mode: self.mode,
+            on_ground: self.on_ground,
+            event_point,
+        });
+    }
+
+    fn account(&self, y: &Full) -> EnergyAccount {
+        let a = self.gear.aircraft();
+        let (m_u, m_l, g) = (a.upper_mass(), a.lower_mass(), a.gravity());
+        let kinetic = 0.5 * (m_u * y[1] * y[1] + m_l * y[3] * y[3]);
+        let potential = -g * (m_u * y[0] + m_l * y[2]);
+        let gas = self.gear.gas().energy(y[0] - y[2]);
+        let tyre_stored = self.gear.tyre().stored_energy(y[2]);
+        let initial = a.touchdown_energy();
+        let total = kinetic + potential + gas + y[5] + y[4] + y[6] + self.impact_loss;
+        let scale = initial.max(a.total_weight() * self.gear.stroke_limit());
+        EnergyAccount {
+            initial_kinetic: initial,
+            kinetic,
+            potential,
+            gas,
+            tyre_stored,
+            lift_work: y[6],
+            valve_dissipation: y[4],
+            tyre_dissipation: y[5] - tyre_stored,
+            impact_loss: self.impact_loss,
+            residual: (total - initial) / scale,
+        }
+    }
+
+    fn finish(self) -> Simulation {
+        let energy = self.account(&self.y);
+        let a = self.gear.aircraft();
+        let t = &self.tracker;
+        let efficiency = t.first_stroke.and_then(|fs| {
+            let denom = t.strut_force_max * fs.stroke;
+            (denom > 0.0).then(|| fs.work / denom)
+        });
+        let metrics = Metrics {
+            stroke_max: t.stroke_max,
+            time_of_stroke_max: t.time_of_stroke_max,
+            strut_force_max: t.strut_force_max,
+            tyre_force_max: t.tyre_force_max,
+            upper_displacement_max: t.upper_displacement_max,
+            upper_velocity_min: t.upper_velocity_min,
+            efficiency,
+            load_factor: t.tyre_force_max / a.total_weight(),
+            first_stroke_end: t.first_stroke.map(|fs| fs.time),
+            energy_residual_max: t.residual_max.max(energy.residual.abs()),
+        };
+        Simulation {
+            samples: self.samples,
+            events: self.events,
+            metrics,
+            energy,
+            steps: self.steps,
+            rejected_steps: self.rejected,
+            evaluations: self.evaluations,
+        }
+    }
+}
+
+/// Running drop-test metrics.
+#[derive(Debug, Clone, Copy, Default)]
+struct Tracker {
+    stroke_max: f64,
+    time_of_stroke_max: f64,
+    strut_force_max: f64,
+    tyre_force_max: f64,
+    upper_displacement_max: f64,
+    upper_velocity_min: f64,
+    first_stroke: Option<FirstStroke>,
+    broke_out: bool,
+    residual_max: f64,
+}
+
+/// The end of the first compression stroke: when, at what stroke, and `∫F_s ds` up to it.
+#[derive(Debug, Clone, Copy)]
+struct FirstStroke {
+    time: f64,
+    stroke: f64,
+    work: f64,
+}
+
+impl Tracker {
+    fn first_stroke_open(&self) -> bool {
+        self.first_stroke.is_none()
+    }
+
+    fn observe_point(&mut self, t: f64, y: &Full, ev: &Evaluation, mode: Mode) {
+        let stroke = y[0] - y[2];
+        // Strictly greater keeps the first time of a plateau; the margin ignores round-off.
+        if stroke > self.stroke_max + 1e-12 {
+            self.stroke_max = stroke;
+            self.time_of_stroke_max = t;
+        }
+        self.tyre_force_max = self.tyre_force_max.max(ev.forces.tyre);
+        self.upper_displacement_max = self.upper_displacement_max.max(y[0]);
+        self.upper_velocity_min = self.upper_velocity_min.min(y[1]);
+        if self.first_stroke_open() {
+            self.strut_force_max = self.strut_force_max.max(ev.forces.strut);
+        }
+        if mode != Mode::LockedTop {
+            self.broke_out = true;
+        }
+    }
+
+    /// `gas` is the gas spring's energy at the current stroke [J].
+    fn end_first_stroke(&mut self, t: f64, y: &Full, gas: f64) {
+        if self.first_stroke.is_none() && self.broke_out {
+            // ∫F_s ds = ∫(F_g + F_h) ṡ dt = gas energy + valve dissipation.
+            self.first_stroke = Some(FirstStroke {
+                time: t,
+                stroke: y[0] - y[2],
+                work: gas + y[4],
+            });
+        }
+    }
+}
+
+/// Relative tolerance on the located fraction of a step.
+const THETA_TOL: f64 = 1e-13;
+
+struct ThetaConvergence;
+
+impl Convergency<f64> for ThetaConvergence {
+    fn is_root_found(&mut self, value: f64) -> bool {
+        value == 0.0
+    }
+    fn is_converged(&mut self, a: f64, b: f64) -> bool {
+        (a - b).abs() <= THETA_TOL
+    }
+    fn is_iteration_limit_reached(&mut self, iter: usize) -> bool {
+        iter >= 100
+    }
+}
+
+/// The zero in `[0, 1]` of a function positive at 0 and `g_end <= 0` at 1, by Brent's method
+/// (`roots`), falling back to bisection.
+fn locate(g: &dyn Fn(f64) -> f64, g_end: f64) -> f64 {
+    if g_end == 0.0 {
+        return 1.0;
+    }
+    let root = find_root_brent(0.0, 1.0, g, &mut ThetaConvergence).unwrap_or_else(|_| {
+        let (mut a, mut b) = (0.0, 1.0);
+        for _ in 0..60 {
+            let m = 0.5 * (a + b);
+            if g(m) > 0.0 { a = m } else { b = m }
+        }
+        b
+    });
+    root.clamp(0.0, 1.0)
+}

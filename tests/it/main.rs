@@ -1,0 +1,7 @@
+//! One integration-test binary: the parts combined, the reference cases, the command.
+
+// Test helpers outside #[test] functions unwrap known-good reference values.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+mod reference;
