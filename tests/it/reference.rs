@@ -38,7 +38,8 @@ fn check(name: &str, got: &Metrics, want: &Row) {
     let mut bad = Vec::new();
     for i in 0..7 {
         let rel = (got[i] - want[i]).abs() / want[i].abs();
-        if !(rel <= 5e-3) {
+        let within = rel <= 5e-3; // false for NaN
+        if !within {
             bad.push(format!(
                 "{}: {} vs {} ({:.3} %)",
                 names[i],
