@@ -1,0 +1,308 @@
+//! Known answers and invariants of the hybrid dynamics beyond the reference table.
+
+use crate::common::*;
+use proptest::prelude::*;
+use touchdown_control::{Constant, Off};
+use touchdown_core::{Damper, Tyre};
+use touchdown_dynamics::{EventKind, Gear, Mode, Settings, SolveError, simulate};
+use touchdown_gas::Polytropic;
+use touchdown_lift::ConstantLift;
+use touchdown_rheology::{Bingham, Newtonian};
+use touchdown_tyre::LinearTyre;
+use touchdown_valve::MrValve;
+
+/// A valve without any force: all hydraulic damping removed.
+struct NoDamping;
+
+impl Damper for NoDamping {
+    fn force(&self, _rate: f64, _yield_stress: f64) -> f64 {
+        0.0
+    }
+    fn breakaway_force(&self, _yield_stress: f64) -> f64 {
+        0.0
+    }
+}
+
+fn newtonian_valve(viscosity: f64) -> MrValve<Newtonian> {
+    MrValve::new(
+        Newtonian::new(viscosity).unwrap(),
+        0.0165,
+        0.024,
+        0.024,
+        0.0078,
+        0.05,
+    )
+    .unwrap()
+}
+
+fn constant_lift(ratio: f64) -> ConstantLift {
+    ConstantLift::new(aircraft().total_weight(), ratio).unwrap()
+}
+
+/// A strut whose preload no landing can overcome is rigid: the gear is one mass M on the
+/// tyre, `M ẍ + c ẋ + k x = W`, a damped oscillator, until the tyre unloads.
+#[test]
+fn rigid_strut_on_linear_tyre_is_a_damped_oscillator() {
+    let (k, c) = (5.0e5, 500.0);
+    let rigid = Polytropic::new(0.0182, 1.0e9, 0.010, 1.1, 0.30).unwrap();
+    let tyre = LinearTyre::new(k, c, true).unwrap();
+    let gear = Gear::new(aircraft(), rigid, mr_valve(), tyre, constant_lift(0.0), Off);
+    let run = simulate(&gear, &Settings::new(1.0)).unwrap();
+    let m = aircraft().total_mass();
+    let w = aircraft().total_weight();
+    let omega = (k / m).sqrt();
+    let zeta = c / (2.0 * (k * m).sqrt());
+    let omega_d = omega * (1.0 - zeta * zeta).sqrt();
+    let x_eq = w / k;
+    let b = (SINK_SPEED - zeta * omega * x_eq) / omega_d;
+    let exact = |t: f64| {
+        x_eq + (-zeta * omega * t).exp() * (-x_eq * (omega_d * t).cos() + b * (omega_d * t).sin())
+    };
+    let lift_off = run
+        .events
+        .iter()
+        .find(|e| e.kind == EventKind::LiftOff)
+        .map_or(1.0, |e| e.time);
+    let mut checked = 0;
+    for s in run.samples.iter().filter(|s| s.time <= lift_off) {
+        assert!(
+            (s.lower_displacement - exact(s.time)).abs() <= 1e-8,
+            "t = {}",
+            s.time
+        );
+        assert!((s.upper_displacement - s.lower_displacement).abs() <= 1e-12);
+        assert_eq!(s.mode, Mode::LockedTop);
+        checked += 1;
+    }
+    assert!(checked > 100, "{checked}");
+    assert!(run.metrics.efficiency.is_none());
+    assert!(run.metrics.stroke_max.abs() <= 1e-12);
+}
+
+/// No valve force, no tyre damping, constant lift: the only losses are the plastic impacts,
+/// and the account closes to 1e-8.
+#[test]
+fn undamped_energy_account_closes() {
+    let tyre = LinearTyre::new(5.0e5, 0.0, false).unwrap();
+    let gear = Gear::new(aircraft(), gas(), NoDamping, tyre, constant_lift(0.6), Off);
+    let run = simulate(&gear, &Settings::new(2.0)).unwrap();
+    let e = run.energy;
+    assert!(run.metrics.energy_residual_max < 1e-8, "{:?}", run.metrics);
+    assert!(e.valve_dissipation.abs() < 1e-9 * e.initial_kinetic);
+    assert!(e.tyre_dissipation.abs() < 1e-8 * e.initial_kinetic, "{e:?}");
+    assert!(e.impact_loss >= 0.0);
+}
+
+#[test]
+fn reference_cases_keep_their_energy_account() {
+    for tau in [0.0, 25.0e3, 50.0e3] {
+        let run = simulate(&mr_gear(tau), &Settings::new(1.0)).unwrap();
+        assert!(
+            run.metrics.energy_residual_max < 1e-6,
+            "{tau}: {:?}",
+            run.metrics
+        );
+        let e = run.energy;
+        assert!(e.valve_dissipation > 0.0 && e.tyre_dissipation > 0.0 && e.impact_loss >= 0.0);
+    }
+    let run = simulate(&gear(orifice(), Off), &Settings::new(1.0)).unwrap();
+    assert!(run.metrics.energy_residual_max < 1e-6);
+}
+
+/// Halving the tolerance moves each metric by no more than a small multiple of it.
+#[test]
+fn metrics_converge_with_tolerance() {
+    let at = |rtol: f64| {
+        let settings = Settings {
+            rtol,
+            atol: rtol * 0.1,
+            ..Settings::new(1.0)
+        };
+        simulate(&mr_gear(25.0e3), &settings).unwrap().metrics
+    };
+    let (coarse, fine, finest) = (at(1e-6), at(5e-7), at(1e-10));
+    let pairs = [
+        (coarse.stroke_max, fine.stroke_max, finest.stroke_max),
+        (
+            coarse.time_of_stroke_max,
+            fine.time_of_stroke_max,
+            finest.time_of_stroke_max,
+        ),
+        (
+            coarse.strut_force_max,
+            fine.strut_force_max,
+            finest.strut_force_max,
+        ),
+        (
+            coarse.tyre_force_max,
+            fine.tyre_force_max,
+            finest.tyre_force_max,
+        ),
+        (
+            coarse.upper_displacement_max,
+            fine.upper_displacement_max,
+            finest.upper_displacement_max,
+        ),
+        (
+            coarse.upper_velocity_min,
+            fine.upper_velocity_min,
+            finest.upper_velocity_min,
+        ),
+        (
+            coarse.efficiency.unwrap(),
+            fine.efficiency.unwrap(),
+            finest.efficiency.unwrap(),
+        ),
+    ];
+    for (i, (c, f, x)) in pairs.into_iter().enumerate() {
+        let (err_c, err_f) = ((c - x).abs() / x.abs(), (f - x).abs() / x.abs());
+        assert!(err_c <= 100.0 * 1e-6, "metric {i}: {err_c}");
+        assert!(err_f <= 100.0 * 5e-7, "metric {i}: {err_f}");
+    }
+}
+
+/// With a lift below the weight and no yield stress, the gear comes to rest where the gas
+/// carries W_u - L and the tyre W_u + W_l - L.
+#[test]
+fn settles_at_static_equilibrium() {
+    let soft = Polytropic::new(0.0182, 3.0e5, 0.010, 1.1, 0.30).unwrap();
+    let ratio = 0.3;
+    let gear = Gear::new(
+        aircraft(),
+        soft,
+        newtonian_valve(5.0),
+        tyre(),
+        constant_lift(ratio),
+        Off,
+    );
+    let run = simulate(&gear, &Settings::new(20.0)).unwrap();
+    let last = run.samples.last().unwrap();
+    let a = aircraft();
+    let lift = ratio * a.total_weight();
+    let w_u = a.upper_mass() * a.gravity();
+    assert!((last.time - 20.0).abs() < 1e-9);
+    assert!(
+        (last.gas_force - (w_u - lift)).abs() <= 1e-6 * w_u,
+        "{last:?}"
+    );
+    assert!(
+        (last.tyre_force - (a.total_weight() - lift)).abs() <= 1e-6 * w_u,
+        "{last:?}"
+    );
+    assert!(last.upper_velocity.abs() < 1e-7 && last.stroke_rate.abs() < 1e-7);
+    assert!(run.metrics.energy_residual_max < 1e-6);
+}
+
+/// A Bingham strut at rest sticks: it ends stuck inside the stroke with the band holding.
+#[test]
+fn yield_stress_strut_ends_stuck_or_on_a_stop() {
+    let gear = Gear::new(
+        aircraft(),
+        gas(),
+        mr_valve(),
+        tyre(),
+        constant_lift(0.3),
+        Constant::new(25.0e3).unwrap(),
+    );
+    let run = simulate(&gear, &Settings::new(5.0)).unwrap();
+    let last = run.samples.last().unwrap();
+    assert!(
+        matches!(last.mode, Mode::Stuck | Mode::LockedTop),
+        "{:?}",
+        last.mode
+    );
+    let band = mr_valve().breakaway_force(25.0e3);
+    if last.mode == Mode::Stuck {
+        assert!((last.strut_force - last.gas_force).abs() <= band * (1.0 + 1e-9));
+    }
+    assert!(run.events.iter().any(|e| e.kind == EventKind::Stick));
+}
+
+#[test]
+fn pathological_inputs_end_with_a_result_or_a_typed_error() {
+    let settings = Settings::new(1.0);
+    // A tyre a thousand times too stiff.
+    let hard = LinearTyre::new(5.0e10, 500.0, false).unwrap();
+    let g = Gear::new(
+        aircraft(),
+        gas(),
+        mr_valve(),
+        hard,
+        seed_lift(),
+        Constant::new(25.0e3).unwrap(),
+    );
+    match simulate(&g, &settings) {
+        Ok(run) => assert!(run.metrics.tyre_force_max.is_finite()),
+        Err(e) => assert!(matches!(
+            e,
+            SolveError::TooManySteps { .. } | SolveError::StepSizeTooSmall { .. }
+        )),
+    }
+    // No damping anywhere.
+    let bare = LinearTyre::new(5.0e5, 0.0, false).unwrap();
+    let g = Gear::new(aircraft(), gas(), NoDamping, bare, seed_lift(), Off);
+    let run = simulate(&g, &settings).unwrap();
+    assert!(run.metrics.energy_residual_max < 1e-6);
+    // A sink speed that bottoms the strut: it hits the stop and the impact is booked.
+    let fast = touchdown_dynamics::Aircraft::new(UPPER_MASS, LOWER_MASS, 6.0, GRAVITY).unwrap();
+    let g = Gear::new(fast, gas(), mr_valve(), tyre(), seed_lift(), Off);
+    let run = simulate(&g, &settings).unwrap();
+    assert!(run.events.iter().any(|e| e.kind == EventKind::Bottoming));
+    // Located to the event tolerance, then set exactly by the impact.
+    assert!(
+        (run.metrics.stroke_max - 0.30).abs() < 1e-9,
+        "{}",
+        run.metrics.stroke_max
+    );
+    assert!(run.energy.impact_loss > 0.0 && run.metrics.energy_residual_max < 1e-6);
+    // A yield stress that locks the strut for the whole landing.
+    let run = simulate(&mr_gear(2.0e6), &settings).unwrap();
+    assert!(run.metrics.stroke_max.abs() < 1e-12);
+    assert!(run.metrics.efficiency.is_none());
+    assert!(run.events.iter().all(|e| e.kind != EventKind::Breakout));
+    // Bounds are honoured: a step budget too small is a typed error, not a hang.
+    let tight = Settings {
+        max_steps: 10,
+        ..Settings::new(1.0)
+    };
+    assert!(matches!(
+        simulate(&mr_gear(25.0e3), &tight),
+        Err(SolveError::TooManySteps { steps: 10, .. })
+    ));
+    let bad = Settings {
+        rtol: f64::NAN,
+        ..Settings::new(1.0)
+    };
+    assert!(matches!(
+        simulate(&mr_gear(25.0e3), &bad),
+        Err(SolveError::InvalidSetting { name: "rtol", .. })
+    ));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// Sink speed 0.5-5 m/s, sprung mass 300-3000 kg, unsprung 5-150 kg, yield stress
+    /// 0-60 kPa, constant lift 0-1.1 W: no NaN, stroke within [0, S_tot], contact state
+    /// consistent with the tyre, energy account closed to 1e-6.
+    #[test]
+    fn landings_over_physical_ranges(
+        v0 in 0.5..5.0_f64, m_u in 300.0..3000.0_f64, m_l in 5.0..150.0_f64,
+        tau in 0.0..6.0e4_f64, ratio in 0.0..1.1_f64,
+    ) {
+        let a = touchdown_dynamics::Aircraft::new(m_u, m_l, v0, GRAVITY).unwrap();
+        let lift = ConstantLift::new(a.total_weight(), ratio).unwrap();
+        let valve = MrValve::new(Bingham::new(0.1).unwrap(), 0.0165, 0.024, 0.024, 0.0078, 0.05).unwrap();
+        let g = Gear::new(a, gas(), valve, tyre(), lift, Constant::new(tau).unwrap());
+        let settings = Settings { rtol: 1e-8, atol: 1e-9, ..Settings::new(1.0) };
+        let run = simulate(&g, &settings).unwrap();
+        let t = tyre();
+        for s in &run.samples {
+            prop_assert!(s.stroke.is_finite() && s.strut_force.is_finite() && s.tyre_force.is_finite());
+            prop_assert!(s.stroke >= -1e-9 && s.stroke <= 0.30 + 1e-9, "stroke {}", s.stroke);
+            let margin = t.contact_margin(s.lower_displacement, s.lower_velocity);
+            if s.on_ground { prop_assert!(margin >= -1e-6); } else { prop_assert!(margin <= 1e-6); }
+        }
+        prop_assert!(run.metrics.energy_residual_max < 1e-6, "{:?}", run.metrics);
+    }
+}
