@@ -1,0 +1,89 @@
+//! The dynamics: the right-hand side per step, one reference landing, and a batch of 1000
+//! landings over a grid of sink speed and yield stress, serial and parallel.
+
+// Benchmarks set up known-good reference values.
+#![allow(clippy::unwrap_used)]
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use rayon::prelude::*;
+use touchdown::dynamics::{Direction, Mode, State, simulate};
+use touchdown::scenario::ControlSpec;
+use touchdown::{Scenario, simulate as simulate_scenario};
+
+fn rhs(c: &mut Criterion) {
+    let scenario = Scenario::default();
+    let gear = scenario.gear().unwrap();
+    let y = State::new(0.12, 2.1, 0.03, 1.4);
+    let mut group = c.benchmark_group("dynamics/evaluate");
+    group.bench_function("stroking", |b| {
+        b.iter(|| {
+            gear.evaluate(
+                black_box(Mode::Stroking(Direction::Compression)),
+                black_box(0.05),
+                black_box(&y),
+            )
+        })
+    });
+    group.bench_function("stuck", |b| {
+        b.iter(|| gear.evaluate(black_box(Mode::Stuck), black_box(0.05), black_box(&y)))
+    });
+    group.finish();
+}
+
+fn landing(c: &mut Criterion) {
+    let scenario = Scenario::default();
+    let gear = scenario.gear().unwrap();
+    let settings = scenario.settings().unwrap();
+    let mut group = c.benchmark_group("dynamics/landing");
+    group.bench_function("reference_25kPa_1s", |b| {
+        b.iter(|| simulate(black_box(&gear), black_box(&settings)).unwrap())
+    });
+    let inactive = scenario.inactive().gear().unwrap();
+    group.bench_function("reference_inactive_1s", |b| {
+        b.iter(|| simulate(black_box(&inactive), &settings).unwrap())
+    });
+    group.finish();
+}
+
+/// 1000 scenarios: 40 sink speeds in 1-5 m/s by 25 yield stresses in 0-48 kPa.
+fn grid() -> Vec<Scenario> {
+    let mut out = Vec::with_capacity(1000);
+    for i in 0..40 {
+        for j in 0..25 {
+            let mut s = Scenario::default();
+            s.aircraft.sink_speed = 1.0 + 4.0 * i as f64 / 39.0;
+            s.control = ControlSpec::Constant {
+                yield_stress: 48.0e3 * j as f64 / 24.0,
+            };
+            out.push(s);
+        }
+    }
+    out
+}
+
+fn batch(c: &mut Criterion) {
+    let scenarios = grid();
+    let peak = |s: &Scenario| {
+        simulate_scenario(s)
+            .map(|r| r.metrics.strut_force_max)
+            .unwrap_or(f64::NAN)
+    };
+    let mut group = c.benchmark_group("dynamics/batch_1000");
+    group.sample_size(10);
+    group.bench_function("serial", |b| {
+        b.iter(|| scenarios.iter().map(peak).sum::<f64>())
+    });
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    group.bench_function("parallel_2_threads", |b| {
+        b.iter(|| pool.install(|| scenarios.par_iter().map(peak).sum::<f64>()))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, rhs, landing, batch);
+criterion_main!(benches);
