@@ -54,9 +54,7 @@ fn grid() -> Vec<Scenario> {
         for j in 0..25 {
             let mut s = Scenario::default();
             s.aircraft.sink_speed = 1.0 + 4.0 * i as f64 / 39.0;
-            s.control = ControlSpec::Constant {
-                yield_stress: 48.0e3 * j as f64 / 24.0,
-            };
+            s.control = ControlSpec::constant(48.0e3 * j as f64 / 24.0);
             out.push(s);
         }
     }

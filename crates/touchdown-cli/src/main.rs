@@ -210,11 +210,9 @@ fn compare(path: Option<&Path>, out: &Path) -> Result<(), Failure> {
 }
 
 fn control_label(s: &Scenario) -> String {
-    match s.control {
-        touchdown::scenario::ControlSpec::Off => "field off".to_string(),
-        touchdown::scenario::ControlSpec::Constant { yield_stress } => {
-            format!("{:.0} kPa", yield_stress / 1e3)
-        }
+    match (s.control.model, s.control.yield_stress) {
+        (touchdown::scenario::ControlModel::Constant, Some(tau)) => format!("{:.0} kPa", tau / 1e3),
+        (model, _) => format!("{model:?}").to_lowercase(),
     }
 }
 

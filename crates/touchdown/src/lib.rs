@@ -55,7 +55,15 @@ pub enum Error {
         /// The scenario key.
         key: &'static str,
         /// Why it is needed.
-        reason: &'static str,
+        reason: String,
+    },
+    /// A key given that the chosen model does not take.
+    #[error("{key} is not a key of model \"{model}\"")]
+    NotForModel {
+        /// The scenario key.
+        key: &'static str,
+        /// The model chosen in its section.
+        model: &'static str,
     },
     /// A `[simulation]` setting is out of range.
     #[error("invalid simulation.{name}: out of range, got {value}")]

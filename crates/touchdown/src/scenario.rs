@@ -63,24 +63,33 @@ fn standard_gravity() -> f64 {
     9.80665
 }
 
-/// `[lift]`.
+/// `[lift]`: `model` and the keys of that model.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "model", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum LiftSpec {
+#[serde(deny_unknown_fields)]
+pub struct LiftSpec {
+    /// `"seed"`, `"constant"` or `"table"`.
+    pub model: LiftModel,
+    /// constant: lift / total weight [-].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ratio: Option<f64>,
+    /// table: times [s], increasing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub times: Option<Vec<f64>>,
+    /// table: lift / total weight at those times [-].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ratios: Option<Vec<f64>>,
+}
+
+/// The lift models.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LiftModel {
     /// The seed's eq. 8.
     Seed,
     /// A constant ratio of the total weight.
-    Constant {
-        /// Lift / total weight [-].
-        ratio: f64,
-    },
+    Constant,
     /// Ratios tabulated against time.
-    Table {
-        /// Times [s], increasing.
-        times: Vec<f64>,
-        /// Lift / total weight at those times [-].
-        ratios: Vec<f64>,
-    },
+    Table,
 }
 
 /// `[gas]`.
@@ -99,88 +108,135 @@ pub struct GasSpec {
     pub stroke: f64,
 }
 
-/// `[valve]`.
+/// `[valve]`: `model` and the keys of that model.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "model", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum ValveSpec {
+#[serde(deny_unknown_fields)]
+pub struct ValveSpec {
+    /// `"mr"` or `"orifice"`.
+    pub model: ValveModel,
+    /// Hydraulic area [m²] (both models).
+    pub hydraulic_area: f64,
+    /// mr: inactive length [m].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inactive_length: Option<f64>,
+    /// mr: active length [m].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub active_length: Option<f64>,
+    /// mr: gap height [m].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gap: Option<f64>,
+    /// mr: valve diameter [m].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diameter: Option<f64>,
+    /// orifice: orifice area [m²].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub area: Option<f64>,
+    /// orifice: recoil orifice area [m²].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub recoil_area: Option<f64>,
+    /// orifice: discharge coefficient [-].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub discharge_coefficient: Option<f64>,
+    /// orifice: fluid density [kg/m³].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density: Option<f64>,
+}
+
+/// The valve models.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ValveModel {
     /// The MR valve.
-    Mr {
-        /// Hydraulic area [m²].
-        hydraulic_area: f64,
-        /// Inactive length [m].
-        inactive_length: f64,
-        /// Active length [m].
-        active_length: f64,
-        /// Gap height [m].
-        gap: f64,
-        /// Valve diameter [m].
-        diameter: f64,
-    },
+    Mr,
     /// The square-law orifice.
-    Orifice {
-        /// Hydraulic area [m²].
-        hydraulic_area: f64,
-        /// Orifice area [m²].
-        area: f64,
-        /// Recoil orifice area [m²].
-        recoil_area: f64,
-        /// Discharge coefficient [-].
-        discharge_coefficient: f64,
-        /// Fluid density [kg/m³].
-        density: f64,
-    },
+    Orifice,
 }
 
 /// `[fluid]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "model", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum FluidSpec {
-    /// Newtonian oil (no field response).
-    Newtonian {
-        /// Viscosity [Pa·s].
-        viscosity: f64,
-    },
-    /// Bingham plastic.
-    Bingham {
-        /// Plastic viscosity [Pa·s].
-        viscosity: f64,
-    },
-    /// Herschel-Bulkley.
-    HerschelBulkley {
-        /// Consistency K [Pa·sⁿ].
-        viscosity: f64,
-        /// Flow index n [-].
-        flow_index: f64,
-    },
+#[serde(deny_unknown_fields)]
+pub struct FluidSpec {
+    /// `"newtonian"`, `"bingham"` or `"herschel-bulkley"`.
+    pub model: FluidModel,
+    /// (Plastic) viscosity [Pa·s]; Herschel-Bulkley: consistency K [Pa·sⁿ].
+    pub viscosity: f64,
+    /// herschel-bulkley: flow index n [-].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flow_index: Option<f64>,
 }
 
-/// `[control]`.
+/// The fluid models.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FluidModel {
+    /// Newtonian oil (no field response).
+    Newtonian,
+    /// Bingham plastic.
+    Bingham,
+    /// Herschel-Bulkley.
+    HerschelBulkley,
+}
+
+/// `[control]`: `model` and the keys of that model.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "model", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum ControlSpec {
+#[serde(deny_unknown_fields)]
+pub struct ControlSpec {
+    /// `"off"` or `"constant"`.
+    pub model: ControlModel,
+    /// constant: yield stress [Pa].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub yield_stress: Option<f64>,
+}
+
+impl ControlSpec {
+    /// The field off.
+    pub fn off() -> Self {
+        Self {
+            model: ControlModel::Off,
+            yield_stress: None,
+        }
+    }
+
+    /// A constant yield stress [Pa].
+    pub fn constant(yield_stress: f64) -> Self {
+        Self {
+            model: ControlModel::Constant,
+            yield_stress: Some(yield_stress),
+        }
+    }
+}
+
+/// The control laws.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ControlModel {
     /// Field off.
     Off,
     /// A constant yield stress.
-    Constant {
-        /// Yield stress [Pa].
-        yield_stress: f64,
-    },
+    Constant,
 }
 
 /// `[tyre]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "model", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum TyreSpec {
+#[serde(deny_unknown_fields)]
+pub struct TyreSpec {
+    /// `"linear"`.
+    pub model: TyreModel,
+    /// Stiffness [N/m].
+    pub stiffness: f64,
+    /// Damping [N·s/m].
+    pub damping: f64,
+    /// Whether the force may go negative on the ground.
+    #[serde(default)]
+    pub tension: bool,
+}
+
+/// The tyre models.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TyreModel {
     /// Linear spring-damper with lift-off.
-    Linear {
-        /// Stiffness [N/m].
-        stiffness: f64,
-        /// Damping [N·s/m].
-        damping: f64,
-        /// Whether the force may go negative on the ground.
-        #[serde(default)]
-        tension: bool,
-    },
+    Linear,
 }
 
 /// `[simulation]`; every key optional.
@@ -228,7 +284,12 @@ impl Default for Scenario {
                 sink_speed: 3.2,
                 gravity: standard_gravity(),
             },
-            lift: LiftSpec::Seed,
+            lift: LiftSpec {
+                model: LiftModel::Seed,
+                ratio: None,
+                times: None,
+                ratios: None,
+            },
             gas: GasSpec {
                 area: 0.0182,
                 pressure: 662_324.17,
@@ -236,18 +297,26 @@ impl Default for Scenario {
                 polytropic_index: 1.1,
                 stroke: 0.30,
             },
-            valve: ValveSpec::Mr {
+            valve: ValveSpec {
+                model: ValveModel::Mr,
                 hydraulic_area: 0.0165,
-                inactive_length: 0.024,
-                active_length: 0.024,
-                gap: 0.0078,
-                diameter: 0.05,
+                inactive_length: Some(0.024),
+                active_length: Some(0.024),
+                gap: Some(0.0078),
+                diameter: Some(0.05),
+                area: None,
+                recoil_area: None,
+                discharge_coefficient: None,
+                density: None,
             },
-            fluid: Some(FluidSpec::Bingham { viscosity: 0.1 }),
-            control: ControlSpec::Constant {
-                yield_stress: 25_000.0,
-            },
-            tyre: TyreSpec::Linear {
+            fluid: Some(FluidSpec {
+                model: FluidModel::Bingham,
+                viscosity: 0.1,
+                flow_index: None,
+            }),
+            control: ControlSpec::constant(25_000.0),
+            tyre: TyreSpec {
+                model: TyreModel::Linear,
                 stiffness: 5.0e5,
                 damping: 500.0,
                 tension: false,
@@ -272,7 +341,7 @@ impl Scenario {
     /// The same landing with the field off: the inactive strut.
     pub fn inactive(&self) -> Self {
         Self {
-            control: ControlSpec::Off,
+            control: ControlSpec::off(),
             ..self.clone()
         }
     }
@@ -304,83 +373,135 @@ impl Scenario {
         let aircraft =
             Aircraft::new(a.upper_mass, a.lower_mass, a.sink_speed, a.gravity).map_err(invalid)?;
         let weight = aircraft.total_weight();
-        let lift: Box<dyn Lift> = match &self.lift {
-            LiftSpec::Seed => Box::new(TanhLift::seed(weight).map_err(invalid)?),
-            LiftSpec::Constant { ratio } => {
-                Box::new(ConstantLift::new(weight, *ratio).map_err(invalid)?)
+        let l = &self.lift;
+        let lift: Box<dyn Lift> = match l.model {
+            LiftModel::Seed => {
+                keys(
+                    "seed",
+                    &[
+                        ("lift.ratio", l.ratio.is_some()),
+                        ("lift.times", l.times.is_some()),
+                        ("lift.ratios", l.ratios.is_some()),
+                    ],
+                )?;
+                Box::new(TanhLift::seed(weight).map_err(invalid)?)
             }
-            LiftSpec::Table { times, ratios } => {
-                Box::new(TableLift::new(weight, times.clone(), ratios.clone()).map_err(invalid)?)
+            LiftModel::Constant => {
+                keys(
+                    "constant",
+                    &[
+                        ("lift.times", l.times.is_some()),
+                        ("lift.ratios", l.ratios.is_some()),
+                    ],
+                )?;
+                Box::new(
+                    ConstantLift::new(weight, need("lift.ratio", "constant", l.ratio)?)
+                        .map_err(invalid)?,
+                )
+            }
+            LiftModel::Table => {
+                keys("table", &[("lift.ratio", l.ratio.is_some())])?;
+                let times = need("lift.times", "table", l.times.clone())?;
+                let ratios = need("lift.ratios", "table", l.ratios.clone())?;
+                Box::new(TableLift::new(weight, times, ratios).map_err(invalid)?)
             }
         };
         let g = &self.gas;
         let gas = Polytropic::new(g.area, g.pressure, g.volume, g.polytropic_index, g.stroke)
             .map_err(invalid)?;
-        let damper: Box<dyn Damper> = match self.valve {
-            ValveSpec::Mr {
-                hydraulic_area,
-                inactive_length,
-                active_length,
-                gap,
-                diameter,
-            } => {
-                let fluid = self.fluid.ok_or(Error::Missing {
+        let v = &self.valve;
+        let damper: Box<dyn Damper> = match v.model {
+            ValveModel::Mr => {
+                keys(
+                    "mr",
+                    &[
+                        ("valve.area", v.area.is_some()),
+                        ("valve.recoil_area", v.recoil_area.is_some()),
+                        (
+                            "valve.discharge_coefficient",
+                            v.discharge_coefficient.is_some(),
+                        ),
+                        ("valve.density", v.density.is_some()),
+                    ],
+                )?;
+                let fluid = self.fluid.ok_or_else(|| Error::Missing {
                     key: "fluid",
-                    reason: "the MR valve (valve.model = \"mr\") needs a [fluid] section",
+                    reason: "the MR valve (valve.model = \"mr\") needs a [fluid] section".into(),
                 })?;
-                let rheology: Box<dyn Rheology> = match fluid {
-                    FluidSpec::Newtonian { viscosity } => {
-                        Box::new(Newtonian::new(viscosity).map_err(invalid)?)
+                let rheology: Box<dyn Rheology> = match fluid.model {
+                    FluidModel::Newtonian => {
+                        keys(
+                            "newtonian",
+                            &[("fluid.flow_index", fluid.flow_index.is_some())],
+                        )?;
+                        Box::new(Newtonian::new(fluid.viscosity).map_err(invalid)?)
                     }
-                    FluidSpec::Bingham { viscosity } => {
-                        Box::new(Bingham::new(viscosity).map_err(invalid)?)
+                    FluidModel::Bingham => {
+                        keys(
+                            "bingham",
+                            &[("fluid.flow_index", fluid.flow_index.is_some())],
+                        )?;
+                        Box::new(Bingham::new(fluid.viscosity).map_err(invalid)?)
                     }
-                    FluidSpec::HerschelBulkley {
-                        viscosity,
-                        flow_index,
-                    } => Box::new(HerschelBulkley::new(viscosity, flow_index).map_err(invalid)?),
+                    FluidModel::HerschelBulkley => {
+                        let n = need("fluid.flow_index", "herschel-bulkley", fluid.flow_index)?;
+                        Box::new(HerschelBulkley::new(fluid.viscosity, n).map_err(invalid)?)
+                    }
                 };
                 Box::new(
                     MrValve::new(
                         rheology,
-                        hydraulic_area,
-                        inactive_length,
-                        active_length,
-                        gap,
-                        diameter,
+                        v.hydraulic_area,
+                        need("valve.inactive_length", "mr", v.inactive_length)?,
+                        need("valve.active_length", "mr", v.active_length)?,
+                        need("valve.gap", "mr", v.gap)?,
+                        need("valve.diameter", "mr", v.diameter)?,
                     )
                     .map_err(invalid)?,
                 )
             }
-            ValveSpec::Orifice {
-                hydraulic_area,
-                area,
-                recoil_area,
-                discharge_coefficient,
-                density,
-            } => Box::new(
-                Orifice::new(
-                    hydraulic_area,
-                    area,
-                    recoil_area,
-                    discharge_coefficient,
-                    density,
+            ValveModel::Orifice => {
+                keys(
+                    "orifice",
+                    &[
+                        ("valve.inactive_length", v.inactive_length.is_some()),
+                        ("valve.active_length", v.active_length.is_some()),
+                        ("valve.gap", v.gap.is_some()),
+                        ("valve.diameter", v.diameter.is_some()),
+                    ],
+                )?;
+                Box::new(
+                    Orifice::new(
+                        v.hydraulic_area,
+                        need("valve.area", "orifice", v.area)?,
+                        need("valve.recoil_area", "orifice", v.recoil_area)?,
+                        need(
+                            "valve.discharge_coefficient",
+                            "orifice",
+                            v.discharge_coefficient,
+                        )?,
+                        need("valve.density", "orifice", v.density)?,
+                    )
+                    .map_err(invalid)?,
                 )
-                .map_err(invalid)?,
-            ),
-        };
-        let control: Box<dyn Control> = match self.control {
-            ControlSpec::Off => Box::new(Off),
-            ControlSpec::Constant { yield_stress } => {
-                Box::new(Constant::new(yield_stress).map_err(invalid)?)
             }
         };
-        let tyre: Box<dyn Tyre> = match self.tyre {
-            TyreSpec::Linear {
-                stiffness,
-                damping,
-                tension,
-            } => Box::new(LinearTyre::new(stiffness, damping, tension).map_err(invalid)?),
+        let c = &self.control;
+        let control: Box<dyn Control> = match c.model {
+            ControlModel::Off => {
+                keys("off", &[("control.yield_stress", c.yield_stress.is_some())])?;
+                Box::new(Off)
+            }
+            ControlModel::Constant => {
+                let tau = need("control.yield_stress", "constant", c.yield_stress)?;
+                Box::new(Constant::new(tau).map_err(invalid)?)
+            }
+        };
+        let t = &self.tyre;
+        let tyre: Box<dyn Tyre> = match t.model {
+            TyreModel::Linear => {
+                Box::new(LinearTyre::new(t.stiffness, t.damping, t.tension).map_err(invalid)?)
+            }
         };
         Ok(Gear::new(
             aircraft,
@@ -390,6 +511,22 @@ impl Scenario {
             lift,
             control,
         ))
+    }
+}
+
+/// The value of a key the chosen model requires.
+fn need<T>(key: &'static str, model: &'static str, value: Option<T>) -> Result<T, Error> {
+    value.ok_or_else(|| Error::Missing {
+        key,
+        reason: format!("model \"{model}\" requires it"),
+    })
+}
+
+/// Refuse keys that belong to another model than the chosen one.
+fn keys(model: &'static str, others: &[(&'static str, bool)]) -> Result<(), Error> {
+    match others.iter().find(|(_, present)| *present) {
+        Some((key, _)) => Err(Error::NotForModel { key, model }),
+        None => Ok(()),
     }
 }
 
@@ -456,12 +593,7 @@ mod tests {
         assert_eq!(s, Scenario::default());
         assert!(s.gear().is_ok());
         assert!(s.settings().is_ok());
-        assert_eq!(
-            s.control,
-            ControlSpec::Constant {
-                yield_stress: 25_000.0
-            }
-        );
+        assert_eq!(s.control, ControlSpec::constant(25_000.0));
         // Round trip through TOML.
         assert_eq!(Scenario::from_toml(&s.to_toml()).unwrap(), s);
     }
