@@ -306,3 +306,40 @@ proptest! {
         prop_assert!(run.metrics.energy_residual_max < 1e-6, "{:?}", run.metrics);
     }
 }
+
+/// Regression: a top-out impact that reverses the wheel's velocity unloads the tyre at the
+/// impact itself, and the contact state must follow (it used to stay "on the ground").
+#[test]
+fn impact_that_unloads_the_tyre_switches_contact() {
+    let a = touchdown_dynamics::Aircraft::new(2856.95, 125.36, 3.829, GRAVITY).unwrap();
+    let lift = ConstantLift::new(a.total_weight(), 1.0806).unwrap();
+    let g = Gear::new(
+        a,
+        gas(),
+        mr_valve(),
+        tyre(),
+        lift,
+        Constant::new(22088.0).unwrap(),
+    );
+    let run = simulate(
+        &g,
+        &Settings {
+            rtol: 1e-8,
+            atol: 1e-9,
+            ..Settings::new(1.0)
+        },
+    )
+    .unwrap();
+    let top_out = run
+        .events
+        .iter()
+        .position(|e| e.kind == EventKind::TopOut)
+        .unwrap();
+    assert_eq!(run.events[top_out + 1].kind, EventKind::LiftOff);
+    assert!((run.events[top_out + 1].time - run.events[top_out].time).abs() < 1e-15);
+    let t = tyre();
+    for s in &run.samples {
+        let margin = t.contact_margin(s.lower_displacement, s.lower_velocity);
+        assert!(!s.on_ground || margin >= -1e-6, "t = {}", s.time);
+    }
+}

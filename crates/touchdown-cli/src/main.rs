@@ -39,14 +39,19 @@ enum Command {
         #[arg(long, default_value = "touchdown-out")]
         out: PathBuf,
     },
-    /// The scenario with the field off (inactive) against the scenario as given: a table of
-    /// each metric, both values and the change, and overlaid plots.
+    /// The scenario with the field off (inactive) against the scenario as given, and against
+    /// every `--control` law: a table of each metric side by side (with the change from the
+    /// inactive strut when there are two), and overlaid plots.
     Compare {
         /// Scenario file (TOML); the embedded default scenario if omitted.
         scenario: Option<PathBuf>,
         /// Output folder.
         #[arg(long, default_value = "touchdown-out")]
         out: PathBuf,
+        /// A further control law: the keys of a [control] table written inline, e.g.
+        /// 'model = "skyhook", gain = 2e3'. Repeat for several.
+        #[arg(long = "control", value_name = "KEYS")]
+        controls: Vec<String>,
     },
     /// Print the default scenario as a commented TOML file to start from.
     Scenario,
@@ -85,7 +90,11 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run { scenario, out } => run(scenario.as_deref(), &out),
-        Command::Compare { scenario, out } => compare(scenario.as_deref(), &out),
+        Command::Compare {
+            scenario,
+            out,
+            controls,
+        } => compare(scenario.as_deref(), &out, &controls),
         Command::Scenario => {
             print!("{DEFAULT_SCENARIO}");
             Ok(())
@@ -152,54 +161,100 @@ fn run(path: Option<&Path>, out: &Path) -> Result<(), Failure> {
     Ok(())
 }
 
-fn compare(path: Option<&Path>, out: &Path) -> Result<(), Failure> {
+fn compare(path: Option<&Path>, out: &Path, controls: &[String]) -> Result<(), Failure> {
     let (scenario, name) = load(path)?;
-    let inactive = simulate(&scenario.inactive())?;
-    let active = simulate(&scenario)?;
-    let label = control_label(&scenario);
-    let header = vec![
-        "metric".to_string(),
-        "inactive".to_string(),
-        label.clone(),
-        "change".to_string(),
-        "unit".to_string(),
-    ];
-    let mut rows = Vec::new();
-    let mut changes = serde_json::Map::new();
-    for ((key, label_m, unit, a), (_, _, _, b)) in report::metric_rows(&inactive.metrics)
-        .into_iter()
-        .zip(report::metric_rows(&active.metrics))
-    {
-        let change = match (a, b) {
-            (Some(a), Some(b)) if a != 0.0 => Some(100.0 * (b - a) / a.abs()),
-            _ => None,
-        };
-        changes.insert(key.to_string(), serde_json::json!(change));
-        rows.push(vec![
-            label_m.to_string(),
-            report::figure(a),
-            report::figure(b),
-            change.map_or("-".to_string(), |c| format!("{c:+.1} %")),
-            unit.to_string(),
-        ]);
+    let mut variants = vec![scenario.inactive(), scenario.clone()];
+    for text in controls {
+        let control = touchdown::scenario::ControlSpec::from_inline(text)?;
+        variants.push(Scenario {
+            control,
+            ..scenario.clone()
+        });
     }
-    let summary = serde_json::json!({
-        "scenario": name,
-        "inactive": report::summary(&inactive, &name),
-        "semi_active": report::summary(&active, &name),
-        "change_percent": changes,
-    });
+    // Build every variant before simulating any, so bad input fails fast.
+    for v in &variants {
+        v.gear()?;
+    }
+    let labels: Vec<String> = variants
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            if i == 0 {
+                "inactive".to_string()
+            } else {
+                v.control.label()
+            }
+        })
+        .collect();
+    let runs = variants
+        .iter()
+        .map(simulate)
+        .collect::<Result<Vec<_>, _>>()?;
+    let base = &runs[0].metrics;
+    let two_way = runs.len() == 2;
+    let mut header = vec!["metric".to_string()];
+    header.extend(labels.iter().cloned());
+    if two_way {
+        header.push("change".to_string());
+    }
+    header.push("unit".to_string());
+    let percent = |c: Option<f64>| c.map_or("-".to_string(), |c| format!("{c:+.1} %"));
+    let mut rows = Vec::new();
+    for (i, (_, label, unit, _)) in report::metric_rows(base).into_iter().enumerate() {
+        let values: Vec<Option<f64>> = runs
+            .iter()
+            .map(|r| report::metric_rows(&r.metrics)[i].3)
+            .collect();
+        let mut row = vec![label.to_string()];
+        row.extend(values.iter().map(|v| report::figure(*v)));
+        if two_way {
+            row.push(percent(report::change(values[0], values[1])));
+        }
+        row.push(unit.to_string());
+        rows.push(row);
+    }
+    let speeds: Vec<f64> = runs
+        .iter()
+        .map(|r| report::rebound_speed(&r.metrics))
+        .collect();
+    let mut rebound = vec!["rebound speed".to_string()];
+    rebound.extend(speeds.iter().map(|v| report::figure(Some(*v))));
+    if two_way {
+        rebound.push(percent(report::change(Some(speeds[0]), Some(speeds[1]))));
+    }
+    rebound.push("m/s".to_string());
+    rows.push(rebound);
+
+    let entries: Vec<serde_json::Value> = runs
+        .iter()
+        .zip(&labels)
+        .zip(&variants)
+        .map(|((run, label), v)| {
+            let mut summary = report::summary(run, &name);
+            summary["label"] = serde_json::json!(label);
+            summary["control"] = serde_json::to_value(v.control).unwrap_or_default();
+            summary["rebound_speed"] = serde_json::json!(report::rebound_speed(&run.metrics));
+            summary["change_percent"] = report::changes(base, &run.metrics);
+            summary
+        })
+        .collect();
+    let mut document = serde_json::json!({ "scenario": name, "runs": entries });
+    if two_way {
+        document["inactive"] = report::summary(&runs[0], &name);
+        document["semi_active"] = report::summary(&runs[1], &name);
+        document["change_percent"] = report::changes(base, &runs[1].metrics);
+    }
     let mut bundle = Bundle::new();
-    bundle.add("compare.json", pretty(&summary)?);
-    bundle.add(
-        "inactive-history.csv",
-        report::history(&inactive).map_err(Failure::input)?,
-    );
-    bundle.add(
-        "semi-active-history.csv",
-        report::history(&active).map_err(Failure::input)?,
-    );
-    for (file, svg) in plots(&[("inactive", &inactive), (&label, &active)])? {
+    bundle.add("compare.json", pretty(&document)?);
+    for (i, run) in runs.iter().enumerate() {
+        bundle.add(
+            &format!("history-{i}.csv"),
+            report::history(run).map_err(Failure::input)?,
+        );
+    }
+    let labelled: Vec<(&str, &Simulation)> =
+        labels.iter().map(String::as_str).zip(runs.iter()).collect();
+    for (file, svg) in plots(&labelled)? {
         bundle.add(&file, svg);
     }
     let written = bundle.write(out).map_err(Failure::input)?;
@@ -207,13 +262,6 @@ fn compare(path: Option<&Path>, out: &Path) -> Result<(), Failure> {
     print!("{}", report::table(&header, &rows));
     println!("wrote {} files to {}", written.len(), out.display());
     Ok(())
-}
-
-fn control_label(s: &Scenario) -> String {
-    match (s.control.model, s.control.yield_stress) {
-        (touchdown::scenario::ControlModel::Constant, Some(tau)) => format!("{:.0} kPa", tau / 1e3),
-        (model, _) => format!("{model:?}").to_lowercase(),
-    }
 }
 
 fn pretty(v: &serde_json::Value) -> Result<String, Failure> {

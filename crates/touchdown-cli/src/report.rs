@@ -43,6 +43,30 @@ pub fn metric_rows(m: &Metrics) -> Vec<(&'static str, &'static str, &'static str
     ]
 }
 
+/// Relative change from `a` to `b` [%].
+pub fn change(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    match (a, b) {
+        (Some(a), Some(b)) if a != 0.0 => Some(100.0 * (b - a) / a.abs()),
+        _ => None,
+    }
+}
+
+/// Every metric's change from `base` to `run` [%], by key.
+pub fn changes(base: &Metrics, run: &Metrics) -> Value {
+    let mut object = serde_json::Map::new();
+    for ((key, _, _, a), (_, _, _, b)) in metric_rows(base).into_iter().zip(metric_rows(run)) {
+        object.insert(key.into(), json!(change(a, b)));
+    }
+    let rebound = change(Some(rebound_speed(base)), Some(rebound_speed(run)));
+    object.insert("rebound_speed".into(), json!(rebound));
+    Value::Object(object)
+}
+
+/// The largest upward speed of the sprung mass after touch-down [m/s] (0 if it never rises).
+pub fn rebound_speed(m: &Metrics) -> f64 {
+    (-m.upper_velocity_min).max(0.0)
+}
+
 /// `summary.json` of one run: the metrics at top level, then the energy account, the events
 /// and the solver's counts.
 pub fn summary(run: &Simulation, scenario: &str) -> Value {

@@ -1,68 +1,50 @@
-//! Semi-active control laws: the yield stress the MR valve is given as the landing proceeds,
-//! as a [`touchdown_core::Control`].
+//! Semi-active control of the MR strut: laws that choose the valve's yield stress from what can
+//! be measured on the gear, and an actuator that makes them realistic, as
+//! [`touchdown_core::Control`].
 //!
-//! - [`Off`]: no field, the inactive strut (τ_y = 0).
-//! - [`Constant`]: one yield stress for the whole landing.
+//! Laws ([`laws`]), with `v_u`, `v_l` the mass velocities (positive down) and `ṡ` the stroke
+//! rate; a semi-active damper can only push along `ṡ`, so each law acts only when the force it
+//! wants has that sign:
+//! - [`Off`] and [`Constant`].
+//! - [`Hook`]: skyhook (a damper to the sky on the sprung mass, wanted force `c v_u`, possible
+//!   when `v_u ṡ > 0`), groundhook (on the unsprung mass, `c v_l`, possible when `v_l ṡ < 0`) and
+//!   their hybrid blend `α sky + (1 - α) ground`, each either on/off (`τ_max` or 0) or continuous
+//!   (the yield stress whose valve force equals the wanted force, by inverting the valve law).
+//! - [`ForceTarget`]: while the aircraft sinks, the constant strut force that would absorb the
+//!   sprung mass's kinetic energy and its net weight's work over the remaining stroke,
+//!   `F* = ½ m_u v_u² / (S_tot - margin - s) + (1 - λ) W_u`, realised by inverting the valve law
+//!   for the hydraulic part `F* - F_g(s)`: the efficiency-optimal strategy of semi-active gear
+//!   (a flat load-stroke curve). Once the aircraft stops sinking it applies `τ_max` to damp the
+//!   rebound.
+//!
+//! The actuator ([`Actuated`]): saturation at `τ_max = τ_y(H_max)` of the fluid's field curve
+//! (given as field or as coil current, `H = N I / l`), a first-order lag of the field
+//! `T dH/dt = H_cmd - H` (the coil's L/R), a sample rate with zero-order hold, and a fail-safe
+//! time after which the field is zero. Within a hold the applied yield stress has the closed
+//! form `τ(t) = τ_y(H_cmd + (H_k - H_cmd) e^{-(t - t_k)/T})`.
 //!
 //! # Example
 //! ```
-//! use touchdown_core::{Control, Measurement};
-//! use touchdown_control::Constant;
+//! use touchdown_core::{Control, Hold, Measurement};
+//! use touchdown_control::{Actuated, Actuator, Constant};
 //!
-//! let law = Constant::new(25.0e3)?; // [Pa]
-//! assert_eq!(law.yield_stress(&Measurement::default()), 25.0e3);
+//! # struct Curve;
+//! # impl touchdown_core::FieldResponse for Curve {
+//! #     fn yield_stress(&self, h: f64) -> f64 { 47.86e3 * (6.33e-6 * h).tanh() }
+//! #     fn field(&self, tau: f64) -> Option<f64> { let r = tau / 47.86e3; (r < 1.0).then(|| r.atanh() / 6.33e-6) }
+//! # }
+//! // 25 kPa through a coil with a 5 ms lag, sampled at 1 kHz, saturating at 250 kA/m.
+//! let actuator = Actuator::new(Curve, 250.0e3, 5.0e-3, Some(1.0e3), None)?;
+//! let law = Actuated::new(Constant::new(25.0e3)?, actuator);
+//! assert_eq!(law.sample_period(), Some(1.0e-3));
+//! let hold = Hold { time: 0.0, command: law.yield_stress(&Measurement::default()), initial: 0.0 };
+//! let after = law.applied(&hold, 5.0e-3);  // one time constant: 63 % of the field
+//! assert!(after > 0.5 * 25.0e3 && after < 25.0e3);
 //! # Ok::<(), touchdown_core::ParamError>(())
 //! ```
 
-use touchdown_core::{Control, Measurement, ParamError, check_non_negative};
+mod actuator;
+pub mod laws;
 
-/// The field off: zero yield stress throughout.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct Off;
-
-impl Control for Off {
-    fn yield_stress(&self, _measurement: &Measurement) -> f64 {
-        0.0
-    }
-}
-
-/// A constant yield stress for the whole landing.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Constant {
-    yield_stress: f64,
-}
-
-impl Constant {
-    /// Apply `yield_stress` [Pa] (finite, non-negative) throughout.
-    pub fn new(yield_stress: f64) -> Result<Self, ParamError> {
-        Ok(Self {
-            yield_stress: check_non_negative("yield stress", yield_stress)?,
-        })
-    }
-}
-
-impl Control for Constant {
-    fn yield_stress(&self, _measurement: &Measurement) -> f64 {
-        self.yield_stress
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn constant_and_off() {
-        let m = Measurement {
-            stroke_rate: 3.0,
-            ..Measurement::default()
-        };
-        assert_eq!(
-            Constant::new(1.0e4).unwrap().yield_stress(&m).to_bits(),
-            1.0e4_f64.to_bits()
-        );
-        assert_eq!(Off.yield_stress(&m).to_bits(), 0.0_f64.to_bits());
-        assert!(Constant::new(-1.0).is_err());
-        assert!(Constant::new(f64::NAN).is_err());
-    }
-}
+pub use actuator::{Actuated, Actuator};
+pub use laws::{Constant, ForceTarget, Hook, Off, Switching, yield_stress_for};

@@ -44,4 +44,6 @@ mod traits;
 
 pub use error::{ParamError, check_at_least, check_finite, check_non_negative, check_positive};
 pub use slit::Slit;
-pub use traits::{Control, Damper, GasSpring, Lift, Measurement, Rheology, Tyre};
+pub use traits::{
+    Control, Damper, FieldResponse, GasSpring, Hold, Lift, Measurement, Rheology, Tyre,
+};

@@ -97,10 +97,56 @@ pub struct Measurement {
     pub lower_velocity: f64,
 }
 
-/// A semi-active control law: the yield stress to apply to the valve.
+/// A held controller output: the command issued at a sample instant and the yield stress that
+/// was applied at that instant (where a lagging actuator starts from).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Hold {
+    /// Sample instant [s].
+    pub time: f64,
+    /// Yield stress commanded at that instant [Pa].
+    pub command: f64,
+    /// Yield stress applied at that instant [Pa].
+    pub initial: f64,
+}
+
+/// A semi-active control law with its actuator: the yield stress the valve gets.
+///
+/// A continuous controller ([`Control::sample_period`] `None`) applies
+/// [`Control::yield_stress`] of the current measurement at every instant. A digital one is
+/// sampled every period: at each sample instant the integrator asks for a new command and
+/// holds it (zero-order hold); between samples the applied yield stress is
+/// [`Control::applied`], a function of time alone (an actuator's lag has a closed form), so
+/// each hold interval integrates smoothly.
 pub trait Control {
-    /// Yield stress [Pa] to apply at this measurement; never negative.
+    /// The yield stress [Pa] the law commands at this measurement; never negative.
     fn yield_stress(&self, measurement: &Measurement) -> f64;
+
+    /// Sample period [s] of a digital controller; `None` for a continuous one.
+    fn sample_period(&self) -> Option<f64> {
+        None
+    }
+
+    /// The yield stress [Pa] applied at `time` [s] within `hold`; the default applies the
+    /// command at once.
+    fn applied(&self, hold: &Hold, time: f64) -> f64 {
+        let _ = time;
+        hold.command
+    }
+
+    /// Times [s] at which the applied yield stress jumps (a fail-safe cut-off); an
+    /// integrator steps to them exactly.
+    fn breakpoints(&self) -> &[f64] {
+        &[]
+    }
+}
+
+/// An MR fluid's yield stress against magnetic field strength.
+pub trait FieldResponse {
+    /// Yield stress [Pa] at field `field` [A/m].
+    fn yield_stress(&self, field: f64) -> f64;
+
+    /// The field [A/m] that gives `yield_stress` [Pa]; `None` at or beyond saturation.
+    fn field(&self, yield_stress: f64) -> Option<f64>;
 }
 
 macro_rules! forward {
@@ -140,6 +186,13 @@ forward!(Lift {
 });
 forward!(Control {
     fn yield_stress(&self, measurement: &Measurement) -> f64;
+    fn sample_period(&self) -> Option<f64>;
+    fn applied(&self, hold: &Hold, time: f64) -> f64;
+    fn breakpoints(&self) -> &[f64];
+});
+forward!(FieldResponse {
+    fn yield_stress(&self, field: f64) -> f64;
+    fn field(&self, yield_stress: f64) -> Option<f64>;
 });
 
 #[cfg(test)]

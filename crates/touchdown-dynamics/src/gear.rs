@@ -232,22 +232,21 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
         State::new(0.0, v0, 0.0, v0)
     }
 
-    /// The yield stress the control law applies at `(t, y)` [Pa]; a non-finite or negative
-    /// command counts as zero (field off).
-    pub fn yield_stress(&self, t: f64, y: &State) -> f64 {
-        let m = Measurement {
+    /// What the controller measures at `(t, y)`.
+    pub fn measurement(&self, t: f64, y: &State) -> Measurement {
+        Measurement {
             time: t,
             stroke: y[0] - y[2],
             stroke_rate: y[1] - y[3],
             upper_velocity: y[1],
             lower_velocity: y[3],
-        };
-        let tau = self.control.yield_stress(&m);
-        if tau > 0.0 && tau.is_finite() {
-            tau
-        } else {
-            0.0
         }
+    }
+
+    /// The yield stress a continuous control law applies at `(t, y)` [Pa]; a non-finite or
+    /// negative command counts as zero (field off).
+    pub fn yield_stress(&self, t: f64, y: &State) -> f64 {
+        sanitize(self.control.yield_stress(&self.measurement(t, y)))
     }
 
     /// The right-hand side of the equations of motion (seed eq. 7) in `mode` at `(t, y)`:
@@ -256,12 +255,18 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
     /// integrator may overshoot the stop of the stroke smoothly); locked, the masses move
     /// together and `F_s` is the constraint force. Total: any finite input gives finite output.
     pub fn evaluate(&self, mode: Mode, t: f64, y: &State) -> Evaluation {
+        self.evaluate_with(mode, t, y, self.yield_stress(t, y))
+    }
+
+    /// [`Gear::evaluate`] with the applied yield stress `yield_stress` [Pa] given, as for a
+    /// sampled controller whose output between samples is a function of time alone.
+    pub fn evaluate_with(&self, mode: Mode, t: f64, y: &State, yield_stress: f64) -> Evaluation {
         let a = &self.aircraft;
         let (m_u, m_l, g) = (a.upper_mass, a.lower_mass, a.gravity);
         let (w_u, w_l) = (m_u * g, m_l * g);
         let stroke = y[0] - y[2];
         let rate = y[1] - y[3];
-        let tau = self.yield_stress(t, y);
+        let tau = sanitize(yield_stress);
         let breakaway = self.damper.breakaway_force(tau);
         let tyre = self.tyre.force(y[2], y[3]);
         let lift = self.lift.force(t);
@@ -301,5 +306,14 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
             },
             yield_stress: tau,
         }
+    }
+}
+
+/// A yield stress as the valve may take it: negative, NaN or infinite count as zero.
+fn sanitize(tau: f64) -> f64 {
+    if tau > 0.0 && tau.is_finite() {
+        tau
+    } else {
+        0.0
     }
 }

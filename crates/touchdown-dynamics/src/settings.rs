@@ -29,7 +29,7 @@ impl Settings {
             rtol: 1.0e-9,
             atol: 1.0e-10,
             max_step: 0.01,
-            max_steps: 2_000_000,
+            max_steps: 500_000,
             max_events: 100_000,
         }
     }

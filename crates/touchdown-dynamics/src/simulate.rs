@@ -3,7 +3,7 @@
 
 use nalgebra::SVector;
 use roots::{Convergency, find_root_brent};
-use touchdown_core::{Control, Damper, GasSpring, Lift, Tyre};
+use touchdown_core::{Control, Damper, GasSpring, Hold, Lift, Tyre};
 
 use crate::gear::{Direction, Evaluation, Gear, Mode, State};
 use crate::rk;
@@ -74,7 +74,13 @@ struct Driver<'a, G, D, T, L, C> {
     rejected: usize,
     evaluations: usize,
     burst: (f64, usize),
+    /// Lift and control breakpoints still ahead, latest first.
     breakpoints: Vec<f64>,
+    /// A sampled controller's period [s] and its current hold.
+    period: Option<f64>,
+    hold: Option<Hold>,
+    /// Index of the next sample instant `k · period`.
+    next_sample: u64,
 }
 
 impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D, T, L, C> {
@@ -90,14 +96,16 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         let y0 = gear.initial_state();
         let mut y = Full::zeros();
         y.fixed_rows_mut::<4>(0).copy_from(&y0);
-        let mut breakpoints: Vec<f64> = gear
-            .lift()
-            .breakpoints()
-            .iter()
+        let mut breakpoints: Vec<f64> = (gear.lift().breakpoints().iter())
+            .chain(gear.control().breakpoints())
             .copied()
             .filter(|&b| b > 0.0 && b < settings.duration)
             .collect();
-        breakpoints.reverse();
+        breakpoints.sort_by(|a, b| b.total_cmp(a));
+        let period = gear
+            .control()
+            .sample_period()
+            .filter(|p| p.is_finite() && *p > 0.0);
         Self {
             gear,
             settings,
@@ -120,6 +128,9 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             evaluations: 0,
             burst: (0.0, 0),
             breakpoints,
+            period,
+            hold: None,
+            next_sample: 1,
         }
     }
 
@@ -129,7 +140,14 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
 
     /// The full right-hand side in `mode`.
     fn rhs(&self, mode: Mode, t: f64, y: &Full) -> (Full, Evaluation) {
-        let ev = self.gear.evaluate(mode, t, &Self::mech(y));
+        let mech = Self::mech(y);
+        let ev = match &self.hold {
+            Some(hold) => {
+                self.gear
+                    .evaluate_with(mode, t, &mech, self.gear.control().applied(hold, t))
+            }
+            None => self.gear.evaluate(mode, t, &mech),
+        };
         let d = ev.derivative;
         let rate = y[1] - y[3];
         let valve_power = if mode.is_locked() {
@@ -195,6 +213,15 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
     }
 
     fn run(mut self) -> Result<Simulation, SolveError> {
+        if self.period.is_some() {
+            // The coil is off before first contact; the first command is issued at t = 0.
+            let m = self.gear.measurement(0.0, &Self::mech(&self.y));
+            self.hold = Some(Hold {
+                time: 0.0,
+                command: self.gear.control().yield_stress(&m),
+                initial: 0.0,
+            });
+        }
         let (_, ev0) = self.rhs(self.mode, 0.0, &self.y);
         self.push_event(EventKind::Touchdown, &ev0)?;
         self.settle()?;
@@ -213,12 +240,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                     steps: self.steps + self.rejected,
                 });
             }
-            let limit = self
-                .breakpoints
-                .last()
-                .copied()
-                .unwrap_or(duration)
-                .min(duration);
+            let limit = self.next_stop();
             let h_try = h.min(limit - self.t).min(self.settings.max_step);
             let min_step = 1e-13 * self.t.abs().max(duration);
             if h_try < min_step && limit - self.t > min_step {
@@ -246,12 +268,20 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             match self.earliest_crossing(&trial, &guards, &new_guards, &offsets) {
                 None => {
                     self.finish_step(&trial, &f0, &ev, &ev1);
-                    if self.breakpoints.last().is_some_and(|&b| b <= self.t) {
-                        self.breakpoints.pop();
-                    }
                     f0 = trial.f1;
                     ev = ev1;
                     guards = new_guards;
+                    if limit < duration && (self.t - limit).abs() <= 1e-12 * limit.max(1.0) {
+                        // A breakpoint or sample instant: the applied yield stress may jump.
+                        self.t = limit;
+                        self.arrive_at_stop()?;
+                        let (f, e) = self.rhs(self.mode, self.t, &self.y);
+                        self.evaluations += 1;
+                        f0 = f;
+                        ev = e;
+                        guards = self.guards(self.mode, self.on_ground, &self.y, &ev);
+                        offsets = self.offsets(&guards);
+                    }
                 }
                 Some((slot, t_event)) => {
                     // Redo the step to the event so that no stage sees the next mode's field.
@@ -290,6 +320,42 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             self.end_first_stroke();
         }
         Ok(self.finish())
+    }
+
+    /// The next time the integration must stop at: a breakpoint, a sample instant, the end.
+    fn next_stop(&self) -> f64 {
+        let mut stop = self.settings.duration;
+        if let Some(&b) = self.breakpoints.last() {
+            stop = stop.min(b);
+        }
+        if let Some(p) = self.period {
+            stop = stop.min(self.next_sample as f64 * p);
+        }
+        stop
+    }
+
+    /// At a breakpoint or sample instant: drop passed breakpoints, take a new sample (the
+    /// command of the law, held from here, starting from the yield stress applied now), and
+    /// settle the mode under the new yield stress.
+    fn arrive_at_stop(&mut self) -> Result<(), SolveError> {
+        while self.breakpoints.last().is_some_and(|&b| b <= self.t) {
+            self.breakpoints.pop();
+        }
+        if let (Some(p), Some(old)) = (self.period, self.hold) {
+            let due = self.next_sample as f64 * p;
+            if (self.t - due).abs() <= 1e-12 * due.max(1.0) {
+                let control = self.gear.control();
+                let m = self.gear.measurement(self.t, &Self::mech(&self.y));
+                let initial = control.applied(&old, self.t);
+                self.hold = Some(Hold {
+                    time: self.t,
+                    command: control.yield_stress(&m),
+                    initial,
+                });
+                self.next_sample += 1;
+            }
+        }
+        self.settle()
     }
 
     fn step(&mut self, t0: f64, y0: &Full, f0: &Full, h: f64) -> rk::Step<7> {
@@ -525,6 +591,19 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
     /// Leave a locked mode at once when the load already exceeds its band (e.g. a top-out
     /// under a load beyond breakout); repeated for chains of such switches.
     fn settle(&mut self) -> Result<(), SolveError> {
+        // A state reset (a plastic impact) can unload or load the tyre at once.
+        let margin = self.gear.tyre().contact_margin(self.y[2], self.y[3]);
+        let slack = self.slack(Guard::Contact);
+        if (self.on_ground && margin < -slack) || (!self.on_ground && margin > slack) {
+            self.on_ground = !self.on_ground;
+            let (_, e) = self.rhs(self.mode, self.t, &self.y);
+            let kind = if self.on_ground {
+                EventKind::Contact
+            } else {
+                EventKind::LiftOff
+            };
+            self.push_event(kind, &e)?;
+        }
         for _ in 0..4 {
             let (_, e) = self.rhs(self.mode, self.t, &self.y);
             let f = e.forces;

@@ -1,6 +1,6 @@
 //! Yield stress of an MR fluid against the applied magnetic field.
 
-use touchdown_core::{ParamError, check_positive};
+use touchdown_core::{FieldResponse, ParamError, check_positive};
 
 /// Prefactor of the MRF-132DG-type fit [Pa].
 const FIT_PREFACTOR: f64 = 271_700.0;
@@ -57,6 +57,16 @@ impl FieldCurve {
     pub fn field(&self, yield_stress: f64) -> Option<f64> {
         let ratio = yield_stress.max(0.0) / self.saturation;
         (ratio < 1.0).then(|| ratio.atanh() / FIT_FIELD_SCALE)
+    }
+}
+
+impl FieldResponse for FieldCurve {
+    fn yield_stress(&self, field: f64) -> f64 {
+        FieldCurve::yield_stress(self, field)
+    }
+
+    fn field(&self, yield_stress: f64) -> Option<f64> {
+        FieldCurve::field(self, yield_stress)
     }
 }
 

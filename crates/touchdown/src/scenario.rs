@@ -2,16 +2,23 @@
 //! README and in the default scenario ([`DEFAULT_SCENARIO`]).
 
 use serde::{Deserialize, Serialize};
-use touchdown_control::{Constant, Off};
+use touchdown_control::{Actuated, Actuator, Constant, ForceTarget, Hook, Off, Switching};
 use touchdown_core::{Control, Damper, GasSpring, Lift, ParamError, Rheology, Tyre};
 use touchdown_dynamics::{Aircraft, Gear, Settings};
 use touchdown_gas::Polytropic;
 use touchdown_lift::{ConstantLift, TableLift, TanhLift};
-use touchdown_rheology::{Bingham, HerschelBulkley, Newtonian};
+use touchdown_rheology::{Bingham, FieldCurve, HerschelBulkley, Newtonian};
 use touchdown_tyre::LinearTyre;
 use touchdown_valve::{MrValve, Orifice};
 
 use crate::Error;
+
+/// The actuator's saturation field when none is given [A/m]: 250 kA/m, where MRF-132DG
+/// gives about 44 kPa.
+pub const DEFAULT_MAX_FIELD: f64 = 250.0e3;
+
+/// The sample rate of the hook laws when none is given [Hz].
+pub const DEFAULT_HOOK_SAMPLE_RATE: f64 = 1000.0;
 
 /// The embedded default scenario: the reference gear with a constant 25 kPa yield stress.
 pub const DEFAULT_SCENARIO: &str = include_str!("default.toml");
@@ -177,24 +184,63 @@ pub enum FluidModel {
     HerschelBulkley,
 }
 
-/// `[control]`: `model` and the keys of that model.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// `[control]`: `model`, the keys of that law, and the actuator's keys.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControlSpec {
-    /// `"off"` or `"constant"`.
+    /// The law.
     pub model: ControlModel,
     /// constant: yield stress [Pa].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub yield_stress: Option<f64>,
+    /// skyhook, groundhook, hybrid: gain c [N·s/m].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gain: Option<f64>,
+    /// hybrid: skyhook weight α in [0, 1].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha: Option<f64>,
+    /// skyhook, groundhook, hybrid: `"continuous"` (default) or `"on-off"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub switching: Option<SwitchingSpec>,
+    /// force-target: stroke kept in reserve [m], default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stroke_margin: Option<f64>,
+    /// force-target: lift assumed as a ratio of the sprung weight [-], default 1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub assumed_lift_ratio: Option<f64>,
+    /// Actuator: field at saturation of the command [A/m] (default 250 kA/m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_field: Option<f64>,
+    /// Actuator: coil current at saturation [A], instead of `max_field` (needs the coil keys).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_current: Option<f64>,
+    /// Actuator: coil turns N [-], with `max_current`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coil_turns: Option<f64>,
+    /// Actuator: magnetic path length across the gap l [m], with `max_current` (H = N I / l).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coil_length: Option<f64>,
+    /// Actuator: particle volume fraction of the fluid's field curve [-], default 0.32.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub volume_fraction: Option<f64>,
+    /// Actuator: calibration factor C of the field curve [-], default 1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curve_scale: Option<f64>,
+    /// Actuator: first-order field lag [s], default 0; needs `sample_rate`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_constant: Option<f64>,
+    /// Actuator: controller sample rate [Hz] with zero-order hold; continuous if absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sample_rate: Option<f64>,
+    /// Actuator: fail-safe time [s] from which the field is zero.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fail_time: Option<f64>,
 }
 
 impl ControlSpec {
     /// The field off.
     pub fn off() -> Self {
-        Self {
-            model: ControlModel::Off,
-            yield_stress: None,
-        }
+        Self::default()
     }
 
     /// A constant yield stress [Pa].
@@ -202,18 +248,95 @@ impl ControlSpec {
         Self {
             model: ControlModel::Constant,
             yield_stress: Some(yield_stress),
+            ..Self::default()
         }
+    }
+
+    /// Parse one `[control]` table written inline, as `model = "skyhook", gain = 2e3`.
+    pub fn from_inline(text: &str) -> Result<Self, Error> {
+        #[derive(Deserialize)]
+        struct Wrapper {
+            control: ControlSpec,
+        }
+        toml::from_str::<Wrapper>(&format!("control = {{ {text} }}"))
+            .map(|w| w.control)
+            .map_err(|e| Error::Syntax(format!("control {text:?}: {}", e.message())))
+    }
+
+    /// A short description for tables: the law and its main parameter.
+    pub fn label(&self) -> String {
+        let switching = match self.switching {
+            Some(SwitchingSpec::OnOff) => " on-off",
+            _ => "",
+        };
+        let mut label = match self.model {
+            ControlModel::Off => "field off".to_string(),
+            ControlModel::Constant => format!("{:.0} kPa", self.yield_stress.unwrap_or(0.0) / 1e3),
+            ControlModel::Skyhook => format!("skyhook{switching}"),
+            ControlModel::Groundhook => format!("groundhook{switching}"),
+            ControlModel::Hybrid => format!("hybrid α={}{switching}", self.alpha.unwrap_or(0.5)),
+            ControlModel::ForceTarget => "force-target".to_string(),
+        };
+        if let Some(t) = self.time_constant.filter(|&t| t > 0.0) {
+            label.push_str(&format!(", lag {:.0} ms", t * 1e3));
+        }
+        let hook = matches!(
+            self.model,
+            ControlModel::Skyhook | ControlModel::Groundhook | ControlModel::Hybrid
+        );
+        if let Some(f) = self
+            .sample_rate
+            .or(hook.then_some(DEFAULT_HOOK_SAMPLE_RATE))
+        {
+            label.push_str(&format!(", {f:.0} Hz"));
+        }
+        label
+    }
+
+    fn has_actuator_keys(&self) -> bool {
+        [
+            self.max_field,
+            self.max_current,
+            self.coil_turns,
+            self.coil_length,
+            self.volume_fraction,
+            self.curve_scale,
+            self.time_constant,
+            self.sample_rate,
+            self.fail_time,
+        ]
+        .iter()
+        .any(Option::is_some)
     }
 }
 
 /// The control laws.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ControlModel {
     /// Field off.
+    #[default]
     Off,
     /// A constant yield stress.
     Constant,
+    /// Skyhook on the sprung mass.
+    Skyhook,
+    /// Groundhook on the unsprung mass.
+    Groundhook,
+    /// Hybrid skyhook-groundhook.
+    Hybrid,
+    /// The constant-force (efficiency-optimal) target.
+    ForceTarget,
+}
+
+/// How a hook law switches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SwitchingSpec {
+    /// Continuous: the valve force follows the wanted force.
+    Continuous,
+    /// On/off: full field or none.
+    OnOff,
 }
 
 /// `[tyre]`.
@@ -406,9 +529,27 @@ impl Scenario {
                 Box::new(TableLift::new(weight, times, ratios).map_err(invalid)?)
             }
         };
-        let g = &self.gas;
-        let gas = Polytropic::new(g.area, g.pressure, g.volume, g.polytropic_index, g.stroke)
-            .map_err(invalid)?;
+        let gas = self.gas_spring()?;
+        let damper = self.damper()?;
+        let control = self.control(&aircraft)?;
+        let t = &self.tyre;
+        let tyre: Box<dyn Tyre> = match t.model {
+            TyreModel::Linear => {
+                Box::new(LinearTyre::new(t.stiffness, t.damping, t.tension).map_err(invalid)?)
+            }
+        };
+        Ok(Gear::new(
+            aircraft,
+            Box::new(gas) as Box<dyn GasSpring>,
+            damper,
+            tyre,
+            lift,
+            control,
+        ))
+    }
+
+    /// The valve (a fresh one each call: the force-targeting law needs its own).
+    fn damper(&self) -> Result<Box<dyn Damper>, Error> {
         let v = &self.valve;
         let damper: Box<dyn Damper> = match v.model {
             ValveModel::Mr => {
@@ -486,31 +627,160 @@ impl Scenario {
                 )
             }
         };
+        Ok(damper)
+    }
+
+    /// The gas spring.
+    fn gas_spring(&self) -> Result<Polytropic, Error> {
+        let g = &self.gas;
+        Polytropic::new(g.area, g.pressure, g.volume, g.polytropic_index, g.stroke).map_err(invalid)
+    }
+
+    /// The control law with its actuator. Hooks and force targeting always run through the
+    /// actuator (they need its τ_max); a constant yield stress only when an actuator key is
+    /// given, so that it is applied exactly otherwise.
+    fn control(&self, aircraft: &Aircraft) -> Result<Box<dyn Control>, Error> {
         let c = &self.control;
-        let control: Box<dyn Control> = match c.model {
-            ControlModel::Off => {
-                keys("off", &[("control.yield_stress", c.yield_stress.is_some())])?;
-                Box::new(Off)
+        let model = c.model;
+        let name = self.control_model_name();
+        let law_keys: [(&'static str, bool); 6] = [
+            ("control.yield_stress", c.yield_stress.is_some()),
+            ("control.gain", c.gain.is_some()),
+            ("control.alpha", c.alpha.is_some()),
+            ("control.switching", c.switching.is_some()),
+            ("control.stroke_margin", c.stroke_margin.is_some()),
+            ("control.assumed_lift_ratio", c.assumed_lift_ratio.is_some()),
+        ];
+        let allowed: &[&str] = match model {
+            ControlModel::Off => &[],
+            ControlModel::Constant => &["control.yield_stress"],
+            ControlModel::Skyhook | ControlModel::Groundhook => {
+                &["control.gain", "control.switching"]
             }
+            ControlModel::Hybrid => &["control.gain", "control.alpha", "control.switching"],
+            ControlModel::ForceTarget => &["control.stroke_margin", "control.assumed_lift_ratio"],
+        };
+        let foreign: Vec<(&'static str, bool)> = law_keys
+            .iter()
+            .copied()
+            .filter(|(k, _)| !allowed.contains(k))
+            .collect();
+        keys(name, &foreign)?;
+        if model == ControlModel::Off {
+            if let Some(key) = c.has_actuator_keys().then_some("control.max_field") {
+                return Err(Error::NotForModel { key, model: name });
+            }
+            return Ok(Box::new(Off));
+        }
+        if model == ControlModel::Constant && !c.has_actuator_keys() {
+            let tau = need("control.yield_stress", name, c.yield_stress)?;
+            return Ok(Box::new(Constant::new(tau).map_err(invalid)?));
+        }
+        let actuator = self.actuator()?;
+        let tau_max = actuator.max_yield_stress();
+        let switching = match c.switching {
+            Some(SwitchingSpec::OnOff) => Switching::OnOff,
+            _ => Switching::Continuous,
+        };
+        let control: Box<dyn Control> = match model {
+            ControlModel::Off => Box::new(Off),
             ControlModel::Constant => {
-                let tau = need("control.yield_stress", "constant", c.yield_stress)?;
-                Box::new(Constant::new(tau).map_err(invalid)?)
+                let tau = need("control.yield_stress", name, c.yield_stress)?;
+                Box::new(Actuated::new(
+                    Constant::new(tau).map_err(invalid)?,
+                    actuator,
+                ))
+            }
+            ControlModel::Skyhook | ControlModel::Groundhook | ControlModel::Hybrid => {
+                let gain = need("control.gain", name, c.gain)?;
+                let alpha = match model {
+                    ControlModel::Skyhook => 1.0,
+                    ControlModel::Groundhook => 0.0,
+                    _ => need("control.alpha", name, c.alpha)?,
+                };
+                let law = Hook::hybrid(self.damper()?, gain, alpha, tau_max, switching)
+                    .map_err(invalid)?;
+                Box::new(Actuated::new(law, actuator))
+            }
+            ControlModel::ForceTarget => {
+                let law = ForceTarget::new(
+                    self.damper()?,
+                    self.gas_spring()?,
+                    aircraft.upper_mass(),
+                    aircraft.gravity(),
+                    c.assumed_lift_ratio.unwrap_or(1.0),
+                    c.stroke_margin.unwrap_or(0.0),
+                    tau_max,
+                )
+                .map_err(invalid)?;
+                Box::new(Actuated::new(law, actuator))
             }
         };
-        let t = &self.tyre;
-        let tyre: Box<dyn Tyre> = match t.model {
-            TyreModel::Linear => {
-                Box::new(LinearTyre::new(t.stiffness, t.damping, t.tension).map_err(invalid)?)
+        Ok(control)
+    }
+
+    fn control_model_name(&self) -> &'static str {
+        match self.control.model {
+            ControlModel::Off => "off",
+            ControlModel::Constant => "constant",
+            ControlModel::Skyhook => "skyhook",
+            ControlModel::Groundhook => "groundhook",
+            ControlModel::Hybrid => "hybrid",
+            ControlModel::ForceTarget => "force-target",
+        }
+    }
+
+    /// The coil and fluid: field curve, saturation (as field or as current), lag, sampling.
+    fn actuator(&self) -> Result<Actuator<FieldCurve>, Error> {
+        let c = &self.control;
+        let curve = FieldCurve::new(
+            c.volume_fraction.unwrap_or(0.32),
+            c.curve_scale.unwrap_or(1.0),
+        )
+        .map_err(invalid)?;
+        let max_field = match (c.max_field, c.max_current) {
+            (Some(_), Some(_)) => {
+                return Err(Error::NotForModel {
+                    key: "control.max_current",
+                    model: "max_field given",
+                });
+            }
+            (Some(h), None) => h,
+            (None, Some(current)) => {
+                let turns = need("control.coil_turns", "max_current", c.coil_turns)?;
+                let length = need("control.coil_length", "max_current", c.coil_length)?;
+                let turns = touchdown_core::check_positive("coil turns", turns).map_err(invalid)?;
+                let length =
+                    touchdown_core::check_positive("coil length", length).map_err(invalid)?;
+                touchdown_core::check_positive("maximum current", current).map_err(invalid)? * turns
+                    / length
+            }
+            (None, None) => {
+                keys(
+                    "max_field",
+                    &[
+                        ("control.coil_turns", c.coil_turns.is_some()),
+                        ("control.coil_length", c.coil_length.is_some()),
+                    ],
+                )?;
+                DEFAULT_MAX_FIELD
             }
         };
-        Ok(Gear::new(
-            aircraft,
-            Box::new(gas) as Box<dyn GasSpring>,
-            damper,
-            tyre,
-            lift,
-            control,
-        ))
+        // The hook laws switch on the sign of v ṡ, which has no continuous-time solution at
+        // ṡ = 0 (the strut would chatter in a sliding mode): they run as digital controllers.
+        let hook = matches!(
+            c.model,
+            ControlModel::Skyhook | ControlModel::Groundhook | ControlModel::Hybrid
+        );
+        let sample_rate = c.sample_rate.or(hook.then_some(DEFAULT_HOOK_SAMPLE_RATE));
+        Actuator::new(
+            curve,
+            max_field,
+            c.time_constant.unwrap_or(0.0),
+            sample_rate,
+            c.fail_time,
+        )
+        .map_err(invalid)
     }
 }
 
@@ -577,6 +847,19 @@ fn scenario_key(e: &ParamError) -> &'static str {
         "viscosity" | "plastic viscosity" | "consistency" => "fluid.viscosity",
         "flow index" => "fluid.flow_index",
         "yield stress" => "control.yield_stress",
+        "gain" => "control.gain",
+        "alpha" => "control.alpha",
+        "stroke margin" => "control.stroke_margin",
+        "assumed lift ratio" => "control.assumed_lift_ratio",
+        "maximum field" => "control.max_field",
+        "maximum current" => "control.max_current",
+        "coil turns" => "control.coil_turns",
+        "coil length" => "control.coil_length",
+        "volume fraction" => "control.volume_fraction",
+        "field curve scale" => "control.curve_scale",
+        "time constant" => "control.time_constant",
+        "sample rate" => "control.sample_rate",
+        "fail time" => "control.fail_time",
         "tyre stiffness" => "tyre.stiffness",
         "tyre damping" => "tyre.damping",
         _ => "scenario",
