@@ -161,7 +161,8 @@ fn compare_reproduces_the_inactive_row() {
         "displacements.svg",
         "velocities.svg",
         "load-stroke.svg",
-        "inactive-history.csv",
+        "history-0.csv",
+        "history-1.csv",
     ] {
         assert!(out.join(f).exists(), "{f}");
     }
