@@ -5,5 +5,6 @@
 
 mod common;
 mod components;
+mod control;
 mod dynamics;
 mod reference;

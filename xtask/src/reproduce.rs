@@ -159,9 +159,106 @@ pub fn run(root: &Path) -> Result<()> {
         -number(&compare["semi_active"], "upper_velocity_min")?,
     ));
 
+    section.push_str(&laws_table(&exe, &work)?);
     splice_readme(root, &section)?;
     eprintln!("xtask: README comparison regenerated");
     Ok(())
+}
+
+/// The control laws compared on the default landing.
+const LAWS: [&str; 8] = [
+    r#"model = "skyhook", gain = 2e3"#,
+    r#"model = "skyhook", gain = 2e3, switching = "on-off""#,
+    r#"model = "groundhook", gain = 2e3"#,
+    r#"model = "hybrid", gain = 2e3, alpha = 0.5"#,
+    r#"model = "hybrid", gain = 2e3, alpha = 0.5, switching = "on-off""#,
+    r#"model = "force-target""#,
+    r#"model = "force-target", time_constant = 5e-3, sample_rate = 1000.0"#,
+    r#"model = "constant", yield_stress = 25e3, fail_time = 0.1"#,
+];
+
+/// The laws table: `touchdown compare` with every law of [`LAWS`], and which does best where.
+fn laws_table(exe: &Path, work: &Path) -> Result<String> {
+    let out = work.join("compare-laws");
+    let mut args = vec![
+        "compare".to_string(),
+        "--out".to_string(),
+        path(&out)?.to_string(),
+    ];
+    for law in LAWS {
+        args.push("--control".to_string());
+        args.push(law.to_string());
+    }
+    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+    touchdown(exe, &refs)?;
+    let compare = read_json(&out.join("compare.json"))?;
+    let runs = compare["runs"].as_array().context("no runs")?;
+    // (key, heading, lower is better)
+    let columns = [
+        ("strut_force_max", "peak strut force [N]", true),
+        ("stroke_max", "max stroke [m]", true),
+        ("efficiency", "efficiency", false),
+        ("load_factor", "load factor", true),
+        ("rebound_speed", "rebound speed [m/s]", true),
+    ];
+    let mut text = String::from(
+        "\n**Control laws on the default landing** (`touchdown compare` with a `--control` per law;\n",
+    );
+    text.push_str(
+        "hook gains 2 kN·s/m, τ_max = 43.98 kPa at 250 kA/m, hooks sampled at 1 kHz):\n\n| law |",
+    );
+    for (_, heading, _) in columns {
+        text.push_str(&format!(" {heading} |"));
+    }
+    text.push_str("\n|---|");
+    text.push_str(&"---:|".repeat(columns.len()));
+    text.push('\n');
+    let mut best: Vec<(f64, String)> = columns
+        .iter()
+        .map(|&(_, _, low)| {
+            (
+                if low {
+                    f64::INFINITY
+                } else {
+                    f64::NEG_INFINITY
+                },
+                String::new(),
+            )
+        })
+        .collect();
+    for run in runs {
+        let label = run["label"].as_str().unwrap_or("?").to_string();
+        let law = match run["control"]["model"].as_str() {
+            Some("off") => "inactive (field off)".to_string(),
+            _ => label.clone(),
+        };
+        text.push_str(&format!("| {law} |"));
+        for (i, (key, _, low)) in columns.iter().enumerate() {
+            let v = number(run, key)?;
+            text.push_str(&format!(" {} |", figure(v)));
+            let better = if *low { v < best[i].0 } else { v > best[i].0 };
+            if better {
+                best[i] = (v, law.clone());
+            }
+        }
+        text.push('\n');
+    }
+    text.push_str("\nAs measured: ");
+    let parts: Vec<String> = columns
+        .iter()
+        .zip(&best)
+        .map(|((_, heading, low), (v, law))| {
+            let name = heading.split(" [").next().unwrap_or(heading);
+            format!(
+                "the {} {name} comes from {law} ({})",
+                if *low { "lowest" } else { "highest" },
+                figure(*v)
+            )
+        })
+        .collect();
+    text.push_str(&parts.join("; "));
+    text.push_str(".\n");
+    Ok(text)
 }
 
 /// Replace the README's text between the reproduce markers.

@@ -315,8 +315,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 }
             }
         }
-        // A stroke still growing at the end of the run ends there.
-        if self.mode == Mode::Stroking(Direction::Compression) {
+        // A stroke still growing (or stuck) at the end of the run ends there.
+        if self.mode == Mode::Stroking(Direction::Compression) || self.tracker.paused.is_some() {
             self.end_first_stroke();
         }
         Ok(self.finish())
@@ -514,20 +514,26 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             Guard::Slip => {
                 let dir = Direction::of(ev.forces.locking - ev.forces.gas);
                 self.mode = Mode::Stroking(dir);
+                self.tracker.slip(dir);
                 self.push_event(EventKind::Slip(dir), ev)?;
             }
             Guard::RateZero => {
                 let was = self.mode;
                 self.lock_velocities(false);
-                if was == Mode::Stroking(Direction::Compression) {
-                    self.end_first_stroke();
-                }
+                let compressing = was == Mode::Stroking(Direction::Compression);
                 let (_, e) = self.rhs(Mode::Stuck, self.t, &self.y);
                 let load = e.forces.locking - e.forces.gas;
                 if load.abs() <= e.forces.breakaway + self.force_tol && e.forces.breakaway > 0.0 {
+                    if compressing {
+                        let gas = self.gear.gas().energy(self.y[0] - self.y[2]);
+                        self.tracker.pause_first_stroke(self.t, &self.y, gas);
+                    }
                     self.mode = Mode::Stuck;
                     self.push_event(EventKind::Stick, &e)?;
                 } else {
+                    if compressing {
+                        self.end_first_stroke();
+                    }
                     let dir = Direction::of(load);
                     self.mode = Mode::Stroking(dir);
                     if Mode::Stroking(dir) != was {
@@ -617,6 +623,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 }
                 Mode::Stuck if (f.locking - f.gas).abs() > f.breakaway + tol => {
                     let dir = Direction::of(f.locking - f.gas);
+                    self.tracker.slip(dir);
                     Some((Mode::Stroking(dir), EventKind::Slip(dir)))
                 }
                 _ => None,
@@ -753,6 +760,8 @@ struct Tracker {
     upper_displacement_max: f64,
     upper_velocity_min: f64,
     first_stroke: Option<FirstStroke>,
+    /// A stick that may end the first stroke, and the peak strut force while stuck.
+    paused: Option<(FirstStroke, f64)>,
     broke_out: bool,
     residual_max: f64,
 }
@@ -766,8 +775,35 @@ struct FirstStroke {
 }
 
 impl Tracker {
+    /// Still in the first compression stroke (not ended, not paused in a stick).
     fn first_stroke_open(&self) -> bool {
-        self.first_stroke.is_none()
+        self.first_stroke.is_none() && self.paused.is_none()
+    }
+
+    /// A stick ends the first compression stroke unless the strut slips on in compression
+    /// (a law can lock it for a moment early in the stroke): keep the end pending until then.
+    fn pause_first_stroke(&mut self, t: f64, y: &Full, gas: f64) {
+        if self.first_stroke_open() && self.broke_out {
+            self.paused = Some((
+                FirstStroke {
+                    time: t,
+                    stroke: y[0] - y[2],
+                    work: gas + y[4],
+                },
+                0.0,
+            ));
+        }
+    }
+
+    /// Leaving a stick: compression resumes the first stroke (its stuck phase counts);
+    /// extension confirms the end at the stick.
+    fn slip(&mut self, direction: Direction) {
+        if let Some((end, peak)) = self.paused.take() {
+            match direction {
+                Direction::Compression => self.strut_force_max = self.strut_force_max.max(peak),
+                Direction::Extension => self.first_stroke = Some(end),
+            }
+        }
     }
 
     fn observe_point(&mut self, t: f64, y: &Full, ev: &Evaluation, mode: Mode) {
@@ -782,6 +818,8 @@ impl Tracker {
         self.upper_velocity_min = self.upper_velocity_min.min(y[1]);
         if self.first_stroke_open() {
             self.strut_force_max = self.strut_force_max.max(ev.forces.strut);
+        } else if let Some((_, peak)) = &mut self.paused {
+            *peak = peak.max(ev.forces.strut);
         }
         if mode != Mode::LockedTop {
             self.broke_out = true;
@@ -790,6 +828,9 @@ impl Tracker {
 
     /// `gas` is the gas spring's energy at the current stroke [J].
     fn end_first_stroke(&mut self, t: f64, y: &Full, gas: f64) {
+        if let Some((end, _)) = self.paused.take() {
+            self.first_stroke = self.first_stroke.or(Some(end));
+        }
         if self.first_stroke.is_none() && self.broke_out {
             // ∫F_s ds = ∫(F_g + F_h) ṡ dt = gas energy + valve dissipation.
             self.first_stroke = Some(FirstStroke {

@@ -290,6 +290,9 @@ impl ControlSpec {
         {
             label.push_str(&format!(", {f:.0} Hz"));
         }
+        if let Some(t) = self.fail_time {
+            label.push_str(&format!(", fails at {t} s"));
+        }
         label
     }
 

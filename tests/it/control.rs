@@ -1,0 +1,204 @@
+//! The control laws and the actuator on the reference landing.
+
+use crate::common::*;
+use touchdown::Scenario;
+use touchdown::scenario::ControlSpec;
+use touchdown_control::{Actuated, Actuator, Constant};
+use touchdown_core::FieldResponse;
+use touchdown_dynamics::{Settings, Simulation, simulate};
+use touchdown_rheology::FieldCurve;
+
+fn with_control(text: &str) -> Scenario {
+    Scenario {
+        control: ControlSpec::from_inline(text).unwrap(),
+        ..Scenario::default()
+    }
+}
+
+fn run(text: &str) -> Simulation {
+    touchdown::simulate(&with_control(text)).unwrap()
+}
+
+/// τ_max at the default saturation field, 250 kA/m on MRF-132DG.
+fn tau_max() -> f64 {
+    FieldCurve::mrf_132dg().yield_stress(250.0e3)
+}
+
+#[test]
+fn constant_through_an_ideal_actuator_is_the_constant_case_exactly() {
+    let plain = simulate(&mr_gear(25.0e3), &Settings::new(1.0)).unwrap();
+    let actuator = Actuator::new(FieldCurve::mrf_132dg(), 250.0e3, 0.0, None, None).unwrap();
+    let law = Actuated::new(Constant::new(25.0e3).unwrap(), actuator);
+    let ideal = simulate(&gear(mr_valve(), law), &Settings::new(1.0)).unwrap();
+    assert_eq!(plain.metrics, ideal.metrics);
+    assert_eq!(plain.events, ideal.events);
+    // Sampled without lag: the same landing, integrated with stops at every sample.
+    let sampled = run(r#"model = "constant", yield_stress = 25e3, sample_rate = 1000.0"#);
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    assert!(rel(sampled.metrics.stroke_max, plain.metrics.stroke_max) < 1e-8);
+    assert!(
+        rel(
+            sampled.metrics.upper_velocity_min,
+            plain.metrics.upper_velocity_min
+        ) < 1e-8
+    );
+}
+
+#[test]
+fn field_lag_follows_its_closed_form_through_the_landing() {
+    let t_c = 5.0e-3;
+    let sim = run(
+        r#"model = "constant", yield_stress = 30e3, time_constant = 5e-3, sample_rate = 1000.0"#,
+    );
+    let curve = FieldCurve::mrf_132dg();
+    let h_cmd = FieldResponse::field(&curve, 30.0e3).unwrap();
+    let mut checked = 0;
+    for s in sim.samples.iter().filter(|s| s.time <= 0.1) {
+        let want = FieldResponse::yield_stress(&curve, h_cmd * (1.0 - (-s.time / t_c).exp()));
+        assert!(
+            (s.yield_stress - want).abs() <= 1e-9 * 30.0e3,
+            "t = {}: {} vs {want}",
+            s.time,
+            s.yield_stress
+        );
+        checked += 1;
+    }
+    assert!(checked > 90);
+}
+
+#[test]
+fn a_sampled_law_holds_its_command_between_samples() {
+    let sim = run(r#"model = "skyhook", gain = 2e3, switching = "on-off", sample_rate = 100.0"#);
+    let mut last: Option<(i64, f64)> = None;
+    let mut changes = 0;
+    // Samples at a sample instant may show the hold before or after it; the rest must not
+    // change within an interval.
+    for s in sim
+        .samples
+        .iter()
+        .filter(|s| ((s.time * 100.0) - (s.time * 100.0).round()).abs() > 1e-9)
+    {
+        let k = (s.time * 100.0).floor() as i64;
+        if let Some((k0, tau0)) = last {
+            if k == k0 {
+                assert_eq!(s.yield_stress.to_bits(), tau0.to_bits(), "t = {}", s.time);
+            } else if s.yield_stress.to_bits() != tau0.to_bits() {
+                changes += 1;
+            }
+        }
+        last = Some((k, s.yield_stress));
+    }
+    assert!(changes >= 2, "the on-off law switched {changes} times");
+    assert!(
+        sim.samples
+            .iter()
+            .all(|s| s.yield_stress == 0.0 || (s.yield_stress - tau_max()).abs() < 0.01)
+    );
+}
+
+#[test]
+fn every_law_lands_within_its_limits() {
+    let inactive = touchdown::simulate(&Scenario::default().inactive()).unwrap();
+    let laws = [
+        r#"model = "skyhook", gain = 2e3"#,
+        r#"model = "skyhook", gain = 2e3, switching = "on-off""#,
+        r#"model = "groundhook", gain = 2e3"#,
+        r#"model = "hybrid", gain = 2e3, alpha = 0.5"#,
+        r#"model = "hybrid", gain = 2e3, alpha = 0.5, switching = "on-off""#,
+        r#"model = "force-target""#,
+        r#"model = "force-target", stroke_margin = 0.02, time_constant = 5e-3, sample_rate = 1000.0"#,
+        r#"model = "constant", yield_stress = 25e3, fail_time = 0.1"#,
+        r#"model = "constant", yield_stress = 60e3, max_current = 2.0, coil_turns = 300, coil_length = 0.0024"#,
+    ];
+    for law in laws {
+        let sim = run(law);
+        assert!(
+            sim.metrics.energy_residual_max < 1e-6,
+            "{law}: {:?}",
+            sim.metrics
+        );
+        for s in &sim.samples {
+            assert!(
+                (0.0..=tau_max()).contains(&s.yield_stress),
+                "{law}: {} at {}",
+                s.yield_stress,
+                s.time
+            );
+        }
+        assert!(
+            sim.metrics.stroke_max > 0.1 && sim.metrics.stroke_max <= 0.3,
+            "{law}"
+        );
+    }
+    // What each is for: skyhook on-off damps the rebound, force targeting flattens the stroke.
+    let sky = run(r#"model = "skyhook", gain = 2e3, switching = "on-off""#);
+    assert!(-sky.metrics.upper_velocity_min < -inactive.metrics.upper_velocity_min);
+    let target = run(r#"model = "force-target""#);
+    assert!(target.metrics.efficiency.unwrap() > inactive.metrics.efficiency.unwrap());
+    // The fail-safe: no field after 0.1 s.
+    let failed = run(r#"model = "constant", yield_stress = 25e3, fail_time = 0.1"#);
+    assert!(
+        failed
+            .samples
+            .iter()
+            .filter(|s| s.time >= 0.1)
+            .all(|s| s.yield_stress == 0.0)
+    );
+    assert!(
+        failed
+            .samples
+            .iter()
+            .filter(|s| s.time < 0.1)
+            .all(|s| s.yield_stress == 25.0e3)
+    );
+    // Current as the command: 2 A through 300 turns over 2.4 mm is 250 kA/m: saturation.
+    let by_current = run(
+        r#"model = "constant", yield_stress = 60e3, max_current = 2.0, coil_turns = 300, coil_length = 0.0024"#,
+    );
+    assert!(
+        by_current
+            .samples
+            .iter()
+            .all(|s| (s.yield_stress - tau_max()).abs() < 0.01)
+    );
+}
+
+#[test]
+fn control_keys_are_checked() {
+    let bad = |text: &str| {
+        touchdown::simulate(&with_control(text))
+            .unwrap_err()
+            .to_string()
+    };
+    assert!(bad(r#"model = "skyhook""#).contains("control.gain"));
+    assert!(bad(r#"model = "skyhook", gain = 2e3, alpha = 0.5"#).contains("control.alpha"));
+    assert!(bad(r#"model = "hybrid", gain = 2e3, alpha = 1.5"#).contains("control.alpha"));
+    assert!(
+        bad(r#"model = "constant", yield_stress = 1e4, time_constant = 5e-3"#)
+            .contains("control.time_constant")
+    );
+    assert!(bad(r#"model = "off", sample_rate = 100.0"#).contains("off"));
+    assert!(
+        bad(r#"model = "constant", yield_stress = 1e4, max_current = 2.0"#)
+            .contains("control.coil_turns")
+    );
+    assert!(
+        bad(r#"model = "force-target", stroke_margin = 0.5"#).contains("control.stroke_margin")
+    );
+}
+
+/// Regression: a hook law breaks out with the field off (ṡ = 0), switches it on at the next
+/// sample and sticks for a moment at almost no stroke. That stick, followed by a slip in
+/// compression, must not end the first compression stroke (it ended it at 0.007 s).
+#[test]
+fn a_brief_stick_early_in_the_stroke_does_not_end_it() {
+    let sim = run(r#"model = "skyhook", gain = 2e3, switching = "on-off""#);
+    let kinds: Vec<_> = sim.events.iter().map(|e| e.kind.name()).collect();
+    assert!(
+        kinds.windows(2).any(|w| w == ["stick", "slip-compression"]),
+        "{kinds:?}"
+    );
+    let end = sim.metrics.first_stroke_end.unwrap();
+    assert!(end > 0.15, "first stroke ended at {end}");
+    assert!(sim.metrics.strut_force_max > 20.0e3, "{:?}", sim.metrics);
+}
