@@ -92,7 +92,7 @@ fn a_sampled_law_holds_its_command_between_samples() {
     assert!(
         sim.samples
             .iter()
-            .all(|s| s.yield_stress == 0.0 || (s.yield_stress - tau_max()).abs() < 0.01)
+            .all(|s| s.yield_stress.to_bits() == 0 || (s.yield_stress - tau_max()).abs() < 0.01)
     );
 }
 
@@ -142,14 +142,14 @@ fn every_law_lands_within_its_limits() {
             .samples
             .iter()
             .filter(|s| s.time >= 0.1)
-            .all(|s| s.yield_stress == 0.0)
+            .all(|s| s.yield_stress.to_bits() == 0)
     );
     assert!(
         failed
             .samples
             .iter()
             .filter(|s| s.time < 0.1)
-            .all(|s| s.yield_stress == 25.0e3)
+            .all(|s| s.yield_stress.to_bits() == 25.0e3_f64.to_bits())
     );
     // Current as the command: 2 A through 300 turns over 2.4 mm is 250 kA/m: saturation.
     let by_current = run(
