@@ -26,27 +26,47 @@ const SOLVERS: [Solver; 5] = [
 const BINGHAM: [f64; 7] = [1e-6, 1e-4, 1e-2, 1.0, 1e2, 1e4, 1e6];
 
 /// Worst relative error of each solver against the exactly rounded root, over 2001 Bingham
-/// numbers log-spaced in 1e-8 ..= 1e8; printed so each speed has its accuracy beside it.
-fn print_accuracy() {
+/// numbers log-spaced in 1e-8 ..= 1e8; printed, and written to
+/// `target/criterion/valve_accuracy.json` for the benchmark report, so each speed has its
+/// accuracy beside it.
+fn report_accuracy() {
     eprintln!(
         "\nvalve/bingham_root accuracy: worst relative error vs the exactly rounded root, Bn 1e-8..1e8"
     );
+    let mut entries = Vec::new();
     for (name, solve) in SOLVERS {
         let mut worst: f64 = 0.0;
         for i in 0..=2000 {
-            let bn = 10f64.powf(-8.0 + 16.0 * i as f64 / 2000.0);
+            let bn = 10f64.powf(-8.0 + 16.0 * f64::from(i) / 2000.0);
             let (f_tau, f_mu) = (1.0e3 * bn, 1.0e3);
             let exact = reference_root(f_tau, f_mu);
             let err = ((solve(f_tau, f_mu) - exact) / exact).abs();
             worst = worst.max(if err.is_nan() { f64::INFINITY } else { err });
         }
         eprintln!("  {name:>14}: {worst:.2e}");
+        entries.push(format!(
+            "\"{name}\": {}",
+            if worst.is_finite() {
+                format!("{worst:e}")
+            } else {
+                "null".into()
+            }
+        ));
+    }
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/criterion");
+    if std::fs::create_dir_all(&dir).is_ok() {
+        let _ = std::fs::write(
+            dir.join("valve_accuracy.json"),
+            format!("{{{}}}\n", entries.join(", ")),
+        );
     }
 }
 
 fn bingham_root(c: &mut Criterion) {
-    print_accuracy();
+    report_accuracy();
     let mut group = c.benchmark_group("valve/bingham_root");
+    group.warm_up_time(std::time::Duration::from_millis(500));
+    group.measurement_time(std::time::Duration::from_secs(2));
     for (name, solve) in SOLVERS {
         for bn in BINGHAM {
             group.bench_with_input(

@@ -129,3 +129,31 @@ pub fn reference_root(f_tau: f64, f_mu: f64) -> f64 {
         hi
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use touchdown::rheology::buckingham_root;
+
+    /// The library's solve against the exactly rounded root over Bn 1e-8 ..= 1e8: within
+    /// 1e-12 relative (the benchmark's accuracy table prints the actual worst case).
+    #[test]
+    fn library_root_is_accurate_over_the_whole_range() {
+        for i in 0..=2000 {
+            let bn = 10f64.powf(-8.0 + 16.0 * f64::from(i) / 2000.0);
+            let (f_tau, f_mu) = (1.0e3 * bn, 1.0e3);
+            let exact = reference_root(f_tau, f_mu);
+            let err = ((buckingham_root(f_tau, f_mu) - exact) / exact).abs();
+            assert!(err <= 1e-12, "Bn {bn}: {err}");
+        }
+    }
+
+    #[test]
+    fn reference_root_satisfies_the_cubic_exactly_rounded() {
+        // At Bn = 1: the root brackets a sign change of the cubic between adjacent floats.
+        let r = reference_root(1.0, 1.0);
+        let below = f64::from_bits(r.to_bits() - 1);
+        let above = f64::from_bits(r.to_bits() + 1);
+        assert!(cubic_sign(1.0, 1.0, below) * cubic_sign(1.0, 1.0, above) <= 0.0);
+    }
+}

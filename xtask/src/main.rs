@@ -4,8 +4,9 @@
 //! - `tidy`: the architecture invariants of ARCHITECTURE.md, checked from the manifests.
 //! - `reproduce`: regenerate the README's seed comparison (tables and figures) by running the
 //!   `touchdown` command itself.
-//! - `bench`: the criterion benchmarks and the SciPy baseline.
+//! - `bench`: the criterion benchmarks and the SciPy baseline, written to BENCHMARKS.md.
 
+mod bench;
 mod reproduce;
 mod tidy;
 
@@ -21,7 +22,7 @@ fn main() -> Result<()> {
         "ci" => ci(&root),
         "tidy" => tidy::check(&root),
         "reproduce" => reproduce::run(&root),
-        "bench" => bench(&root),
+        "bench" => bench::run(&root),
         _ => bail!("usage: cargo xtask <ci | tidy | reproduce | bench>"),
     }
 }
@@ -73,8 +74,4 @@ fn ci(root: &Path) -> Result<()> {
     }
     eprintln!("xtask: ci passed");
     Ok(())
-}
-
-fn bench(root: &Path) -> Result<()> {
-    cargo(root, &["bench", "--package", "touchdown-benches"])
 }

@@ -60,8 +60,8 @@ impl Rheology for Bingham {
 /// the plug fraction `x = 2 P_τ / P` (from `x³ - (3 + 1/Bn) x + 2 = 0`) when the flow dominates,
 /// and the sheared fraction `u = 1 - x` (from `u² (3 - u) = (1 - u) / Bn`, which has no
 /// cancellation near the plug limit) when the yield stress does. Both functions are convex and
-/// monotone on `[0, 1]`, so Newton's method from the starting points below converges
-/// monotonically after at most one step, in four iterations or fewer to full precision.
+/// monotone on `[0, 1]`; from starting points within 6 % of the root, Halley's method reaches
+/// full precision in at most three iterations.
 pub fn buckingham_root(p_tau: f64, p_mu: f64) -> f64 {
     let p_tau = p_tau.max(0.0);
     let p_mu = p_mu.max(0.0);
@@ -85,20 +85,25 @@ pub fn buckingham_root(p_tau: f64, p_mu: f64) -> f64 {
     }
 }
 
-/// Newton iterations are capped here; convergence takes at most five from the given starts.
-const MAX_NEWTON: usize = 32;
+/// Iterations are capped here; convergence takes at most three from the given starts.
+const MAX_ITERATIONS: usize = 16;
+
+/// Halley's method converges cubically: once a step is below this fraction of the root, the
+/// remaining error is far below an ulp and the iteration stops.
+const LAST_STEP: f64 = 1e-6;
 
 /// Root in `(0, 1/2]` of `f(x) = x³ - (3 + β) x + 2`, for `β > 1.25`.
 fn plug_fraction(beta: f64) -> f64 {
     let a = 3.0 + beta;
-    // Root of the linear part, left of the root: f(x₀) = x₀³ > 0 and f is decreasing and convex.
+    // Root of the linear part, refined once by fixed point; within 6 % of the root.
     let mut x = 2.0 / a;
     x = 2.0 / (a - x * x);
-    for _ in 0..MAX_NEWTON {
+    for _ in 0..MAX_ITERATIONS {
         let f = (x * x - a) * x + 2.0;
-        let step = f / (3.0 * x * x - a);
+        let df = 3.0 * x * x - a;
+        let step = 2.0 * f * df / (2.0 * df * df - f * 6.0 * x);
         x -= step;
-        if step.abs() <= 1e-15 * x {
+        if step.abs() <= LAST_STEP * x {
             break;
         }
     }
@@ -107,14 +112,15 @@ fn plug_fraction(beta: f64) -> f64 {
 
 /// Root in `[0, 1/2)` of `k(u) = u² (3 - u) - β (1 - u)`, for `0 < β <= 1.25`.
 fn sheared_fraction(beta: f64) -> f64 {
-    // Root of 3u² + βu - β (k without its u³ term), just left of the root. Written to avoid
+    // Root of 3u² + βu - β (k without its u³ term), within 6 % of the root; written to avoid
     // cancellation when β is small: u = 2β / (β + sqrt(β² + 12β)).
     let mut u = 2.0 * beta / (beta + (beta * beta + 12.0 * beta).sqrt());
-    for _ in 0..MAX_NEWTON {
+    for _ in 0..MAX_ITERATIONS {
         let k = u * u * (3.0 - u) - beta * (1.0 - u);
-        let step = k / (u * (6.0 - 3.0 * u) + beta);
+        let dk = u * (6.0 - 3.0 * u) + beta;
+        let step = 2.0 * k * dk / (2.0 * dk * dk - k * (6.0 - 6.0 * u));
         u -= step;
-        if step.abs() <= 1e-15 * u {
+        if step.abs() <= LAST_STEP * u {
             break;
         }
     }
