@@ -47,7 +47,12 @@ fn rigid_strut_on_linear_tyre_is_a_damped_oscillator() {
     let rigid = Polytropic::new(0.0182, 1.0e9, 0.010, 1.1, 0.30).unwrap();
     let tyre = LinearTyre::new(k, c, true).unwrap();
     let gear = Gear::new(aircraft(), rigid, mr_valve(), tyre, constant_lift(0.0), Off);
-    let run = simulate(&gear, &Settings::new(1.0)).unwrap();
+    let tight = Settings {
+        rtol: 1e-10,
+        atol: 1e-11,
+        ..Settings::new(1.0)
+    };
+    let run = simulate(&gear, &tight).unwrap();
     let m = aircraft().total_mass();
     let w = aircraft().total_weight();
     let omega = (k / m).sqrt();
@@ -85,7 +90,12 @@ fn rigid_strut_on_linear_tyre_is_a_damped_oscillator() {
 fn undamped_energy_account_closes() {
     let tyre = LinearTyre::new(5.0e5, 0.0, false).unwrap();
     let gear = Gear::new(aircraft(), gas(), NoDamping, tyre, constant_lift(0.6), Off);
-    let run = simulate(&gear, &Settings::new(2.0)).unwrap();
+    let tight = Settings {
+        rtol: 1e-10,
+        atol: 1e-11,
+        ..Settings::new(2.0)
+    };
+    let run = simulate(&gear, &tight).unwrap();
     let e = run.energy;
     assert!(run.metrics.energy_residual_max < 1e-8, "{:?}", run.metrics);
     assert!(e.valve_dissipation.abs() < 1e-9 * e.initial_kinetic);

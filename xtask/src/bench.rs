@@ -104,7 +104,16 @@ pub fn run(root: &Path) -> Result<()> {
     ensure_scipy()?;
     let script = root.join("benches/scipy/baseline.py");
     let out = Command::new("python3")
-        .args([path(&script)?, path(&scenario)?, "--repeat", "7"])
+        .args([
+            path(&script)?,
+            path(&scenario)?,
+            "--repeat",
+            "7",
+            "--rtol",
+            "1e-7",
+            "--atol",
+            "1e-9",
+        ])
         .output()
         .context("run the SciPy baseline")?;
     if !out.status.success() {
@@ -212,7 +221,7 @@ pub fn run(root: &Path) -> Result<()> {
         duration(parallel)
     ));
     md.push_str(&format!(
-        "\nOne reference landing (1 s simulated, every event located, default tolerances rtol 1e-9,\natol 1e-10): {} (target <= 200 µs). The 1000-landing grid (40 sink speeds in 1-5 m/s by 25 yield\nstresses in 0-48 kPa) runs {:.2}x faster on 2 threads than on 1 (target >= 1.8x).\n\n",
+        "\nOne reference landing (1 s simulated, every event located, default tolerances rtol 1e-7,\natol 1e-9): {} (target <= 200 µs). The 1000-landing grid (40 sink speeds in 1-5 m/s by 25 yield\nstresses in 0-48 kPa) runs {:.2}x faster on 2 threads than on 1 (target >= 1.8x).\n\n",
         duration(landing),
         serial / parallel
     ));

@@ -10,26 +10,38 @@ pub struct Slit {
     width: f64,
     height: f64,
     length: f64,
+    /// `12 l / (b h³)`, kept because every flow evaluation needs it.
+    resistance: f64,
 }
 
 impl Slit {
     /// A slit of `width` [m], `height` [m] and `length` [m], all positive and finite.
     pub fn new(width: f64, height: f64, length: f64) -> Result<Self, ParamError> {
-        Ok(Self {
-            width: check_positive("slit width", width)?,
-            height: check_positive("slit height", height)?,
-            length: check_positive("slit length", length)?,
-        })
+        Ok(Self::from_checked(
+            check_positive("slit width", width)?,
+            check_positive("slit height", height)?,
+            check_positive("slit length", length)?,
+        ))
     }
 
     /// The annular gap of mean diameter `diameter` [m] and gap `gap` [m] as a slit of width π d.
     pub fn annulus(diameter: f64, gap: f64, length: f64) -> Result<Self, ParamError> {
         check_positive("valve diameter", diameter)?;
-        Ok(Self {
-            width: std::f64::consts::PI * diameter,
-            height: check_positive("gap", gap)?,
-            length: check_positive("length", length)?,
-        })
+        Ok(Self::from_checked(
+            std::f64::consts::PI * diameter,
+            check_positive("gap", gap)?,
+            check_positive("length", length)?,
+        ))
+    }
+
+    fn from_checked(width: f64, height: f64, length: f64) -> Self {
+        let resistance = 12.0 * length / (width * height.powi(3));
+        Self {
+            width,
+            height,
+            length,
+            resistance,
+        }
     }
 
     /// Width `b` [m].
@@ -50,7 +62,7 @@ impl Slit {
     /// Newtonian (Poiseuille) pressure drop per unit viscosity and flow, `12 l / (b h³)`
     /// [Pa / (Pa·s · m³/s)]: `Δp = 12 μ l Q / (b h³)`.
     pub fn poiseuille_resistance(&self) -> f64 {
-        12.0 * self.length / (self.width * self.height.powi(3))
+        self.resistance
     }
 }
 

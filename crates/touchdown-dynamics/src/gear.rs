@@ -249,6 +249,31 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
         sanitize(self.control.yield_stress(&self.measurement(t, y)))
     }
 
+    /// The valve force while stroking in `direction` at `rate` [m/s]: the valve law, continued
+    /// at its breakaway value `breakaway` [N] past `ṡ = 0`.
+    fn hydraulic_force(&self, direction: Direction, rate: f64, tau: f64, breakaway: f64) -> f64 {
+        let sign = direction.sign();
+        let speed = (sign * rate).max(0.0);
+        if speed > 0.0 {
+            self.damper.force(sign * speed, tau)
+        } else {
+            sign * breakaway
+        }
+    }
+
+    /// The strut force [N] of a stroking strut at `stroke` [m], `rate` [m/s] and yield stress
+    /// `tau` [Pa] (in a locked mode, the gas force alone: the rest is a constraint force).
+    pub fn strut_force(&self, mode: Mode, stroke: f64, rate: f64, tau: f64) -> f64 {
+        let gas = self.gas.force(stroke);
+        match mode {
+            Mode::Stroking(direction) => {
+                let tau = sanitize(tau);
+                gas + self.hydraulic_force(direction, rate, tau, self.damper.breakaway_force(tau))
+            }
+            _ => gas,
+        }
+    }
+
     /// The right-hand side of the equations of motion (seed eq. 7) in `mode` at `(t, y)`:
     /// `m_u ẍ_u = W_u - F_L - F_s`, `m_l ẍ_l = W_l + F_s - F_t`. Stroking, the strut force is
     /// `F_g(s) + F_h(ṡ)` with the valve law continued at its breakaway value past `ṡ = 0` (so an
@@ -274,14 +299,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
         let locking = a.reduced_mass() * ((w_u - lift) / m_u - (w_l - tyre) / m_l);
         let (strut, acc_u, acc_l) = match mode {
             Mode::Stroking(direction) => {
-                let sign = direction.sign();
-                let speed = (sign * rate).max(0.0);
-                let hydraulic = if speed > 0.0 {
-                    self.damper.force(sign * speed, tau)
-                } else {
-                    sign * breakaway
-                };
-                let strut = gas + hydraulic;
+                let strut = gas + self.hydraulic_force(direction, rate, tau, breakaway);
                 (
                     strut,
                     (w_u - lift - strut) / m_u,

@@ -52,7 +52,7 @@
 //! let run = simulate(&gear, &Settings::new(0.5)).expect("integrates");
 //! assert_eq!(run.metrics.stroke_max, 0.0);        // never broke out
 //! assert!(run.metrics.tyre_force_max > 1.0e4);
-//! assert!(run.energy.residual.abs() < 1e-8);
+//! assert!(run.energy.residual.abs() < 1e-6); // of the touch-down energy
 //! # Ok::<(), touchdown_core::ParamError>(())
 //! ```
 

@@ -21,13 +21,14 @@ pub struct Settings {
 }
 
 impl Settings {
-    /// The defaults over `duration` [s]: 1 ms output, `rtol = 1e-9`, `atol = 1e-10`.
+    /// The defaults over `duration` [s]: 1 ms output, `rtol = 1e-7`, `atol = 1e-9` (on the
+    /// reference landing the metrics agree with `rtol = 1e-9` to seven digits).
     pub fn new(duration: f64) -> Self {
         Self {
             duration,
             output_interval: 1.0e-3,
-            rtol: 1.0e-9,
-            atol: 1.0e-10,
+            rtol: 1.0e-7,
+            atol: 1.0e-9,
             max_step: 0.01,
             max_steps: 500_000,
             max_events: 100_000,

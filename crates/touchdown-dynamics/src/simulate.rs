@@ -74,6 +74,8 @@ struct Driver<'a, G, D, T, L, C> {
     rejected: usize,
     evaluations: usize,
     burst: (f64, usize),
+    /// Force rates at the end of the last accepted step, reused as the next step's start.
+    rate_cache: Option<(f64, [f64; 2])>,
     /// Lift and control breakpoints still ahead, latest first.
     breakpoints: Vec<f64>,
     /// A sampled controller's period [s] and its current hold.
@@ -129,6 +131,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             burst: (0.0, 0),
             breakpoints,
             period,
+            rate_cache: None,
             hold: None,
             next_sample: 1,
         }
@@ -287,11 +290,18 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                     // Redo the step to the event so that no stage sees the next mode's field.
                     let t0 = self.t;
                     let (y0, f_start, ev_start) = (self.y, f0, ev);
-                    let cut = if t_event > t0 {
+                    let mut cut = if t_event > t0 {
                         self.step(t0, &y0, &f_start, t_event - t0)
                     } else {
                         trial.clone()
                     };
+                    // A stop is a known surface: put the stroke on it (the step's end differs
+                    // from the located point by the local error).
+                    match guards[slot].0 {
+                        Guard::TopStop => cut.y1[0] = cut.y1[2],
+                        Guard::BottomStop => cut.y1[0] = cut.y1[2] + self.gear.stroke_limit(),
+                        _ => {}
+                    }
                     let (y_event, ev_event) = if t_event > t0 {
                         let (_, e) = self.rhs(self.mode, cut.t1(), &cut.y1);
                         self.finish_step(&cut, &f_start, &ev_start, &e);
@@ -338,6 +348,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
     /// command of the law, held from here, starting from the yield stress applied now), and
     /// settle the mode under the new yield stress.
     fn arrive_at_stop(&mut self) -> Result<(), SolveError> {
+        self.rate_cache = None;
         while self.breakpoints.last().is_some_and(|&b| b <= self.t) {
             self.breakpoints.pop();
         }
@@ -448,60 +459,60 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             found[1] = Some(locate(&|th| -at(th).2[1], -a1));
         }
         // Peaks of tyre and strut force: their rates along the flow from + to -.
-        let tyre_rate =
-            |t: f64, y: &Full, f: &Full| self.rate_along(mode, t, y, f, |e| e.forces.tyre);
-        let (r0, r1) = (
-            tyre_rate(step.t0, &y0, f0),
-            tyre_rate(step.t1(), &step.y1, &step.f1),
-        );
-        if r0 > 0.0 && r1 <= 0.0 && ev0.forces.tyre > 0.0 {
-            let rate = |th: f64| {
-                let (t, y, f, _) = at(th);
-                tyre_rate(t, &y, &f)
-            };
-            found[2] = Some(locate(&rate, r1));
+        let r0 = match self.rate_cache {
+            Some((t, r)) if t == step.t0 => r,
+            _ => self.force_rates(mode, step.t0, &y0, f0, ev0.yield_stress),
+        };
+        let r1 = self.force_rates(mode, step.t1(), &step.y1, &step.f1, ev0.yield_stress);
+        let rate_at = |slot: usize, th: f64| {
+            let (t, y, f, ev) = at(th);
+            self.force_rates(mode, t, &y, &f, ev.yield_stress)[slot]
+        };
+        if r0[0] > 0.0 && r1[0] <= 0.0 && ev0.forces.tyre > 0.0 {
+            found[2] = Some(locate(&|th| rate_at(0, th), r1[0]));
         }
-        if self.tracker.first_stroke_open() {
-            let strut_rate =
-                |t: f64, y: &Full, f: &Full| self.rate_along(mode, t, y, f, |e| e.forces.strut);
-            let (r0, r1) = (
-                strut_rate(step.t0, &y0, f0),
-                strut_rate(step.t1(), &step.y1, &step.f1),
-            );
-            if r0 > 0.0 && r1 <= 0.0 {
-                let rate = |th: f64| {
-                    let (t, y, f, _) = at(th);
-                    strut_rate(t, &y, &f)
-                };
-                found[3] = Some(locate(&rate, r1));
-            }
+        if self.tracker.first_stroke_open() && r0[1] > 0.0 && r1[1] <= 0.0 {
+            found[3] = Some(locate(&|th| rate_at(1, th), r1[1]));
         }
         let points = found.map(|theta| theta.map(at));
+        self.rate_cache = Some((step.t1(), r1));
         for (t, y, _, ev) in points.into_iter().flatten() {
             self.tracker.observe_point(t, &y, &ev, mode);
         }
     }
 
-    /// Rate of change of a force along the flow, by a central difference in time along the
-    /// vector field (second order; the first-order terms of the Taylor shift cancel).
-    fn rate_along(
-        &self,
-        mode: Mode,
-        t: f64,
-        y: &Full,
-        f: &Full,
-        q: impl Fn(&Evaluation) -> f64,
-    ) -> f64 {
+    /// Rates of change [N/s] of the tyre force and the strut force along the flow at `(t, y)`
+    /// with derivative `f`, by central differences along the motion (second order: the
+    /// first-order terms of the shift cancel). Only the force laws are evaluated, at the yield
+    /// stress `tau`, except for the locked strut, whose constraint force needs the whole
+    /// right-hand side.
+    fn force_rates(&self, mode: Mode, t: f64, y: &Full, f: &Full, tau: f64) -> [f64; 2] {
         let delta = 1e-7 * self.settings.duration.min(1.0);
-        let yp = y + f * delta;
-        let ym = y - f * delta;
-        let ep = self.rhs(mode, t + delta, &yp).1;
-        let em = self.rhs(mode, t - delta, &ym).1;
-        (q(&ep) - q(&em)) / (2.0 * delta)
+        let tyre = self.gear.tyre();
+        let tyre_rate = (tyre.force(y[2] + delta * f[2], y[3] + delta * f[3])
+            - tyre.force(y[2] - delta * f[2], y[3] - delta * f[3]))
+            / (2.0 * delta);
+        let (stroke, rate) = (y[0] - y[2], y[1] - y[3]);
+        let (d_stroke, d_rate) = (f[0] - f[2], f[1] - f[3]);
+        let strut_rate = if mode.is_locked() {
+            let ep = self.rhs(mode, t + delta, &(y + f * delta)).1;
+            let em = self.rhs(mode, t - delta, &(y - f * delta)).1;
+            (ep.forces.strut - em.forces.strut) / (2.0 * delta)
+        } else {
+            let plus =
+                self.gear
+                    .strut_force(mode, stroke + delta * d_stroke, rate + delta * d_rate, tau);
+            let minus =
+                self.gear
+                    .strut_force(mode, stroke - delta * d_stroke, rate - delta * d_rate, tau);
+            (plus - minus) / (2.0 * delta)
+        };
+        [tyre_rate, strut_rate]
     }
 
     /// Apply the switch a guard reported, then settle into a consistent mode.
     fn transition(&mut self, guard: Guard, ev: &Evaluation) -> Result<(), SolveError> {
+        self.rate_cache = None;
         match guard {
             Guard::Breakout => {
                 self.mode = Mode::Stroking(Direction::Compression);
