@@ -460,7 +460,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         }
         // Peaks of tyre and strut force: their rates along the flow from + to -.
         let r0 = match self.rate_cache {
-            Some((t, r)) if t == step.t0 => r,
+            Some((t, r)) if t.to_bits() == step.t0.to_bits() => r,
             _ => self.force_rates(mode, step.t0, &y0, f0, ev0.yield_stress),
         };
         let r1 = self.force_rates(mode, step.t1(), &step.y1, &step.f1, ev0.yield_stress);
