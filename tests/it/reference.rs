@@ -1,18 +1,46 @@
-//! The four reference cases of REFERENCE.md, to 0.5 % in every column.
+//! The four reference cases of REFERENCE.md, to 0.5 % in every column: the scenario files of
+//! `scenarios/` against `scenarios/reference-results.toml`.
 
-use crate::common::*;
-use touchdown_control::Off;
-use touchdown_dynamics::{Metrics, Settings, simulate};
+use std::path::{Path, PathBuf};
 
-/// max stroke, time of max stroke, peak strut force, peak tyre force, max x_u, min ẋ_u, efficiency.
-type Row = [f64; 7];
+use touchdown::Scenario;
+use touchdown::dynamics::Metrics;
 
-const INACTIVE: Row = [0.27738, 0.18983, 26118.0, 26544.0, 0.33044, -2.5642, 0.6850];
-const TAU_25: Row = [0.24746, 0.17490, 25973.0, 26243.0, 0.29951, -2.0889, 0.7713];
-const TAU_50: Row = [0.22118, 0.16529, 26507.0, 26848.0, 0.27466, -1.6803, 0.8349];
-const ORIFICE: Row = [0.20869, 0.16125, 28244.0, 28740.0, 0.24976, -1.0262, 0.8837];
+/// The metrics REFERENCE.md tabulates, by their `summary.json` keys.
+pub const COLUMNS: [&str; 7] = [
+    "stroke_max",
+    "time_of_stroke_max",
+    "strut_force_max",
+    "tyre_force_max",
+    "upper_displacement_max",
+    "upper_velocity_min",
+    "efficiency",
+];
 
-fn row(m: &Metrics) -> Row {
+fn scenarios() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios")
+}
+
+/// The reference cases: name, scenario file, expected values in [`COLUMNS`] order.
+fn cases() -> Vec<(String, PathBuf, [f64; 7])> {
+    let text = std::fs::read_to_string(scenarios().join("reference-results.toml")).unwrap();
+    let table: toml::Table = text.parse().unwrap();
+    table["case"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|case| {
+            let value = |key: &str| case[key].as_float().unwrap();
+            (
+                case["name"].as_str().unwrap().to_string(),
+                scenarios().join(case["scenario"].as_str().unwrap()),
+                COLUMNS.map(value),
+            )
+        })
+        .collect()
+}
+
+fn row(m: &Metrics) -> [f64; 7] {
     [
         m.stroke_max,
         m.time_of_stroke_max,
@@ -24,57 +52,28 @@ fn row(m: &Metrics) -> Row {
     ]
 }
 
-fn check(name: &str, got: &Metrics, want: &Row) {
-    let names = [
-        "stroke_max",
-        "time_of_stroke_max",
-        "strut_force_max",
-        "tyre_force_max",
-        "upper_displacement_max",
-        "upper_velocity_min",
-        "efficiency",
-    ];
-    let got = row(got);
-    let mut bad = Vec::new();
-    for i in 0..7 {
-        let rel = (got[i] - want[i]).abs() / want[i].abs();
-        let within = rel <= 5e-3; // false for NaN
-        if !within {
-            bad.push(format!(
-                "{}: {} vs {} ({:.3} %)",
-                names[i],
-                got[i],
-                want[i],
-                100.0 * rel
-            ));
-        }
+#[test]
+fn the_four_reference_cases_match_to_half_a_percent() {
+    let cases = cases();
+    assert_eq!(cases.len(), 4);
+    for (name, file, want) in cases {
+        let scenario = Scenario::from_toml(&std::fs::read_to_string(&file).unwrap()).unwrap();
+        let got = row(&touchdown::simulate(&scenario).unwrap().metrics);
+        let bad: Vec<String> = (0..7)
+            .filter(|&i| {
+                let rel = (got[i] - want[i]).abs() / want[i].abs();
+                let within = rel <= 5e-3; // false for NaN
+                !within
+            })
+            .map(|i| format!("{}: {} vs {}", COLUMNS[i], got[i], want[i]))
+            .collect();
+        assert!(bad.is_empty(), "{name}: {bad:?}");
     }
-    assert!(bad.is_empty(), "{name}: {bad:?}");
 }
 
 #[test]
-fn inactive_strut() {
-    let run = simulate(&gear(mr_valve(), Off), &Settings::new(1.0)).unwrap();
-    println!("{:?}\n{:?}", run.metrics, run.events);
-    check("inactive", &run.metrics, &INACTIVE);
-}
-
-#[test]
-fn semi_active_25_kpa() {
-    let run = simulate(&mr_gear(25.0e3), &Settings::new(1.0)).unwrap();
-    println!("{:?}\n{:?}", run.metrics, run.events);
-    check("25 kPa", &run.metrics, &TAU_25);
-}
-
-#[test]
-fn semi_active_50_kpa() {
-    let run = simulate(&mr_gear(50.0e3), &Settings::new(1.0)).unwrap();
-    check("50 kPa", &run.metrics, &TAU_50);
-}
-
-#[test]
-fn passive_orifice() {
-    let run = simulate(&gear(orifice(), Off), &Settings::new(1.0)).unwrap();
-    println!("{:?}\n{:?}", run.metrics, run.events);
-    check("orifice", &run.metrics, &ORIFICE);
+fn the_default_scenario_is_the_25_kpa_case() {
+    let file = scenarios().join("reference-25kpa.toml");
+    let from_file = Scenario::from_toml(&std::fs::read_to_string(file).unwrap()).unwrap();
+    assert_eq!(from_file, Scenario::default());
 }

@@ -84,22 +84,10 @@ fn ensure_scipy() -> Result<()> {
 
 pub fn run(root: &Path) -> Result<()> {
     crate::cargo(root, &["bench", "--package", "touchdown-benches"])?;
-    crate::cargo(
-        root,
-        &[
-            "build",
-            "--release",
-            "--quiet",
-            "--package",
-            "touchdown-cli",
-        ],
-    )?;
+    let exe = crate::reproduce::build_cli(root)?;
     let scenario = root.join("scenarios/reference-25kpa.toml");
     let ours_dir = root.join("target/bench-run");
-    touchdown(
-        &root.join("target/release/touchdown"),
-        &["run", path(&scenario)?, "--out", path(&ours_dir)?],
-    )?;
+    touchdown(&exe, &["run", path(&scenario)?, "--out", path(&ours_dir)?])?;
     let ours = read_json(&ours_dir.join("summary.json"))?;
     ensure_scipy()?;
     let script = root.join("benches/scipy/baseline.py");

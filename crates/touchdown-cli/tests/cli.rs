@@ -37,6 +37,23 @@ fn default_scenario() -> String {
     String::from_utf8(touchdown(&["scenario"]).stdout).unwrap()
 }
 
+/// REFERENCE.md's row for a scenario file, from `scenarios/reference-results.toml`.
+fn reference_row(scenario: &str) -> Vec<(String, f64)> {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/reference-results.toml");
+    let table: toml::Table = std::fs::read_to_string(file).unwrap().parse().unwrap();
+    let case = table["case"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["scenario"].as_str() == Some(scenario))
+        .unwrap();
+    case.as_table()
+        .unwrap()
+        .iter()
+        .filter_map(|(k, v)| v.as_float().map(|f| (k.clone(), f)))
+        .collect()
+}
+
 fn within(got: f64, want: f64, rel: f64) -> bool {
     (got - want).abs() <= rel * want.abs()
 }
@@ -75,17 +92,8 @@ fn run_writes_consistent_files_and_reproduces_the_25_kpa_row() {
             .any(|e| e["kind"] == "stick")
     );
     // REFERENCE.md's 25 kPa row, to 0.5 %.
-    let row = [
-        ("stroke_max", 0.24746),
-        ("time_of_stroke_max", 0.17490),
-        ("strut_force_max", 25973.0),
-        ("tyre_force_max", 26243.0),
-        ("upper_displacement_max", 0.29951),
-        ("upper_velocity_min", -2.0889),
-        ("efficiency", 0.7713),
-    ];
-    for (key, want) in row {
-        assert!(within(summary[key].as_f64().unwrap(), want, 5e-3), "{key}");
+    for (key, want) in reference_row("reference-25kpa.toml") {
+        assert!(within(summary[&key].as_f64().unwrap(), want, 5e-3), "{key}");
     }
     // Same numbers as the library computes.
     let lib = touchdown::simulate(&touchdown::Scenario::default()).unwrap();
@@ -142,16 +150,11 @@ fn compare_reproduces_the_inactive_row() {
     );
     let c = read_json(&out.join("compare.json"));
     let inactive = &c["inactive"];
-    for (key, want) in [
-        ("stroke_max", 0.27738),
-        ("time_of_stroke_max", 0.18983),
-        ("strut_force_max", 26118.0),
-        ("tyre_force_max", 26544.0),
-        ("upper_displacement_max", 0.33044),
-        ("upper_velocity_min", -2.5642),
-        ("efficiency", 0.6850),
-    ] {
-        assert!(within(inactive[key].as_f64().unwrap(), want, 5e-3), "{key}");
+    for (key, want) in reference_row("reference-inactive.toml") {
+        assert!(
+            within(inactive[&key].as_f64().unwrap(), want, 5e-3),
+            "{key}"
+        );
     }
     let change = c["change_percent"]["upper_displacement_max"]
         .as_f64()

@@ -886,29 +886,20 @@ mod tests {
 
     #[test]
     fn errors_name_the_key_and_value() {
-        let bad = DEFAULT_SCENARIO.replace("volume = 0.010 ", "volume = 0.004 ");
-        let e = Scenario::from_toml(&bad)
-            .unwrap()
-            .gear()
-            .err()
-            .unwrap()
-            .to_string();
+        let gear_error = |from: &str, to: &str| {
+            let text = DEFAULT_SCENARIO.replace(from, to);
+            Scenario::from_toml(&text)
+                .unwrap()
+                .gear()
+                .err()
+                .unwrap()
+                .to_string()
+        };
+        let e = gear_error("volume = 0.010 ", "volume = 0.004 ");
         assert!(e.contains("gas.volume") && e.contains("0.004"), "{e}");
-        let bad = DEFAULT_SCENARIO.replace("upper_mass = 1139.1", "upper_mass = -5.0");
-        let e = Scenario::from_toml(&bad)
-            .unwrap()
-            .gear()
-            .err()
-            .unwrap()
-            .to_string();
+        let e = gear_error("upper_mass = 1139.1", "upper_mass = -5.0");
         assert!(e.contains("aircraft.upper_mass") && e.contains("-5"), "{e}");
-        let bad = DEFAULT_SCENARIO.replace("gap = 0.0078", "gap = nan");
-        let e = Scenario::from_toml(&bad)
-            .unwrap()
-            .gear()
-            .err()
-            .unwrap()
-            .to_string();
+        let e = gear_error("gap = 0.0078", "gap = nan");
         assert!(e.contains("valve.gap") && e.contains("NaN"), "{e}");
         let bad = DEFAULT_SCENARIO.replace("damping = 500.0", "damping = 500.0\ncolour = 3");
         let e = Scenario::from_toml(&bad).unwrap_err().to_string();
