@@ -253,7 +253,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 });
             }
             let (t0, y0) = (self.t, self.y);
-            let trial = self.step(t0, &y0, &f0, h_try.max(min_step.min(limit - t0)));
+            let (trial, ev1) = self.step(t0, &y0, &f0, h_try.max(min_step.min(limit - t0)));
             let accepted = trial.error <= 1.0; // false for NaN too
             if !accepted {
                 self.rejected += 1;
@@ -265,8 +265,6 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             }
             self.steps += 1;
             h = h_try * rk::step_factor(trial.error);
-            let (_, ev1) = self.rhs(self.mode, trial.t1(), &trial.y1);
-            self.evaluations += 1;
             let new_guards = self.guards(self.mode, self.on_ground, &trial.y1, &ev1);
             match self.earliest_crossing(&trial, &guards, &new_guards, &offsets) {
                 None => {
@@ -291,7 +289,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                     let t0 = self.t;
                     let (y0, f_start, ev_start) = (self.y, f0, ev);
                     let mut cut = if t_event > t0 {
-                        self.step(t0, &y0, &f_start, t_event - t0)
+                        self.step(t0, &y0, &f_start, t_event - t0).0
                     } else {
                         trial.clone()
                     };
@@ -369,16 +367,22 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         self.settle()
     }
 
-    fn step(&mut self, t0: f64, y0: &Full, f0: &Full, h: f64) -> rk::Step<7> {
+    /// One trial step in the current mode, with the evaluation at its end (the last stage is
+    /// evaluated there, so its forces come for free).
+    fn step(&mut self, t0: f64, y0: &Full, f0: &Full, h: f64) -> (rk::Step<7>, Evaluation) {
         let mode = self.mode;
         let mut count = 0;
+        let mut last = None;
         let mut f = |t: f64, y: &Full| {
             count += 1;
-            self.rhs(mode, t, y).0
+            let (d, e) = self.rhs(mode, t, y);
+            last = Some(e);
+            d
         };
         let s = rk::step(&mut f, t0, y0, f0, h, self.settings.rtol, &self.atol);
         self.evaluations += count;
-        s
+        let end = last.unwrap_or_else(|| self.rhs(mode, s.t1(), &s.y1).1);
+        (s, end)
     }
 
     /// The first guard that crosses within the step, and when.
@@ -432,6 +436,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         }
         self.t = step.t1();
         self.y = step.y1;
+        self.check_energy(&step.y1);
         self.tracker.observe_point(self.t, &self.y, ev1, self.mode);
     }
 
@@ -494,7 +499,10 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             / (2.0 * delta);
         let (stroke, rate) = (y[0] - y[2], y[1] - y[3]);
         let (d_stroke, d_rate) = (f[0] - f[2], f[1] - f[3]);
-        let strut_rate = if mode.is_locked() {
+        let strut_rate = if !self.tracker.first_stroke_open() {
+            // Only the first compression stroke's peak is wanted.
+            0.0
+        } else if mode.is_locked() {
             let ep = self.rhs(mode, t + delta, &(y + f * delta)).1;
             let em = self.rhs(mode, t - delta, &(y - f * delta)).1;
             (ep.forces.strut - em.forces.strut) / (2.0 * delta)
@@ -681,8 +689,9 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
     }
 
     fn record(&mut self, t: f64, y: &Full, ev: &Evaluation, event_point: bool) {
-        let residual = self.account(y).residual;
-        self.tracker.residual_max = self.tracker.residual_max.max(residual.abs());
+        if event_point {
+            self.check_energy(y);
+        }
         self.samples.push(Sample {
             time: t,
             upper_displacement: y[0],
@@ -703,6 +712,12 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             on_ground: self.on_ground,
             event_point,
         });
+    }
+
+    /// Track the largest energy residual, at step ends and event points.
+    fn check_energy(&mut self, y: &Full) {
+        let residual = self.account(y).residual;
+        self.tracker.residual_max = self.tracker.residual_max.max(residual.abs());
     }
 
     fn account(&self, y: &Full) -> EnergyAccount {
