@@ -47,39 +47,45 @@ fn landing(c: &mut Criterion) {
     group.finish();
 }
 
-/// 1000 scenarios: 40 sink speeds in 1-5 m/s by 25 yield stresses in 0-48 kPa.
-fn grid() -> Vec<Scenario> {
+/// 1000 scenarios: 40 sink speeds in 1-5 m/s by 25 yield stresses in 0-48 kPa, with the
+/// history sampled every `interval` [s].
+fn grid(interval: f64) -> Vec<Scenario> {
     let mut out = Vec::with_capacity(1000);
     for i in 0..40 {
         for j in 0..25 {
             let mut s = Scenario::default();
-            s.aircraft.sink_speed = 1.0 + 4.0 * i as f64 / 39.0;
-            s.control = ControlSpec::constant(48.0e3 * j as f64 / 24.0);
+            s.aircraft.sink_speed = 1.0 + 4.0 * f64::from(i) / 39.0;
+            s.control = ControlSpec::constant(48.0e3 * f64::from(j) / 24.0);
+            s.simulation.output_interval = interval;
             out.push(s);
         }
     }
     out
 }
 
+/// The grid serial and on two threads: with a design study's 10 ms history (the metrics come
+/// from located events, not from the history) and with the default 1 ms history.
 fn batch(c: &mut Criterion) {
-    let scenarios = grid();
     let peak = |s: &Scenario| {
         simulate_scenario(s)
             .map(|r| r.metrics.strut_force_max)
             .unwrap_or(f64::NAN)
     };
-    let mut group = c.benchmark_group("dynamics/batch_1000");
-    group.sample_size(10);
-    group.bench_function("serial", |b| {
-        b.iter(|| scenarios.iter().map(peak).sum::<f64>())
-    });
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(2)
         .build()
         .unwrap();
-    group.bench_function("parallel_2_threads", |b| {
-        b.iter(|| pool.install(|| scenarios.par_iter().map(peak).sum::<f64>()))
-    });
+    let mut group = c.benchmark_group("dynamics/batch_1000");
+    group.sample_size(10);
+    for (suffix, interval) in [("", 0.01), ("_1ms_history", 0.001)] {
+        let scenarios = grid(interval);
+        group.bench_function(format!("serial{suffix}"), |b| {
+            b.iter(|| scenarios.iter().map(peak).sum::<f64>())
+        });
+        group.bench_function(format!("parallel_2_threads{suffix}"), |b| {
+            b.iter(|| pool.install(|| scenarios.par_iter().map(peak).sum::<f64>()))
+        });
+    }
     group.finish();
 }
 

@@ -198,20 +198,28 @@ pub fn run(root: &Path) -> Result<()> {
             duration(median(root, id)?)
         ));
     }
-    let serial = median(root, "dynamics_batch_1000/serial")?;
-    let parallel = median(root, "dynamics_batch_1000/parallel_2_threads")?;
+    let mut speedups = Vec::new();
+    for suffix in ["", "_1ms_history"] {
+        let serial = median(root, &format!("dynamics_batch_1000/serial{suffix}"))?;
+        let parallel = median(
+            root,
+            &format!("dynamics_batch_1000/parallel_2_threads{suffix}"),
+        )?;
+        md.push_str(&format!(
+            "| `dynamics/batch_1000/serial{suffix}` | {} |\n",
+            duration(serial)
+        ));
+        md.push_str(&format!(
+            "| `dynamics/batch_1000/parallel_2_threads{suffix}` | {} |\n",
+            duration(parallel)
+        ));
+        speedups.push(serial / parallel);
+    }
     md.push_str(&format!(
-        "| `dynamics/batch_1000/serial` | {} |\n",
-        duration(serial)
-    ));
-    md.push_str(&format!(
-        "| `dynamics/batch_1000/parallel_2_threads` | {} |\n",
-        duration(parallel)
-    ));
-    md.push_str(&format!(
-        "\nOne reference landing (1 s simulated, every event located, default tolerances rtol 1e-7,\natol 1e-9): {} (target <= 200 µs). The 1000-landing grid (40 sink speeds in 1-5 m/s by 25 yield\nstresses in 0-48 kPa) runs {:.2}x faster on 2 threads than on 1 (target >= 1.8x).\n\n",
+        "\nOne reference landing (1 s simulated, every event located, default tolerances rtol 1e-7,\natol 1e-9, 1 ms history): {} (target <= 200 µs).\n\nThe 1000-landing grid (40 sink speeds in 1-5 m/s by 25 yield stresses in 0-48 kPa) runs {:.2}x\nfaster on 2 threads than on 1 with a design study's 10 ms history (target >= 1.8x), and {:.2}x with\nthe default 1 ms history (each landing then allocates and fills a history of about 130 kB).\n\n",
         duration(landing),
-        serial / parallel
+        speedups[0],
+        speedups[1]
     ));
 
     md.push_str("## Against SciPy\n\n");

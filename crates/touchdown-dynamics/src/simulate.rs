@@ -118,7 +118,11 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             mode: Mode::LockedTop,
             on_ground: true,
             impact_loss: 0.0,
-            samples: Vec::new(),
+            // One allocation for the whole history: regrowing it costs copies and, for a
+            // history this size, page mappings that serialise parallel runs.
+            samples: Vec::with_capacity(
+                (settings.duration / settings.output_interval) as usize + 64,
+            ),
             events: Vec::new(),
             next_output: 0,
             tracker: Tracker {
