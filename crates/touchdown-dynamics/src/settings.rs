@@ -1,5 +1,8 @@
 //! Integration settings and the solver's errors.
 
+/// The most history samples a run may ask for (duration / output interval).
+const MAX_SAMPLES: f64 = 1.0e6;
+
 /// How a landing is integrated and sampled.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Settings {
@@ -56,7 +59,8 @@ impl Settings {
         if self.rtol < 1e-14 {
             return bad("rtol", self.rtol);
         }
-        if self.duration / self.output_interval > 1.0e7 {
+        // A million samples (about 130 MB of history) is the most one run keeps.
+        if self.duration / self.output_interval > MAX_SAMPLES {
             return bad("output_interval", self.output_interval);
         }
         if self.max_steps == 0 {
