@@ -120,6 +120,7 @@ pub fn run(root: &Path) -> Result<()> {
     md.push_str(&format!("Machine: {}.\n\n", machine()));
 
     md.push_str("## The Buckingham root: solvers across Bingham numbers\n\n");
+    md.push_str("`cargo bench -p touchdown-benches --bench valve -- valve/bingham_root` (the accuracy is printed\nfirst and written to `target/criterion/valve_accuracy.json`).\n\n");
     md.push_str("`valve/bingham_root/<solver>/Bn=<Bn>`, with F_μ = 1 kN and F_τ = Bn · F_μ. Accuracy is the worst\n");
     md.push_str(
         "relative error against the exactly rounded root (bisection with the cubic's sign in\n",
@@ -169,7 +170,20 @@ pub fn run(root: &Path) -> Result<()> {
     ));
 
     md.push_str(
-        "## Forces and right-hand side per evaluation\n\n| benchmark | median |\n|---|---:|\n",
+        "## Forces and right-hand side per evaluation
+
+",
+    );
+    md.push_str(
+        "`cargo bench -p touchdown-benches --bench valve -- valve/force` and
+`cargo bench -p touchdown-benches --bench landing -- dynamics/evaluate`.
+
+",
+    );
+    md.push_str(
+        "| benchmark | median |
+|---|---:|
+",
     );
     for id in [
         "valve_force/mr_bingham_25kPa",
@@ -186,7 +200,9 @@ pub fn run(root: &Path) -> Result<()> {
         ));
     }
 
-    md.push_str("\n## Whole landings\n\n| benchmark | median |\n|---|---:|\n");
+    md.push_str("\n## Whole landings\n\n");
+    md.push_str("`cargo bench -p touchdown-benches --bench landing -- dynamics/landing` and `-- dynamics/batch_1000`.\n\n");
+    md.push_str("| benchmark | median |\n|---|---:|\n");
     let landing = median(root, "dynamics_landing/reference_25kPa_1s")?;
     for id in [
         "dynamics_landing/reference_25kPa_1s",
@@ -223,6 +239,7 @@ pub fn run(root: &Path) -> Result<()> {
     ));
 
     md.push_str("## Against SciPy\n\n");
+    md.push_str("`python3 benches/scipy/baseline.py scenarios/reference-25kpa.toml --repeat 7 --rtol 1e-7 --atol 1e-9`\n(needs `pip install scipy`; `cargo xtask bench` installs it when missing).\n\n");
     md.push_str("`benches/scipy/baseline.py` integrates the same model (the same modes, guards and impacts, each switch a\n");
     md.push_str("terminal `solve_ivp` event with a restart) with `solve_ivp(method=\"RK45\")` at the same tolerances\n");
     md.push_str(&format!(
