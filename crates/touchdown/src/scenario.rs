@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 use touchdown_control::{Actuated, Actuator, Constant, ForceTarget, Hook, Off, Switching};
-use touchdown_core::{Control, Damper, GasSpring, Lift, ParamError, Rheology, Tyre};
+use touchdown_core::{Control, Damper, Lift, ParamError, Rheology};
 use touchdown_dynamics::{Aircraft, Gear, Settings};
 use touchdown_gas::Polytropic;
 use touchdown_lift::{ConstantLift, TableLift, TanhLift};
@@ -24,8 +24,9 @@ pub const DEFAULT_HOOK_SAMPLE_RATE: f64 = 1000.0;
 pub const DEFAULT_SCENARIO: &str = include_str!("default.toml");
 
 /// A gear whose parts were chosen at run time.
-pub type DynGear =
-    Gear<Box<dyn GasSpring>, Box<dyn Damper>, Box<dyn Tyre>, Box<dyn Lift>, Box<dyn Control>>;
+/// The gas spring and the tyre have one model each, so they stay concrete (and inline into
+/// the right-hand side); the valve, lift and control law are chosen at run time.
+pub type DynGear = Gear<Polytropic, Box<dyn Damper>, LinearTyre, Box<dyn Lift>, Box<dyn Control>>;
 
 /// A landing scenario, as read from TOML.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -536,19 +537,12 @@ impl Scenario {
         let damper = self.damper()?;
         let control = self.control(&aircraft)?;
         let t = &self.tyre;
-        let tyre: Box<dyn Tyre> = match t.model {
+        let tyre = match t.model {
             TyreModel::Linear => {
-                Box::new(LinearTyre::new(t.stiffness, t.damping, t.tension).map_err(invalid)?)
+                LinearTyre::new(t.stiffness, t.damping, t.tension).map_err(invalid)?
             }
         };
-        Ok(Gear::new(
-            aircraft,
-            Box::new(gas) as Box<dyn GasSpring>,
-            damper,
-            tyre,
-            lift,
-            control,
-        ))
+        Ok(Gear::new(aircraft, gas, damper, tyre, lift, control))
     }
 
     /// The valve (a fresh one each call: the force-targeting law needs its own).
