@@ -276,6 +276,12 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                     f0 = trial.f1;
                     ev = ev1;
                     guards = new_guards;
+                    // A guard that has risen clear of its slack now counts from zero.
+                    for (offset, (kind, value)) in offsets.iter_mut().zip(guards) {
+                        if value > self.slack(kind) {
+                            *offset = 0.0;
+                        }
+                    }
                     if limit < duration && (self.t - limit).abs() <= 1e-12 * limit.max(1.0) {
                         // A breakpoint or sample instant: the applied yield stress may jump.
                         self.t = limit;
@@ -542,7 +548,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             }
             Guard::RateZero => {
                 let was = self.mode;
-                self.lock_velocities(false);
+                self.lock_velocities();
                 let compressing = was == Mode::Stroking(Direction::Compression);
                 let (_, e) = self.rhs(Mode::Stuck, self.t, &self.y);
                 let load = e.forces.locking - e.forces.gas;
@@ -573,7 +579,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 };
                 // Pre-impact sample, then the plastic impact: momentum kept, relative motion lost.
                 self.record(self.t, &self.y.clone(), ev, true);
-                self.lock_velocities(true);
+                self.lock_velocities();
                 let stroke = if mode == Mode::LockedTop {
                     0.0
                 } else {
@@ -602,17 +608,15 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         self.tracker.end_first_stroke(self.t, &self.y, gas);
     }
 
-    /// Give both masses their common, momentum-weighted velocity; books the kinetic energy
-    /// lost (an impact) or checks it is negligible (a stick at zero rate).
-    fn lock_velocities(&mut self, impact: bool) {
+    /// Give both masses their common, momentum-weighted velocity, booking the kinetic energy
+    /// of their relative motion as lost: all of it at an impact on a stop, a round-off amount
+    /// at a stick (the rate is zero there to the event tolerance).
+    fn lock_velocities(&mut self) {
         let a = self.gear.aircraft();
         let (m_u, m_l) = (a.upper_mass(), a.lower_mass());
         let v = (m_u * self.y[1] + m_l * self.y[3]) / a.total_mass();
         let rate = self.y[1] - self.y[3];
-        let loss = 0.5 * a.reduced_mass() * rate * rate;
-        if impact || loss > 0.0 {
-            self.impact_loss += loss;
-        }
+        self.impact_loss += 0.5 * a.reduced_mass() * rate * rate;
         self.y[1] = v;
         self.y[3] = v;
     }
