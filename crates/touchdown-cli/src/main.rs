@@ -303,13 +303,13 @@ fn plots(runs: &[(&str, &Simulation)]) -> Result<Vec<(String, String)>, Failure>
         }
         velocities.push(series(
             run,
-            &tag(name, "upper ẋ_u"),
+            &tag(name, "upper v_u"),
             |s| s.time,
             |s| s.upper_velocity,
         ));
         if single {
-            velocities.push(series(run, "lower ẋ_l", |s| s.time, |s| s.lower_velocity));
-            velocities.push(series(run, "stroke rate ṡ", |s| s.time, |s| s.stroke_rate));
+            velocities.push(series(run, "lower v_l", |s| s.time, |s| s.lower_velocity));
+            velocities.push(series(run, "stroke rate", |s| s.time, |s| s.stroke_rate));
         }
         forces.push(series(
             run,
