@@ -15,7 +15,7 @@ use clap::{Parser, Subcommand};
 use touchdown::{DEFAULT_SCENARIO, Scenario, Simulation};
 
 use crate::output::Bundle;
-use crate::plot::{Curve, chart, series};
+use crate::plot::{chart, series};
 
 #[derive(Parser)]
 #[command(
@@ -270,102 +270,100 @@ fn pretty(v: &serde_json::Value) -> Result<String, Failure> {
         .map_err(|e| Failure::input(e.to_string()))
 }
 
-/// The four charts of one or several labelled runs: displacements, velocities, forces
-/// against time, and strut force against stroke.
-fn plots(runs: &[(&str, &Simulation)]) -> Result<Vec<(String, String)>, Failure> {
-    let tag = |run: &str, what: &str| {
-        if run.is_empty() {
-            what.to_string()
-        } else {
-            format!("{what} ({run})")
-        }
-    };
-    let single = runs.len() == 1;
-    let mut displacements = Vec::new();
-    let mut velocities = Vec::new();
-    let mut forces = Vec::new();
-    let mut load_stroke = Vec::new();
-    for (name, run) in runs {
-        displacements.push(series(
-            run,
-            &tag(name, "upper x_u"),
-            |s| s.time,
-            |s| s.upper_displacement,
-        ));
-        if single {
-            displacements.push(series(
-                run,
-                "lower x_l",
-                |s| s.time,
-                |s| s.lower_displacement,
-            ));
-            displacements.push(series(run, "stroke s", |s| s.time, |s| s.stroke));
-        }
-        velocities.push(series(
-            run,
-            &tag(name, "upper v_u"),
-            |s| s.time,
-            |s| s.upper_velocity,
-        ));
-        if single {
-            velocities.push(series(run, "lower v_l", |s| s.time, |s| s.lower_velocity));
-            velocities.push(series(run, "stroke rate", |s| s.time, |s| s.stroke_rate));
-        }
-        forces.push(series(
-            run,
-            &tag(name, "strut F_s"),
-            |s| s.time,
-            |s| s.strut_force,
-        ));
-        forces.push(series(
-            run,
-            &tag(name, "tyre F_t"),
-            |s| s.time,
-            |s| s.tyre_force,
-        ));
-        if single {
-            forces.push(series(run, "gas F_g", |s| s.time, |s| s.gas_force));
-            forces.push(series(
-                run,
-                "hydraulic F_h",
-                |s| s.time,
-                |s| s.hydraulic_force,
-            ));
-        }
-        load_stroke.push(first_stroke_curve(run, &tag(name, "strut force")));
-    }
-    let render = |file: &str, title: &str, x: &str, y: &str, curves: &[Curve]| {
-        chart(title, x, y, curves)
-            .map(|svg| (file.to_string(), svg))
-            .map_err(|e| Failure::input(format!("plot {file}: {e}")))
-    };
-    Ok(vec![
-        render(
-            "displacements.svg",
-            "Displacements (positive down)",
-            "time [s]",
-            "displacement [m]",
-            &displacements,
-        )?,
-        render(
-            "velocities.svg",
-            "Velocities (positive down)",
-            "time [s]",
-            "velocity [m/s]",
-            &velocities,
-        )?,
-        render("forces.svg", "Forces", "time [s]", "force [N]", &forces)?,
-        render(
-            "load-stroke.svg",
-            "Load-stroke diagram",
-            "stroke [m]",
-            "strut force [N]",
-            &load_stroke,
-        )?,
-    ])
+/// A quantity of a sample, for plotting.
+type Quantity = fn(&touchdown::dynamics::Sample) -> f64;
+
+/// One chart: file, title, axis labels, x quantity, the curves drawn for every run and the
+/// curves drawn only when there is a single run.
+struct ChartSpec {
+    file: &'static str,
+    title: &'static str,
+    x_label: &'static str,
+    y_label: &'static str,
+    x: Quantity,
+    every_run: &'static [(&'static str, Quantity)],
+    single_run: &'static [(&'static str, Quantity)],
 }
 
-/// Strut force against stroke over the whole run (the load-stroke loop).
-fn first_stroke_curve(run: &Simulation, label: &str) -> Curve {
-    series(run, label, |s| s.stroke, |s| s.strut_force)
+const CHARTS: [ChartSpec; 4] = [
+    ChartSpec {
+        file: "displacements.svg",
+        title: "Displacements (positive down)",
+        x_label: "time [s]",
+        y_label: "displacement [m]",
+        x: |s| s.time,
+        every_run: &[("upper x_u", |s| s.upper_displacement)],
+        single_run: &[
+            ("lower x_l", |s| s.lower_displacement),
+            ("stroke s", |s| s.stroke),
+        ],
+    },
+    ChartSpec {
+        file: "velocities.svg",
+        title: "Velocities (positive down)",
+        x_label: "time [s]",
+        y_label: "velocity [m/s]",
+        x: |s| s.time,
+        every_run: &[("upper v_u", |s| s.upper_velocity)],
+        single_run: &[
+            ("lower v_l", |s| s.lower_velocity),
+            ("stroke rate", |s| s.stroke_rate),
+        ],
+    },
+    ChartSpec {
+        file: "forces.svg",
+        title: "Forces",
+        x_label: "time [s]",
+        y_label: "force [N]",
+        x: |s| s.time,
+        every_run: &[
+            ("strut F_s", |s| s.strut_force),
+            ("tyre F_t", |s| s.tyre_force),
+        ],
+        single_run: &[
+            ("gas F_g", |s| s.gas_force),
+            ("hydraulic F_h", |s| s.hydraulic_force),
+        ],
+    },
+    ChartSpec {
+        file: "load-stroke.svg",
+        title: "Load-stroke diagram",
+        x_label: "stroke [m]",
+        y_label: "strut force [N]",
+        x: |s| s.stroke,
+        every_run: &[("strut force", |s| s.strut_force)],
+        single_run: &[],
+    },
+];
+
+/// The charts of one or several labelled runs: displacements, velocities, forces against
+/// time, and strut force against stroke (the load-stroke loop).
+fn plots(runs: &[(&str, &Simulation)]) -> Result<Vec<(String, String)>, Failure> {
+    let single = runs.len() == 1;
+    CHARTS
+        .iter()
+        .map(|spec| {
+            let mut curves = Vec::new();
+            for (name, run) in runs {
+                for (what, y) in spec.every_run {
+                    let label = if name.is_empty() {
+                        what.to_string()
+                    } else {
+                        format!("{what} ({name})")
+                    };
+                    curves.push(series(run, &label, spec.x, y));
+                }
+                if single {
+                    curves.extend(
+                        spec.single_run
+                            .iter()
+                            .map(|(what, y)| series(run, what, spec.x, y)),
+                    );
+                }
+            }
+            chart(spec.title, spec.x_label, spec.y_label, &curves)
+                .map(|svg| (spec.file.to_string(), svg))
+                .map_err(|e| Failure::input(format!("plot {}: {e}", spec.file)))
+        })
+        .collect()
 }
