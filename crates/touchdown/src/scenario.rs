@@ -25,8 +25,15 @@ pub const DEFAULT_SCENARIO: &str = include_str!("default.toml");
 
 /// A gear whose parts were chosen at run time.
 /// The gas spring and the tyre have one model each, so they stay concrete (and inline into
-/// the right-hand side); the valve, lift and control law are chosen at run time.
-pub type DynGear = Gear<Polytropic, Box<dyn Damper>, LinearTyre, Box<dyn Lift>, Box<dyn Control>>;
+/// the right-hand side); the valve, lift and control law are chosen at run time. A built gear
+/// is `Send + Sync`: design studies may share or move gears across threads.
+pub type DynGear = Gear<
+    Polytropic,
+    Box<dyn Damper + Send + Sync>,
+    LinearTyre,
+    Box<dyn Lift + Send + Sync>,
+    Box<dyn Control + Send + Sync>,
+>;
 
 /// A landing scenario, as read from TOML.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -501,7 +508,7 @@ impl Scenario {
             Aircraft::new(a.upper_mass, a.lower_mass, a.sink_speed, a.gravity).map_err(invalid)?;
         let weight = aircraft.total_weight();
         let l = &self.lift;
-        let lift: Box<dyn Lift> = match l.model {
+        let lift: Box<dyn Lift + Send + Sync> = match l.model {
             LiftModel::Seed => {
                 keys(
                     "seed",
@@ -546,9 +553,9 @@ impl Scenario {
     }
 
     /// The valve (a fresh one each call: the force-targeting law needs its own).
-    fn damper(&self) -> Result<Box<dyn Damper>, Error> {
+    fn damper(&self) -> Result<Box<dyn Damper + Send + Sync>, Error> {
         let v = &self.valve;
-        let damper: Box<dyn Damper> = match v.model {
+        let damper: Box<dyn Damper + Send + Sync> = match v.model {
             ValveModel::Mr => {
                 keys(
                     "mr",
@@ -566,7 +573,7 @@ impl Scenario {
                     key: "fluid",
                     reason: "the MR valve (valve.model = \"mr\") needs a [fluid] section".into(),
                 })?;
-                let rheology: Box<dyn Rheology> = match fluid.model {
+                let rheology: Box<dyn Rheology + Send + Sync> = match fluid.model {
                     FluidModel::Newtonian => {
                         keys(
                             "newtonian",
@@ -636,7 +643,7 @@ impl Scenario {
     /// The control law with its actuator. Hooks and force targeting always run through the
     /// actuator (they need its τ_max); a constant yield stress only when an actuator key is
     /// given, so that it is applied exactly otherwise.
-    fn control(&self, aircraft: &Aircraft) -> Result<Box<dyn Control>, Error> {
+    fn control(&self, aircraft: &Aircraft) -> Result<Box<dyn Control + Send + Sync>, Error> {
         let c = &self.control;
         let model = c.model;
         let name = self.control_model_name();
@@ -679,7 +686,7 @@ impl Scenario {
             Some(SwitchingSpec::OnOff) => Switching::OnOff,
             _ => Switching::Continuous,
         };
-        let control: Box<dyn Control> = match model {
+        let control: Box<dyn Control + Send + Sync> = match model {
             ControlModel::Off => Box::new(Off),
             ControlModel::Constant => {
                 let tau = need("control.yield_stress", name, c.yield_stress)?;
@@ -876,6 +883,12 @@ mod tests {
         assert_eq!(s.control, ControlSpec::constant(25_000.0));
         // Round trip through TOML.
         assert_eq!(Scenario::from_toml(&s.to_toml()).unwrap(), s);
+    }
+
+    #[test]
+    fn built_gears_cross_threads() {
+        fn shareable<T: Send + Sync>(_: &T) {}
+        shareable(&Scenario::default().gear().unwrap());
     }
 
     #[test]
