@@ -62,6 +62,13 @@ impl Rheology for Bingham {
 /// cancellation near the plug limit) when the yield stress does. Both functions are convex and
 /// monotone on `[0, 1]`; from starting points within 6 % of the root, Halley's method reaches
 /// full precision in at most three iterations.
+///
+/// Why not a general cubic solver: `roots::find_roots_cubic` on the cubic in `P` (leading
+/// coefficient 1) is two to four times slower and loses digits near the plug limit (worst
+/// relative error 1.1e-12, BENCHMARKS.md), and in a scaled form such as
+/// `Bn x³ - (3 Bn + 1) x + 2 Bn = 0` its leading coefficient vanishes with `Bn`: it only tests
+/// for an exact zero, so a tiny one goes through its general formula and divides by it. The
+/// unpolished trigonometric closed form is as slow and loses four digits at the limits.
 pub fn buckingham_root(p_tau: f64, p_mu: f64) -> f64 {
     let p_tau = p_tau.max(0.0);
     let p_mu = p_mu.max(0.0);
