@@ -68,7 +68,8 @@ impl Rheology for Bingham {
 /// relative error 1.1e-12, BENCHMARKS.md), and in a scaled form such as
 /// `Bn x³ - (3 Bn + 1) x + 2 Bn = 0` its leading coefficient vanishes with `Bn`: it only tests
 /// for an exact zero, so a tiny one goes through its general formula and divides by it. The
-/// unpolished trigonometric closed form is as slow and loses four digits at the limits.
+/// unpolished trigonometric closed form is as slow and keeps only about four digits at the
+/// limits (worst relative error 2.3e-4).
 pub fn buckingham_root(p_tau: f64, p_mu: f64) -> f64 {
     let p_tau = p_tau.max(0.0);
     let p_mu = p_mu.max(0.0);
