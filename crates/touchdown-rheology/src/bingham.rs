@@ -106,6 +106,11 @@ fn plug_fraction(beta: f64) -> f64 {
     // Root of the linear part, refined once by fixed point; within 6 % of the root.
     let mut x = 2.0 / a;
     x = 2.0 / (a - x * x);
+    // The fixed point x = 2 / (a - x²) contracts by about x³ per step: from x₀ = 2/a (relative
+    // error about x³/2) one step leaves about x⁶, below an ulp once x < 1e-3 (Bn < 5e-4).
+    if x < 1e-3 {
+        return x;
+    }
     for _ in 0..MAX_ITERATIONS {
         let f = (x * x - a) * x + 2.0;
         let df = 3.0 * x * x - a;
