@@ -336,3 +336,54 @@ fn missing_file_and_unwritable_folder_are_refused() {
     assert_eq!(touchdown(&["run", "--bogus"]).status.code(), Some(2));
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn compare_tabulates_several_laws_and_refuses_a_bad_one() {
+    let dir = scratch("laws");
+    let out = dir.join("laws");
+    let o = touchdown(&[
+        "compare",
+        "--out",
+        s(&out),
+        "--control",
+        r#"model = "skyhook", gain = 2e3, switching = "on-off""#,
+        "--control",
+        r#"model = "force-target""#,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8(o.stdout).unwrap();
+    for column in [
+        "inactive",
+        "25 kPa",
+        "skyhook on-off, 1000 Hz",
+        "force-target",
+        "rebound speed",
+    ] {
+        assert!(stdout.contains(column), "{column} not in {stdout}");
+    }
+    let c = read_json(&out.join("compare.json"));
+    let runs = c["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 4);
+    assert_eq!(runs[2]["control"]["model"], "skyhook");
+    assert!(
+        runs.iter()
+            .all(|r| r["rebound_speed"].as_f64().unwrap() > 0.0)
+    );
+    // A law missing its gain: exit 2, the key named, nothing written.
+    let bad = dir.join("bad");
+    let o = touchdown(&[
+        "compare",
+        "--out",
+        s(&bad),
+        "--control",
+        r#"model = "skyhook""#,
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("control.gain"));
+    assert!(!bad.exists());
+    // Not TOML at all.
+    let o = touchdown(&["compare", "--out", s(&bad), "--control", "skyhook please"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!bad.exists());
+    let _ = std::fs::remove_dir_all(dir);
+}
