@@ -202,3 +202,34 @@ fn a_brief_stick_early_in_the_stroke_does_not_end_it() {
     assert!(end > 0.15, "first stroke ended at {end}");
     assert!(sim.metrics.strut_force_max > 20.0e3, "{:?}", sim.metrics);
 }
+
+/// Regression: when an event falls on a breakpoint (here the fail-safe time), the breakpoint
+/// used to stay pending and the step size collapsed to zero there.
+#[test]
+fn an_event_on_a_breakpoint_does_not_stall_the_solve() {
+    let mut scenario =
+        with_control(r#"model = "constant", yield_stress = 59707.54, fail_time = 0.12"#);
+    scenario.aircraft.sink_speed = 0.8880681394544923;
+    scenario.aircraft.upper_mass = 2345.4852827828454;
+    scenario.aircraft.lower_mass = 86.82769982373216;
+    let sim = touchdown::simulate(&scenario).unwrap();
+    assert!(
+        sim.samples
+            .iter()
+            .filter(|s| s.time >= 0.12)
+            .all(|s| s.yield_stress.to_bits() == 0)
+    );
+}
+
+/// Regression: the force target switches to τ_max when the aircraft stops sinking; run
+/// continuously it chattered there until the step bound (500 000 steps). It runs sampled.
+#[test]
+fn the_force_target_does_not_chatter_where_the_sink_stops() {
+    let mut scenario = with_control(r#"model = "force-target", stroke_margin = 0.01"#);
+    scenario.aircraft.sink_speed = 1.4435579767958233;
+    scenario.aircraft.upper_mass = 2408.5890675614796;
+    scenario.aircraft.lower_mass = 51.570941007124034;
+    assert_eq!(scenario.control.effective_sample_rate(), Some(1000.0));
+    let sim = touchdown::simulate(&scenario).unwrap();
+    assert!(sim.steps < 20_000, "{} steps", sim.steps);
+}

@@ -248,6 +248,19 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 });
             }
             let limit = self.next_stop();
+            if limit < duration && limit - self.t <= 1e-12 * limit.max(1.0) {
+                // At a breakpoint or sample instant (reached by a step or by an event there):
+                // the applied yield stress may jump.
+                self.t = limit;
+                self.arrive_at_stop()?;
+                let (f, e) = self.rhs(self.mode, self.t, &self.y);
+                self.evaluations += 1;
+                f0 = f;
+                ev = e;
+                guards = self.guards(self.mode, self.on_ground, &self.y, &ev);
+                offsets = self.offsets(&guards);
+                continue;
+            }
             let h_try = h.min(limit - self.t).min(self.settings.max_step);
             let min_step = 1e-13 * self.t.abs().max(duration);
             if h_try < min_step && limit - self.t > min_step {
@@ -281,17 +294,6 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                         if value > self.slack(kind) {
                             *offset = 0.0;
                         }
-                    }
-                    if limit < duration && (self.t - limit).abs() <= 1e-12 * limit.max(1.0) {
-                        // A breakpoint or sample instant: the applied yield stress may jump.
-                        self.t = limit;
-                        self.arrive_at_stop()?;
-                        let (f, e) = self.rhs(self.mode, self.t, &self.y);
-                        self.evaluations += 1;
-                        f0 = f;
-                        ev = e;
-                        guards = self.guards(self.mode, self.on_ground, &self.y, &ev);
-                        offsets = self.offsets(&guards);
                     }
                 }
                 Some((slot, t_event)) => {

@@ -17,8 +17,8 @@ use crate::Error;
 /// gives about 44 kPa.
 pub const DEFAULT_MAX_FIELD: f64 = 250.0e3;
 
-/// The sample rate of the hook laws when none is given [Hz].
-pub const DEFAULT_HOOK_SAMPLE_RATE: f64 = 1000.0;
+/// The sample rate of the switching laws (hooks, force target) when none is given [Hz].
+pub const DEFAULT_SWITCHING_SAMPLE_RATE: f64 = 1000.0;
 
 /// The embedded default scenario: the reference gear with a constant 25 kPa yield stress.
 pub const DEFAULT_SCENARIO: &str = include_str!("default.toml");
@@ -288,20 +288,29 @@ impl ControlSpec {
         if let Some(t) = self.time_constant.filter(|&t| t > 0.0) {
             label.push_str(&format!(", lag {:.0} ms", t * 1e3));
         }
-        let hook = matches!(
-            self.model,
-            ControlModel::Skyhook | ControlModel::Groundhook | ControlModel::Hybrid
-        );
-        if let Some(f) = self
-            .sample_rate
-            .or(hook.then_some(DEFAULT_HOOK_SAMPLE_RATE))
-        {
+        if let Some(f) = self.effective_sample_rate() {
             label.push_str(&format!(", {f:.0} Hz"));
         }
         if let Some(t) = self.fail_time {
             label.push_str(&format!(", fails at {t} s"));
         }
         label
+    }
+
+    /// The sample rate [Hz] the law runs at: the one given, else the default of the laws that
+    /// switch on the sign of a measured velocity (the hooks on `v ṡ`, the force target on
+    /// `v_u`). Continuous, such a switch has no solution where the velocity is zero but a
+    /// sliding mode the integrator would chatter on, so they run as digital controllers.
+    pub fn effective_sample_rate(&self) -> Option<f64> {
+        let switching = matches!(
+            self.model,
+            ControlModel::Skyhook
+                | ControlModel::Groundhook
+                | ControlModel::Hybrid
+                | ControlModel::ForceTarget
+        );
+        self.sample_rate
+            .or(switching.then_some(DEFAULT_SWITCHING_SAMPLE_RATE))
     }
 
     fn has_actuator_keys(&self) -> bool {
@@ -770,13 +779,7 @@ impl Scenario {
                 DEFAULT_MAX_FIELD
             }
         };
-        // The hook laws switch on the sign of v ṡ, which has no continuous-time solution at
-        // ṡ = 0 (the strut would chatter in a sliding mode): they run as digital controllers.
-        let hook = matches!(
-            c.model,
-            ControlModel::Skyhook | ControlModel::Groundhook | ControlModel::Hybrid
-        );
-        let sample_rate = c.sample_rate.or(hook.then_some(DEFAULT_HOOK_SAMPLE_RATE));
+        let sample_rate = c.effective_sample_rate();
         Actuator::new(
             curve,
             max_field,
