@@ -162,7 +162,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         } else {
             ev.forces.hydraulic * rate
         };
-        let full = Full::from_column_slice(&[
+        let full = Full::from([
             d[0],
             d[1],
             d[2],
