@@ -233,3 +233,36 @@ fn the_force_target_does_not_chatter_where_the_sink_stops() {
     let sim = touchdown::simulate(&scenario).unwrap();
     assert!(sim.steps < 20_000, "{} steps", sim.steps);
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 24, ..Default::default() })]
+
+    /// Every law (sampled at 200 Hz-5 kHz, with or without a lag, with a fail-safe time in
+    /// 0-0.5 s) over sink speeds 0.3-6 m/s, sprung masses 300-5000 kg and unsprung 5-200 kg:
+    /// the solve ends, the yield stress stays in [0, τ_max], the energy account closes.
+    #[test]
+    fn laws_over_physical_ranges(
+        law in 0usize..6, v0 in 0.3..6.0_f64, m_u in 300.0..5000.0_f64, m_l in 5.0..200.0_f64,
+        rate in proptest::sample::select(vec![200.0, 1000.0, 5000.0]), lag in 0.0..0.01_f64,
+        fail in 0.0..0.5_f64, gain in 100.0..3.0e4_f64,
+    ) {
+        let keys = match law {
+            0 => format!(r#"model = "skyhook", gain = {gain}, sample_rate = {rate}, time_constant = {lag}"#),
+            1 => format!(r#"model = "groundhook", gain = {gain}, switching = "on-off", sample_rate = {rate}"#),
+            2 => format!(r#"model = "hybrid", gain = {gain}, alpha = 0.5, fail_time = {fail}"#),
+            3 => format!(r#"model = "force-target", sample_rate = {rate}, time_constant = {lag}"#),
+            4 => format!(r#"model = "constant", yield_stress = 3e4, sample_rate = {rate}, time_constant = {lag}, fail_time = {fail}"#),
+            _ => r#"model = "off""#.to_string(),
+        };
+        let mut scenario = with_control(&keys);
+        scenario.aircraft.sink_speed = v0;
+        scenario.aircraft.upper_mass = m_u;
+        scenario.aircraft.lower_mass = m_l;
+        let sim = touchdown::simulate(&scenario).unwrap();
+        proptest::prop_assert!(sim.metrics.energy_residual_max < 1e-6, "{keys}: {:?}", sim.metrics);
+        for s in &sim.samples {
+            proptest::prop_assert!((0.0..=tau_max()).contains(&s.yield_stress), "{keys}: {}", s.yield_stress);
+            proptest::prop_assert!(s.strut_force.is_finite() && s.stroke <= 0.3 + 1e-9);
+        }
+    }
+}
