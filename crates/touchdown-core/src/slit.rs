@@ -17,31 +17,39 @@ pub struct Slit {
 impl Slit {
     /// A slit of `width` [m], `height` [m] and `length` [m], all positive and finite.
     pub fn new(width: f64, height: f64, length: f64) -> Result<Self, ParamError> {
-        Ok(Self::from_checked(
+        Self::from_checked(
             check_positive("slit width", width)?,
             check_positive("slit height", height)?,
             check_positive("slit length", length)?,
-        ))
+        )
     }
 
     /// The annular gap of mean diameter `diameter` [m] and gap `gap` [m] as a slit of width π d.
     pub fn annulus(diameter: f64, gap: f64, length: f64) -> Result<Self, ParamError> {
         check_positive("valve diameter", diameter)?;
-        Ok(Self::from_checked(
+        Self::from_checked(
             std::f64::consts::PI * diameter,
             check_positive("gap", gap)?,
             check_positive("length", length)?,
-        ))
+        )
     }
 
-    fn from_checked(width: f64, height: f64, length: f64) -> Self {
+    /// A slit from positive dimensions, refused when its Poiseuille resistance is not a
+    /// finite positive number (a gap or width so small that it overflows, say).
+    fn from_checked(width: f64, height: f64, length: f64) -> Result<Self, ParamError> {
         let resistance = 12.0 * length / (width * height.powi(3));
-        Self {
+        if !(resistance.is_finite() && resistance > 0.0) {
+            return Err(ParamError::NotFinite {
+                name: "slit resistance 12 l / (b h³)",
+                value: resistance,
+            });
+        }
+        Ok(Self {
             width,
             height,
             length,
             resistance,
-        }
+        })
     }
 
     /// Width `b` [m].
@@ -80,5 +88,10 @@ mod tests {
         );
         assert!(Slit::annulus(0.05, 0.0, 0.024).is_err());
         assert!(Slit::new(1.0, 1.0, f64::NAN).is_err());
+        // Positive but so narrow that 12 l / (b h³) overflows.
+        assert!(matches!(
+            Slit::annulus(1e-300, 1e-5, 0.024),
+            Err(ParamError::NotFinite { .. })
+        ));
     }
 }

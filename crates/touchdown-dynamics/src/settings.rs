@@ -59,6 +59,10 @@ impl Settings {
         if self.rtol < 1e-14 {
             return bad("rtol", self.rtol);
         }
+        // Below this no step in double precision can meet it.
+        if self.atol < 1e-15 {
+            return bad("atol", self.atol);
+        }
         // A million samples (about 130 MB of history) is the most one run keeps.
         if self.duration / self.output_interval > MAX_SAMPLES {
             return bad("output_interval", self.output_interval);

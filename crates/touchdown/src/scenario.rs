@@ -847,6 +847,7 @@ fn scenario_key(e: &ParamError) -> &'static str {
         "active length" => "valve.active_length",
         "gap" => "valve.gap",
         "valve diameter" => "valve.diameter",
+        "slit resistance 12 l / (b h³)" => "valve.gap",
         "orifice area" => "valve.area",
         "recoil area" => "valve.recoil_area",
         "discharge coefficient" => "valve.discharge_coefficient",
