@@ -81,23 +81,23 @@ fn bingham_root(c: &mut Criterion) {
 
 fn valve_force(c: &mut Criterion) {
     let mut group = c.benchmark_group("valve/force");
-    let geometry = (0.0165, 0.024, 0.024, 0.0078, 0.05);
+    // The seed's valve geometry, with either fluid.
     let bingham = MrValve::new(
         Bingham::new(0.1).unwrap(),
-        geometry.0,
-        geometry.1,
-        geometry.2,
-        geometry.3,
-        geometry.4,
+        0.0165,
+        0.024,
+        0.024,
+        0.0078,
+        0.05,
     )
     .unwrap();
     let newtonian = MrValve::new(
         Newtonian::new(0.1).unwrap(),
-        geometry.0,
-        geometry.1,
-        geometry.2,
-        geometry.3,
-        geometry.4,
+        0.0165,
+        0.024,
+        0.024,
+        0.0078,
+        0.05,
     )
     .unwrap();
     let orifice = Orifice::new(0.0165, 1.2e-3, 3.6e-4, 0.7, 850.0).unwrap();

@@ -22,16 +22,13 @@ pub fn gas() -> Polytropic {
     Polytropic::new(0.0182, 662_324.17, 0.010, 1.1, 0.30).unwrap()
 }
 
+/// The seed's valve geometry filled with `fluid`.
+pub fn seed_valve<R: touchdown_core::Rheology>(fluid: R) -> MrValve<R> {
+    MrValve::new(fluid, 0.0165, 0.024, 0.024, 0.0078, 0.05).unwrap()
+}
+
 pub fn mr_valve() -> MrValve<Bingham> {
-    MrValve::new(
-        Bingham::new(0.1).unwrap(),
-        0.0165,
-        0.024,
-        0.024,
-        0.0078,
-        0.05,
-    )
-    .unwrap()
+    seed_valve(Bingham::new(0.1).unwrap())
 }
 
 pub fn orifice() -> Orifice {

@@ -1,10 +1,9 @@
 //! The valve over the real rheologies: the properties the dynamics relies on.
 
-use crate::common::mr_valve;
+use crate::common::{mr_valve, seed_valve};
 use proptest::prelude::*;
 use touchdown_core::Damper;
 use touchdown_rheology::{HerschelBulkley, Newtonian};
-use touchdown_valve::MrValve;
 
 /// Seed eq. 3 over both lengths: `12 μ (l_i + l_mr) A_h² ṡ / (π d h³)`.
 fn newtonian_force(rate: f64) -> f64 {
@@ -37,15 +36,7 @@ fn limits_of_the_bingham_valve() {
 fn a_new_rheology_joins_without_valve_changes() {
     // Herschel-Bulkley has no closed-form inverse: the valve inverts its forward law. With
     // n = 1 it must agree with Bingham's exact solve.
-    let hb = MrValve::new(
-        HerschelBulkley::new(0.1, 1.0).unwrap(),
-        0.0165,
-        0.024,
-        0.024,
-        0.0078,
-        0.05,
-    )
-    .unwrap();
+    let hb = seed_valve(HerschelBulkley::new(0.1, 1.0).unwrap());
     let exact = mr_valve();
     for rate in [1e-6, 1e-3, 0.1, 1.0, 5.0] {
         for tau in [0.0, 1.0e3, 25.0e3, 50.0e3] {
@@ -57,15 +48,7 @@ fn a_new_rheology_joins_without_valve_changes() {
         }
     }
     // A shear-thinning fluid gives less force at high rate than the Bingham plastic.
-    let thin = MrValve::new(
-        HerschelBulkley::new(0.1, 0.8).unwrap(),
-        0.0165,
-        0.024,
-        0.024,
-        0.0078,
-        0.05,
-    )
-    .unwrap();
+    let thin = seed_valve(HerschelBulkley::new(0.1, 0.8).unwrap());
     assert!(thin.force(3.0, 25.0e3) < exact.force(3.0, 25.0e3));
 }
 
@@ -85,7 +68,7 @@ proptest! {
     #[test]
     fn zero_yield_is_newtonian(rate in -10.0..10.0_f64) {
         let bingham = mr_valve().force(rate, 0.0);
-        let newton = MrValve::new(Newtonian::new(0.1).unwrap(), 0.0165, 0.024, 0.024, 0.0078, 0.05).unwrap();
+        let newton = seed_valve(Newtonian::new(0.1).unwrap());
         prop_assert!((bingham - newtonian_force(rate)).abs() <= 1e-13 * newtonian_force(rate).abs());
         prop_assert!((newton.force(rate, 3e4) - bingham).abs() <= 1e-13 * bingham.abs());
     }

@@ -7,7 +7,7 @@ use touchdown_core::{Damper, Tyre};
 use touchdown_dynamics::{EventKind, Gear, Mode, Settings, SolveError, simulate};
 use touchdown_gas::Polytropic;
 use touchdown_lift::ConstantLift;
-use touchdown_rheology::{Bingham, Newtonian};
+use touchdown_rheology::Newtonian;
 use touchdown_tyre::LinearTyre;
 use touchdown_valve::MrValve;
 
@@ -24,15 +24,7 @@ impl Damper for NoDamping {
 }
 
 fn newtonian_valve(viscosity: f64) -> MrValve<Newtonian> {
-    MrValve::new(
-        Newtonian::new(viscosity).unwrap(),
-        0.0165,
-        0.024,
-        0.024,
-        0.0078,
-        0.05,
-    )
-    .unwrap()
+    seed_valve(Newtonian::new(viscosity).unwrap())
 }
 
 fn constant_lift(ratio: f64) -> ConstantLift {
@@ -302,7 +294,7 @@ proptest! {
     ) {
         let a = touchdown_dynamics::Aircraft::new(m_u, m_l, v0, GRAVITY).unwrap();
         let lift = ConstantLift::new(a.total_weight(), ratio).unwrap();
-        let valve = MrValve::new(Bingham::new(0.1).unwrap(), 0.0165, 0.024, 0.024, 0.0078, 0.05).unwrap();
+        let valve = mr_valve();
         let g = Gear::new(a, gas(), valve, tyre(), lift, Constant::new(tau).unwrap());
         let settings = Settings { rtol: 1e-8, atol: 1e-9, ..Settings::new(1.0) };
         let run = simulate(&g, &settings).unwrap();
