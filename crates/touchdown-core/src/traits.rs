@@ -61,6 +61,12 @@ pub trait Tyre {
     /// downward displacement from first contact) and its rate [m/s].
     fn force(&self, deflection: f64, rate: f64) -> f64;
 
+    /// The force law [N] while the tyre is in contact, continued smoothly past the zero of
+    /// [`Tyre::contact_margin`]: equal to [`Tyre::force`] where the margin is positive. An
+    /// integrator that has not yet located lift-off (or touch-down) steps through this
+    /// continuation instead of a kink.
+    fn contact_force(&self, deflection: f64, rate: f64) -> f64;
+
     /// A continuous function [m] that is positive while the tyre carries load and crosses zero
     /// where the force law switches (touch-down, lift-off). An integrator locates its zeros.
     fn contact_margin(&self, deflection: f64, rate: f64) -> f64;
@@ -177,6 +183,7 @@ forward!(GasSpring {
 });
 forward!(Tyre {
     fn force(&self, deflection: f64, rate: f64) -> f64;
+    fn contact_force(&self, deflection: f64, rate: f64) -> f64;
     fn contact_margin(&self, deflection: f64, rate: f64) -> f64;
     fn stored_energy(&self, deflection: f64) -> f64;
 });

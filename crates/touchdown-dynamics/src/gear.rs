@@ -286,6 +286,30 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
     /// [`Gear::evaluate`] with the applied yield stress `yield_stress` [Pa] given, as for a
     /// sampled controller whose output between samples is a function of time alone.
     pub fn evaluate_with(&self, mode: Mode, t: f64, y: &State, yield_stress: f64) -> Evaluation {
+        self.assemble(mode, t, y, yield_stress, self.tyre.force(y[2], y[3]))
+    }
+
+    /// [`Gear::evaluate_with`] with the contact state given rather than read from the tyre's
+    /// force law: on the ground the tyre's contact law, continued past lift-off, and off it no
+    /// tyre force. This is the vector field of one phase of the hybrid system, smooth up to and
+    /// past its contact switch, which the integrator locates.
+    pub fn evaluate_on_ground(
+        &self,
+        mode: Mode,
+        on_ground: bool,
+        t: f64,
+        y: &State,
+        yield_stress: f64,
+    ) -> Evaluation {
+        let tyre = if on_ground {
+            self.tyre.contact_force(y[2], y[3])
+        } else {
+            0.0
+        };
+        self.assemble(mode, t, y, yield_stress, tyre)
+    }
+
+    fn assemble(&self, mode: Mode, t: f64, y: &State, yield_stress: f64, tyre: f64) -> Evaluation {
         let a = &self.aircraft;
         let (m_u, m_l, g) = (a.upper_mass, a.lower_mass, a.gravity);
         let (w_u, w_l) = (m_u * g, m_l * g);
@@ -293,7 +317,6 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
         let rate = y[1] - y[3];
         let tau = sanitize(yield_stress);
         let breakaway = self.damper.breakaway_force(tau);
-        let tyre = self.tyre.force(y[2], y[3]);
         let lift = self.lift.force(t);
         let gas = self.gas.force(stroke);
         let locking = a.reduced_mass() * ((w_u - lift) / m_u - (w_l - tyre) / m_l);

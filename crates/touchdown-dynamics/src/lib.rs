@@ -38,7 +38,8 @@
 //! }
 //! struct Ground;
 //! impl Tyre for Ground {
-//!     fn force(&self, x: f64, v: f64) -> f64 { if x < 0.0 { 0.0 } else { (5e5 * x + 500.0 * v).max(0.0) } }
+//!     fn force(&self, x: f64, v: f64) -> f64 { if x < 0.0 { 0.0 } else { self.contact_force(x, v).max(0.0) } }
+//!     fn contact_force(&self, x: f64, v: f64) -> f64 { 5e5 * x + 500.0 * v }
 //!     fn contact_margin(&self, x: f64, v: f64) -> f64 { x.min(x + 1e-3 * v) }
 //!     fn stored_energy(&self, x: f64) -> f64 { 0.5 * 5e5 * x.max(0.0).powi(2) }
 //! }

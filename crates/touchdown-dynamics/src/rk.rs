@@ -151,6 +151,48 @@ pub fn step_factor(error: f64) -> f64 {
     (0.9 * error.powf(-1.0 / ERROR_ORDER)).clamp(0.2, 5.0)
 }
 
+/// Step-size control across trials: [`step_factor`], except that a step right after a
+/// rejection may not grow (Hairer's rule), and that a second rejection from the same point
+/// shrinks by the order the two errors show rather than the asymptotic one. Near a
+/// non-smooth point (the valve law's `sqrt` at `ṡ = 0`, a breakaway) the error falls far
+/// slower than `h⁵` and the asymptotic rule would reject again and again.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Controller {
+    /// The last rejected trial from the current point: its size and error norm.
+    rejected: Option<(f64, f64)>,
+}
+
+impl Controller {
+    /// The next trial size after rejecting a trial of size `h` with error norm `error`.
+    pub fn reject(&mut self, h: f64, error: f64) -> f64 {
+        let factor = match self.rejected {
+            Some((h_prev, e_prev)) if error.is_finite() && e_prev.is_finite() && h < h_prev => {
+                let order = ((e_prev / error).ln() / (h_prev / h).ln()).clamp(1.0, ERROR_ORDER);
+                (0.9 * error.powf(-1.0 / order)).clamp(0.01, 0.9)
+            }
+            _ => step_factor(error),
+        };
+        self.rejected = Some((h, error));
+        h * factor
+    }
+
+    /// The next step size after accepting a step of size `h` with error norm `error`.
+    pub fn accept(&mut self, h: f64, error: f64) -> f64 {
+        let factor = step_factor(error);
+        let factor = if self.rejected.take().is_some() {
+            factor.min(1.0)
+        } else {
+            factor
+        };
+        h * factor
+    }
+
+    /// Forget the trials from the last point (after a switch, the integration restarts).
+    pub fn restart(&mut self) {
+        self.rejected = None;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -200,5 +242,20 @@ mod tests {
         assert_relative_eq!(s.at(0.5)[0], 0.5_f64.powi(4) / 4.0, max_relative = 1e-12);
         assert_relative_eq!(step_factor(0.0), 5.0);
         assert_relative_eq!(step_factor(f64::NAN), 0.2);
+    }
+
+    #[test]
+    fn controller_learns_the_order_the_errors_show() {
+        // An error that falls as h² (a non-smooth point): the asymptotic rule alone would need
+        // several more rejections.
+        let error_of = |h: f64| 100.0 * h * h;
+        let mut control = Controller::default();
+        let h1 = control.reject(1.0, error_of(1.0));
+        assert_relative_eq!(h1, step_factor(100.0));
+        let h2 = control.reject(h1, error_of(h1));
+        assert!(error_of(h2) <= 1.0, "h2 = {h2}");
+        // After a rejection the accepted step does not grow, then growth resumes.
+        assert!(control.accept(h2, 1e-6) <= h2);
+        assert!(control.accept(h2, 1e-6) > h2);
     }
 }

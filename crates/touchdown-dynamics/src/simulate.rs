@@ -148,13 +148,13 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
     /// The full right-hand side in `mode`.
     fn rhs(&self, mode: Mode, t: f64, y: &Full) -> (Full, Evaluation) {
         let mech = Self::mech(y);
-        let ev = match &self.hold {
-            Some(hold) => {
-                self.gear
-                    .evaluate_with(mode, t, &mech, self.gear.control().applied(hold, t))
-            }
-            None => self.gear.evaluate(mode, t, &mech),
+        let tau = match &self.hold {
+            Some(hold) => self.gear.control().applied(hold, t),
+            None => self.gear.yield_stress(t, &mech),
         };
+        let ev = self
+            .gear
+            .evaluate_on_ground(mode, self.on_ground, t, &mech, tau);
         let d = ev.derivative;
         let rate = y[1] - y[3];
         let valve_power = if mode.is_locked() {
@@ -234,6 +234,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         self.settle()?;
         let duration = self.settings.duration;
         let mut h = (1.0e-4_f64).min(duration).min(self.settings.max_step);
+        let mut control = rk::Controller::default();
         let (mut f0, mut ev) = self.rhs(self.mode, self.t, &self.y);
         self.evaluations += 1;
         self.record(self.t, &self.y.clone(), &ev.clone(), true);
@@ -274,14 +275,14 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             let accepted = trial.error <= 1.0; // false for NaN too
             if !accepted {
                 self.rejected += 1;
-                h = h_try * rk::step_factor(trial.error);
+                h = control.reject(h_try, trial.error);
                 if !trial.y1.iter().all(|v| v.is_finite()) && h < min_step {
                     return Err(SolveError::NonFinite { time: self.t });
                 }
                 continue;
             }
             self.steps += 1;
-            h = h_try * rk::step_factor(trial.error);
+            h = control.accept(h_try, trial.error);
             let new_guards = self.guards(self.mode, self.on_ground, &trial.y1, &ev1);
             match self.earliest_crossing(&trial, &guards, &new_guards, &offsets) {
                 None => {
@@ -332,6 +333,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                     offsets = self.offsets(&guards);
                     // Restart prudently: the new field may be far stiffer than the old one.
                     h = h.min((t_event - t0).max(1e-6 * duration));
+                    control.restart();
                 }
             }
         }
@@ -506,9 +508,13 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
     fn force_rates(&self, mode: Mode, t: f64, y: &Full, f: &Full, tau: f64) -> [f64; 2] {
         let delta = 1e-7 * self.settings.duration.min(1.0);
         let tyre = self.gear.tyre();
-        let tyre_rate = (tyre.force(y[2] + delta * f[2], y[3] + delta * f[3])
-            - tyre.force(y[2] - delta * f[2], y[3] - delta * f[3]))
-            / (2.0 * delta);
+        let tyre_rate = if self.on_ground {
+            (tyre.contact_force(y[2] + delta * f[2], y[3] + delta * f[3])
+                - tyre.contact_force(y[2] - delta * f[2], y[3] - delta * f[3]))
+                / (2.0 * delta)
+        } else {
+            0.0
+        };
         let (stroke, rate) = (y[0] - y[2], y[1] - y[3]);
         let (d_stroke, d_rate) = (f[0] - f[2], f[1] - f[3]);
         let strut_rate = if !self.tracker.first_stroke_open() {

@@ -94,7 +94,9 @@ impl Polytropic {
     }
 
     fn force_inside(&self, s: f64) -> f64 {
-        self.area * self.pressure * self.ratio(s).powf(self.index)
+        // exp(n ln r) rather than powf: half the instructions of the general pow, and within
+        // a few ulp for the ratios a strut reaches (n ln r stays below about 2).
+        self.area * self.pressure * (self.index * self.ratio(s).ln()).exp()
     }
 
     fn stiffness_inside(&self, s: f64) -> f64 {

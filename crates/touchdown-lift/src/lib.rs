@@ -62,7 +62,19 @@ impl TanhLift {
 
 impl Lift for TanhLift {
     fn force(&self, time: f64) -> f64 {
-        self.weight * (self.initial - self.decay * (self.rate * time.max(0.0)).tanh())
+        self.weight * (self.initial - self.decay * tanh_non_negative(self.rate * time.max(0.0)))
+    }
+}
+
+/// `tanh x` for `x >= 0`. Beyond 0.55, `(1 - e)/(1 + e)` with `e = exp(-2x) < 1/3` has no
+/// cancellation and costs one `exp` (about half of libm's `tanh`, which goes through `expm1`);
+/// below, libm.
+fn tanh_non_negative(x: f64) -> f64 {
+    if x > 0.55 {
+        let e = (-2.0 * x).exp();
+        (1.0 - e) / (1.0 + e)
+    } else {
+        x.tanh()
     }
 }
 
@@ -190,6 +202,12 @@ mod tests {
     }
 
     proptest! {
+        #[test]
+        fn fast_tanh_is_within_a_few_ulp_of_libm(x in 0.0..40.0_f64) {
+            let (fast, libm) = (tanh_non_negative(x), x.tanh());
+            prop_assert!((fast - libm).abs() <= 4.0 * f64::EPSILON * libm, "{} vs {}", fast, libm);
+        }
+
         /// The seed schedule falls monotonically from 1.2 W to 0.3 W over t in [0, 100] s.
         #[test]
         fn seed_schedule_bounds(t in 0.0..100.0_f64, dt in 1e-6..1.0_f64) {

@@ -59,8 +59,12 @@ impl Tyre for LinearTyre {
         if deflection < 0.0 {
             return 0.0;
         }
-        let force = self.stiffness * deflection + self.damping * rate;
+        let force = self.contact_force(deflection, rate);
         if self.tension { force } else { force.max(0.0) }
+    }
+
+    fn contact_force(&self, deflection: f64, rate: f64) -> f64 {
+        self.stiffness * deflection + self.damping * rate
     }
 
     fn contact_margin(&self, deflection: f64, rate: f64) -> f64 {
@@ -105,10 +109,12 @@ mod tests {
             if x < 0.0 { prop_assert!(f == 0.0); }
             // The margin is positive exactly where the tyre carries load.
             prop_assert_eq!(tyre.contact_margin(x, v) > 0.0, f > 0.0);
+            if tyre.contact_margin(x, v) > 0.0 { prop_assert_eq!(tyre.contact_force(x, v).to_bits(), f.to_bits()); }
             // Dissipation rate F v - d/dt(k x²/2) = F v - k x⁺ v is never negative.
             prop_assert!(f * v - k * x.max(0.0) * v >= -1e-9 * (k * x.abs() * v.abs()));
             let t = LinearTyre::new(k, c, true).unwrap();
             if x < 0.0 { prop_assert!(t.force(x, v) == 0.0); }
+            if t.contact_margin(x, v) > 0.0 { prop_assert_eq!(t.contact_force(x, v).to_bits(), t.force(x, v).to_bits()); }
         }
     }
 }
