@@ -1,5 +1,6 @@
-//! The dynamics: the right-hand side per step, one reference landing, and a batch of 1000
-//! landings over a grid of sink speed and yield stress, serial and parallel.
+//! The dynamics: the right-hand side per step, one reference landing (with its history and
+//! metrics only), the default landing at four tolerances beside the precision each gives, and
+//! a batch of 1000 landings over a grid of sink speed and yield stress, serial and parallel.
 
 // Benchmarks set up known-good reference values.
 #![allow(clippy::unwrap_used)]
@@ -8,7 +9,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rayon::prelude::*;
-use touchdown::dynamics::{Direction, Mode, State, simulate};
+use touchdown::dynamics::{Direction, Mode, Settings, State, simulate};
 use touchdown::scenario::ControlSpec;
 use touchdown::{Scenario, simulate as simulate_scenario};
 
@@ -32,6 +33,102 @@ fn rhs(c: &mut Criterion) {
     group.finish();
 }
 
+/// Relative tolerances of the work-precision sweep (atol stays at its default).
+const TOLERANCES: [f64; 4] = [1e-5, 1e-6, 1e-7, 1e-8];
+
+/// The reference scenarios of `scenarios/`.
+fn reference_scenarios() -> Vec<(String, Scenario)> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios");
+    [
+        "reference-25kpa",
+        "reference-50kpa",
+        "reference-inactive",
+        "reference-orifice",
+    ]
+    .iter()
+    .map(|name| {
+        let text = std::fs::read_to_string(dir.join(format!("{name}.toml"))).unwrap();
+        (name.to_string(), Scenario::from_toml(&text).unwrap())
+    })
+    .collect()
+}
+
+/// The metrics a user reads, in one row.
+fn metrics_row(s: &Scenario) -> ([f64; 8], usize) {
+    let run = simulate_scenario(s).unwrap();
+    let m = run.metrics;
+    let row = [
+        m.stroke_max,
+        m.time_of_stroke_max,
+        m.strut_force_max,
+        m.tyre_force_max,
+        m.upper_displacement_max,
+        m.upper_velocity_min,
+        m.efficiency.unwrap_or(0.0),
+        m.first_stroke_end.unwrap_or(0.0),
+    ];
+    (row, run.evaluations)
+}
+
+/// Work against precision on the four reference landings: for each relative tolerance, the
+/// right-hand-side evaluations and the worst relative deviation of any metric from a run at
+/// `rtol = 1e-11`, `atol = 1e-13`. Printed, and written to
+/// `target/criterion/landing_precision.json` for the benchmark report.
+fn report_precision() {
+    eprintln!("\ndynamics/tolerance: evaluations and worst metric deviation from rtol 1e-11");
+    let mut entries = Vec::new();
+    for (name, scenario) in reference_scenarios() {
+        let mut exact = scenario.clone();
+        exact.simulation.rtol = 1e-11;
+        exact.simulation.atol = 1e-13;
+        let (reference, _) = metrics_row(&exact);
+        let mut rows = Vec::new();
+        for rtol in TOLERANCES {
+            let mut s = scenario.clone();
+            s.simulation.rtol = rtol;
+            let (row, evaluations) = metrics_row(&s);
+            let worst = (0..row.len())
+                .map(|i| {
+                    let scale = reference[i].abs().max(f64::MIN_POSITIVE);
+                    (row[i] - reference[i]).abs() / scale
+                })
+                .fold(0.0, f64::max);
+            eprintln!(
+                "  {name:>18} rtol {rtol:.0e}: {evaluations:>5} evaluations, worst {worst:.1e}"
+            );
+            rows.push(format!(
+                "{{\"rtol\": {rtol:e}, \"evaluations\": {evaluations}, \"worst\": {worst:e}}}"
+            ));
+        }
+        entries.push(format!("\"{name}\": [{}]", rows.join(", ")));
+    }
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/criterion");
+    if std::fs::create_dir_all(&dir).is_ok() {
+        let _ = std::fs::write(
+            dir.join("landing_precision.json"),
+            format!("{{{}}}\n", entries.join(", ")),
+        );
+    }
+}
+
+/// The default landing at each tolerance of the sweep.
+fn tolerance(c: &mut Criterion) {
+    report_precision();
+    let scenario = Scenario::default();
+    let gear = scenario.gear().unwrap();
+    let mut group = c.benchmark_group("dynamics/tolerance");
+    for rtol in TOLERANCES {
+        let settings = Settings {
+            rtol,
+            ..scenario.settings().unwrap()
+        };
+        group.bench_function(format!("rtol={rtol:.0e}"), |b| {
+            b.iter(|| simulate(black_box(&gear), black_box(&settings)).unwrap())
+        });
+    }
+    group.finish();
+}
+
 fn landing(c: &mut Criterion) {
     let scenario = Scenario::default();
     let gear = scenario.gear().unwrap();
@@ -39,6 +136,14 @@ fn landing(c: &mut Criterion) {
     let mut group = c.benchmark_group("dynamics/landing");
     group.bench_function("reference_25kPa_1s", |b| {
         b.iter(|| simulate(black_box(&gear), black_box(&settings)).unwrap())
+    });
+    // Metrics only: a design study that reads the located events, not a history.
+    let metrics_only = Settings {
+        output_interval: settings.duration,
+        ..settings
+    };
+    group.bench_function("reference_25kPa_1s_metrics_only", |b| {
+        b.iter(|| simulate(black_box(&gear), black_box(&metrics_only)).unwrap())
     });
     let inactive = scenario.inactive().gear().unwrap();
     group.bench_function("reference_inactive_1s", |b| {
@@ -89,5 +194,5 @@ fn batch(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, rhs, landing, batch);
+criterion_group!(benches, rhs, landing, tolerance, batch);
 criterion_main!(benches);

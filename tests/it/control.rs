@@ -26,14 +26,22 @@ fn tau_max() -> f64 {
 
 #[test]
 fn constant_through_an_ideal_actuator_is_the_constant_case_exactly() {
-    let plain = simulate(&mr_gear(25.0e3), &Settings::new(1.0)).unwrap();
+    // Tight enough that the two integrations below differ by far less than the bound.
+    let settings = Settings {
+        rtol: 1e-8,
+        ..Settings::new(1.0)
+    };
+    let plain = simulate(&mr_gear(25.0e3), &settings).unwrap();
     let actuator = Actuator::new(FieldCurve::mrf_132dg(), 250.0e3, 0.0, None, None).unwrap();
     let law = Actuated::new(Constant::new(25.0e3).unwrap(), actuator);
-    let ideal = simulate(&gear(mr_valve(), law), &Settings::new(1.0)).unwrap();
+    let ideal = simulate(&gear(mr_valve(), law), &settings).unwrap();
     assert_eq!(plain.metrics, ideal.metrics);
     assert_eq!(plain.events, ideal.events);
     // Sampled without lag: the same landing, integrated with stops at every sample.
-    let sampled = run(r#"model = "constant", yield_stress = 25e3, sample_rate = 1000.0"#);
+    let mut scenario =
+        with_control(r#"model = "constant", yield_stress = 25e3, sample_rate = 1000.0"#);
+    scenario.simulation.rtol = settings.rtol;
+    let sampled = touchdown::simulate(&scenario).unwrap();
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
     assert!(rel(sampled.metrics.stroke_max, plain.metrics.stroke_max) < 1e-8);
     assert!(
@@ -239,7 +247,8 @@ proptest::proptest! {
 
     /// Every law (sampled at 200 Hz-5 kHz, with or without a lag, with a fail-safe time in
     /// 0-0.5 s) over sink speeds 0.3-6 m/s, sprung masses 300-5000 kg and unsprung 5-200 kg:
-    /// the solve ends, the yield stress stays in [0, τ_max], the energy account closes.
+    /// the solve ends, the yield stress stays in [0, τ_max], the energy account closes to
+    /// ten times the relative tolerance.
     #[test]
     fn laws_over_physical_ranges(
         law in 0usize..6, v0 in 0.3..6.0_f64, m_u in 300.0..5000.0_f64, m_l in 5.0..200.0_f64,
@@ -259,7 +268,9 @@ proptest::proptest! {
         scenario.aircraft.upper_mass = m_u;
         scenario.aircraft.lower_mass = m_l;
         let sim = touchdown::simulate(&scenario).unwrap();
-        proptest::prop_assert!(sim.metrics.energy_residual_max < 1e-6, "{keys}: {:?}", sim.metrics);
+        // The residual is integration error: it closes to the tolerance.
+        let bound = 10.0 * scenario.simulation.rtol;
+        proptest::prop_assert!(sim.metrics.energy_residual_max < bound, "{keys}: {:?}", sim.metrics);
         for s in &sim.samples {
             proptest::prop_assert!((0.0..=tau_max()).contains(&s.yield_stress), "{keys}: {}", s.yield_stress);
             proptest::prop_assert!(s.strut_force.is_finite() && s.stroke <= 0.3 + 1e-9);

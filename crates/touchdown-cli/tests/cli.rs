@@ -281,7 +281,7 @@ fn bad_input_of_every_kind_is_refused_cleanly() {
     );
     refused(
         "setting",
-        |t| t.replace("rtol = 1.0e-7", "rtol = 0.0"),
+        |t| t.replace("rtol = 1.0e-6", "rtol = 0.0"),
         &["simulation.rtol", "0"],
     );
     refused(

@@ -24,15 +24,17 @@ pub struct Settings {
 }
 
 impl Settings {
-    /// The defaults over `duration` [s]: 1 ms output, `rtol = 1e-7`, `atol = 1e-9` (on the
-    /// reference landing the metrics agree with `rtol = 1e-9` to seven digits).
+    /// The defaults over `duration` [s]: 1 ms output, `rtol = 1e-6`, `atol = 1e-9`, steps of
+    /// at most 50 ms. On the four reference landings every metric is then within 5e-6 of its
+    /// value at `rtol = 1e-11` (BENCHMARKS.md, "Tolerances"); `rtol = 1e-7` gets 1e-7 for
+    /// about 35 % more work.
     pub fn new(duration: f64) -> Self {
         Self {
             duration,
             output_interval: 1.0e-3,
-            rtol: 1.0e-7,
+            rtol: 1.0e-6,
             atol: 1.0e-9,
-            max_step: 0.01,
+            max_step: 0.05,
             max_steps: 500_000,
             max_events: 100_000,
         }

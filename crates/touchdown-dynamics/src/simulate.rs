@@ -35,6 +35,8 @@ enum Guard {
     Release,
     /// The tyre's contact margin, signed so that it is positive in the current contact state.
     Contact,
+    /// An unused slot: always `+∞`.
+    Never,
 }
 
 /// Guard values, by slot: the mode's guard, the stop guard, the contact guard.
@@ -176,9 +178,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
 
     fn guards(&self, mode: Mode, on_ground: bool, y: &Full, ev: &Evaluation) -> Guards {
         let f = &ev.forces;
-        let stroke = y[0] - y[2];
-        let rate = y[1] - y[3];
-        let never = (Guard::BottomStop, f64::INFINITY);
+        let never = (Guard::Never, f64::INFINITY);
+        let state = |kind| (kind, self.state_guard(kind, mode, on_ground, y));
         let (first, second) = match mode {
             Mode::LockedTop => ((Guard::Breakout, f.gas + f.breakaway - f.locking), never),
             Mode::Stuck => (
@@ -186,22 +187,28 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 never,
             ),
             Mode::LockedBottom => ((Guard::Release, f.locking - (f.gas - f.breakaway)), never),
-            Mode::Stroking(dir) => {
-                let stop = match dir {
-                    Direction::Compression => {
-                        (Guard::BottomStop, self.gear.stroke_limit() - stroke)
-                    }
-                    Direction::Extension => (Guard::TopStop, stroke),
-                };
-                ((Guard::RateZero, dir.sign() * rate), stop)
+            Mode::Stroking(Direction::Compression) => {
+                (state(Guard::RateZero), state(Guard::BottomStop))
             }
+            Mode::Stroking(Direction::Extension) => (state(Guard::RateZero), state(Guard::TopStop)),
         };
-        let margin = self.gear.tyre().contact_margin(y[2], y[3]);
-        [
-            first,
-            second,
-            (Guard::Contact, if on_ground { margin } else { -margin }),
-        ]
+        [first, second, state(Guard::Contact)]
+    }
+
+    /// The value of a guard that is a function of the state alone (no force law), so that it
+    /// can be checked inside a step on the dense output for free; infinite for the others.
+    fn state_guard(&self, kind: Guard, mode: Mode, on_ground: bool, y: &Full) -> f64 {
+        let stroke = y[0] - y[2];
+        match (kind, mode) {
+            (Guard::RateZero, Mode::Stroking(dir)) => dir.sign() * (y[1] - y[3]),
+            (Guard::BottomStop, _) => self.gear.stroke_limit() - stroke,
+            (Guard::TopStop, _) => stroke,
+            (Guard::Contact, _) => {
+                let margin = self.gear.tyre().contact_margin(y[2], y[3]);
+                if on_ground { margin } else { -margin }
+            }
+            _ => f64::INFINITY,
+        }
     }
 
     /// How far below zero an unarmed guard (one that starts a phase at or below zero) may go
@@ -212,6 +219,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             Guard::RateZero | Guard::TopStop | Guard::BottomStop | Guard::Contact => {
                 self.settings.atol
             }
+            Guard::Never => 0.0,
         }
     }
 
@@ -399,7 +407,9 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         (s, end)
     }
 
-    /// The first guard that crosses within the step, and when.
+    /// The first guard that crosses within the step, and when. A guard of the state alone that
+    /// is positive at both ends is also checked inside the step, so that a dip below zero and
+    /// back (a wheel that touches and leaves within one step) is not missed.
     fn earliest_crossing(
         &self,
         step: &rk::Step<7>,
@@ -407,22 +417,43 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         after: &Guards,
         offsets: &[f64; 3],
     ) -> Option<(usize, f64)> {
+        const INSIDE: [f64; 3] = [0.25, 0.5, 0.75];
+        let mut inside: [Option<Full>; 3] = [None; 3];
         let mut best: Option<(usize, f64)> = None;
         for slot in 0..3 {
-            let (g0, g1) = (
-                before[slot].1 + offsets[slot],
-                after[slot].1 + offsets[slot],
-            );
-            if !(g0 > 0.0 && g1 <= 0.0) {
+            let (kind, offset) = (before[slot].0, offsets[slot]);
+            let (g0, g1) = (before[slot].1 + offset, after[slot].1 + offset);
+            let positive = g0 > 0.0; // false for NaN
+            if !positive {
                 continue;
             }
-            let offset = offsets[slot];
-            let value = |theta: f64| {
+            let state_only = self
+                .state_guard(kind, self.mode, self.on_ground, &step.y1)
+                .is_finite();
+            let end = if g1 <= 0.0 {
+                Some((1.0, g1))
+            } else if state_only {
+                INSIDE.iter().enumerate().find_map(|(i, &theta)| {
+                    let y = *inside[i].get_or_insert_with(|| step.interpolate(theta));
+                    let g = self.state_guard(kind, self.mode, self.on_ground, &y) + offset;
+                    (g <= 0.0).then_some((theta, g))
+                })
+            } else {
+                None
+            };
+            let Some((theta_end, g_end)) = end else {
+                continue;
+            };
+            let value = |u: f64| {
+                let theta = u * theta_end;
                 let y = step.interpolate(theta);
+                if state_only {
+                    return self.state_guard(kind, self.mode, self.on_ground, &y) + offset;
+                }
                 let (_, ev) = self.rhs(self.mode, step.t0 + theta * step.h, &y);
                 self.guards(self.mode, self.on_ground, &y, &ev)[slot].1 + offset
             };
-            let theta = locate(&value, g1);
+            let theta = theta_end * locate(&value, g_end);
             let t = step.t0 + theta * step.h;
             if best.is_none_or(|(_, tb)| t < tb) {
                 best = Some((slot, t));
@@ -598,6 +629,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 let (_, e) = self.rhs(self.mode, self.t, &self.y);
                 self.push_event(kind, &e)?;
             }
+            // Its value is +∞: it never crosses.
+            Guard::Never => {}
             Guard::Contact => {
                 self.on_ground = !self.on_ground;
                 let kind = if self.on_ground {
@@ -805,6 +838,8 @@ struct Tracker {
     /// A stick that may end the first stroke, and the peak strut force while stuck.
     paused: Option<(FirstStroke, f64)>,
     broke_out: bool,
+    /// The last point observed was in a locked mode.
+    was_locked: bool,
     residual_max: f64,
 }
 
@@ -850,8 +885,14 @@ impl Tracker {
 
     fn observe_point(&mut self, t: f64, y: &Full, ev: &Evaluation, mode: Mode) {
         let stroke = y[0] - y[2];
-        // Strictly greater keeps the first time of a plateau; the margin ignores round-off.
-        if stroke > self.stroke_max + 1e-12 {
+        // Strictly greater keeps the first time of a plateau. A locked strut holds its stroke,
+        // which drifts by round-off only, up to the point where it is released: the margin
+        // ignores that drift. Stroking, a margin would bias the time early (by
+        // sqrt(2 margin / s̈) at a stick), so there is none.
+        let held = mode.is_locked() || self.was_locked;
+        self.was_locked = mode.is_locked();
+        let margin = if held { 1e-12 } else { 0.0 };
+        if stroke > self.stroke_max + margin {
             self.stroke_max = stroke;
             self.time_of_stroke_max = t;
         }
