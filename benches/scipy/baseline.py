@@ -8,7 +8,7 @@ switch is a terminal solve_ivp event; the integration restarts after it, as a us
 would write it. Only what the reference scenario uses is implemented (MR valve, Bingham fluid,
 constant yield stress, seed lift, linear tyre).
 
-Usage: python3 baseline.py SCENARIO.toml [--repeat N] [--rtol R] [--atol A]
+Usage: python3 baseline.py SCENARIO.toml [--repeat N] [--rtol R] [--atol A] [--max-step H]
 Prints one JSON object: the metrics, the median wall time per landing, and the counts.
 """
 
@@ -153,7 +153,7 @@ def settle(p, mode, t, y):
     return mode
 
 
-def land(p, duration=1.0, rtol=1e-9, atol=1e-10, grid=1e-4):
+def land(p, duration=1.0, rtol=1e-9, atol=1e-10, max_step=0.05, grid=1e-4):
     t, y = 0.0, np.array([0.0, p["v0"], 0.0, p["v0"], 0.0])
     mode, contact = settle(p, 0, 0.0, y), True
     ts, ys, ms = [], [], []
@@ -162,7 +162,7 @@ def land(p, duration=1.0, rtol=1e-9, atol=1e-10, grid=1e-4):
         named = guards(p, mode, contact)
         t_eval = np.arange(math.ceil(t / grid) * grid, duration, grid)
         sol = solve_ivp(rhs(p, mode), (t, duration), y, method="RK45", rtol=rtol, atol=atol,
-                        events=[g for _, g in named], t_eval=t_eval, max_step=0.01)
+                        events=[g for _, g in named], t_eval=t_eval, max_step=max_step)
         steps += sol.t.size
         ts.extend(sol.t); ys.extend(sol.y.T); ms.extend([mode] * sol.t.size)
         if sol.status != 1:
@@ -226,17 +226,18 @@ def main():
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--rtol", type=float, default=1e-9)
     ap.add_argument("--atol", type=float, default=1e-10)
+    ap.add_argument("--max-step", type=float, default=0.05)
     args = ap.parse_args()
     with open(args.scenario, "rb") as fh:
         p = build(tomllib.load(fh))
     times = []
     for _ in range(args.repeat):
         start = time.perf_counter()
-        metrics = land(p, rtol=args.rtol, atol=args.atol)
+        metrics = land(p, rtol=args.rtol, atol=args.atol, max_step=args.max_step)
         times.append(time.perf_counter() - start)
     metrics["median_seconds"] = statistics.median(times)
     metrics["repeat"] = args.repeat
-    metrics["rtol"], metrics["atol"] = args.rtol, args.atol
+    metrics["rtol"], metrics["atol"], metrics["max_step"] = args.rtol, args.atol, args.max_step
     metrics["scipy"] = __import__("scipy").__version__
     print(json.dumps(metrics))
 

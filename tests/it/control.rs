@@ -277,3 +277,21 @@ proptest::proptest! {
         }
     }
 }
+
+/// Regression: an on-off law's yield stress jumps at sample instants, and the peak strut force
+/// can come right after a jump. It was observed only at step ends, so the peak moved with the
+/// step pattern (27897 N at rtol 1e-7, 27906 N at 1e-6; 27950 N located).
+#[test]
+fn a_peak_right_after_a_sampled_jump_is_seen_at_every_tolerance() {
+    let peak = |rtol: f64| {
+        let mut scenario =
+            with_control(r#"model = "hybrid", gain = 2000.0, alpha = 0.5, switching = "on-off""#);
+        scenario.simulation.rtol = rtol;
+        touchdown::simulate(&scenario)
+            .unwrap()
+            .metrics
+            .strut_force_max
+    };
+    let (loose, tight) = (peak(1e-5), peak(1e-9));
+    assert!((loose - tight).abs() <= 1e-5 * tight, "{loose} vs {tight}");
+}

@@ -36,6 +36,73 @@ fn duration(ns: f64) -> String {
     }
 }
 
+/// The integration settings of a scenario file, as written there.
+struct Tolerances {
+    rtol: String,
+    atol: String,
+    max_step: String,
+}
+
+impl Tolerances {
+    fn of(scenario: &Path) -> Result<Self> {
+        let text =
+            fs::read_to_string(scenario).with_context(|| format!("read {}", scenario.display()))?;
+        let table: toml::Table = text.parse().context("parse the scenario")?;
+        let get = |key: &str| {
+            table["simulation"]
+                .get(key)
+                .and_then(toml::Value::as_float)
+                .map(|v| format!("{v:e}"))
+                .with_context(|| format!("no simulation.{key} in {}", scenario.display()))
+        };
+        Ok(Self {
+            rtol: get("rtol")?,
+            atol: get("atol")?,
+            max_step: get("max_step")?,
+        })
+    }
+}
+
+/// The work-precision table: the landing bench's sweep (`landing_precision.json`) beside the
+/// medians of `dynamics/tolerance`.
+fn tolerance_table(root: &Path, md: &mut String) -> Result<()> {
+    let precision = read_json(&root.join("target/criterion/landing_precision.json"))?;
+    md.push_str("## Tolerances\n\n`cargo bench -p touchdown-benches --bench landing -- dynamics/tolerance` (the precision is printed\nfirst and written to `target/criterion/landing_precision.json`).\n\n");
+    md.push_str("Worst relative deviation of any metric (stroke max and its time, peak strut and tyre force,\nmax x_u, min ẋ_u, efficiency, end of the first stroke) from the same landing at rtol 1e-11,\natol 1e-13, with the right-hand-side evaluations it took; and the time of the default landing.\n\n");
+    let cases = precision
+        .as_object()
+        .context("landing_precision.json is not an object")?;
+    md.push_str("| rtol |");
+    for name in cases.keys() {
+        md.push_str(&format!(" {name} |"));
+    }
+    md.push_str(" `dynamics/tolerance` (reference-25kpa) |\n|---:|");
+    md.push_str(&"---:|".repeat(cases.len() + 1));
+    md.push('\n');
+    let rows = cases
+        .values()
+        .next()
+        .and_then(Value::as_array)
+        .map_or(0, Vec::len);
+    for i in 0..rows {
+        let mut rtol = 0.0;
+        let mut line = String::new();
+        for runs in cases.values() {
+            let run = &runs[i];
+            rtol = number(run, "rtol")?;
+            line.push_str(&format!(
+                " {:.1e} ({} evaluations) |",
+                number(run, "worst")?,
+                number(run, "evaluations")?
+            ));
+        }
+        let time = median(root, &format!("dynamics_tolerance/rtol={rtol:.0e}"))?;
+        md.push_str(&format!("| {rtol:.0e} |{line} {} |\n", duration(time)));
+    }
+    md.push('\n');
+    Ok(())
+}
+
 fn output(cmd: &str, args: &[&str]) -> String {
     Command::new(cmd)
         .args(args)
@@ -89,19 +156,23 @@ pub fn run(root: &Path) -> Result<()> {
     let ours_dir = root.join("target/bench-run");
     touchdown(&exe, &["run", path(&scenario)?, "--out", path(&ours_dir)?])?;
     let ours = read_json(&ours_dir.join("summary.json"))?;
+    let tol = Tolerances::of(&scenario)?;
     ensure_scipy()?;
     let script = root.join("benches/scipy/baseline.py");
+    let scipy_args = [
+        "--repeat".to_string(),
+        "7".to_string(),
+        "--rtol".to_string(),
+        tol.rtol.clone(),
+        "--atol".to_string(),
+        tol.atol.clone(),
+        "--max-step".to_string(),
+        tol.max_step.clone(),
+    ];
     let out = Command::new("python3")
-        .args([
-            path(&script)?,
-            path(&scenario)?,
-            "--repeat",
-            "7",
-            "--rtol",
-            "1e-7",
-            "--atol",
-            "1e-9",
-        ])
+        .arg(path(&script)?)
+        .arg(path(&scenario)?)
+        .args(&scipy_args)
         .output()
         .context("run the SciPy baseline")?;
     if !out.status.success() {
@@ -204,8 +275,10 @@ pub fn run(root: &Path) -> Result<()> {
     md.push_str("`cargo bench -p touchdown-benches --bench landing -- dynamics/landing` and `-- dynamics/batch_1000`.\n\n");
     md.push_str("| benchmark | median |\n|---|---:|\n");
     let landing = median(root, "dynamics_landing/reference_25kPa_1s")?;
+    let metrics_only = median(root, "dynamics_landing/reference_25kPa_1s_metrics_only")?;
     for id in [
         "dynamics_landing/reference_25kPa_1s",
+        "dynamics_landing/reference_25kPa_1s_metrics_only",
         "dynamics_landing/reference_inactive_1s",
     ] {
         md.push_str(&format!(
@@ -232,20 +305,26 @@ pub fn run(root: &Path) -> Result<()> {
         speedups.push(serial / parallel);
     }
     md.push_str(&format!(
-        "\nOne reference landing (1 s simulated, every event located, default tolerances rtol 1e-7,\natol 1e-9, 1 ms history): {} (target <= 200 µs).\n\nThe 1000-landing grid (40 sink speeds in 1-5 m/s by 25 yield stresses in 0-48 kPa) runs {:.2}x\nfaster on 2 threads than on 1 with a design study's 10 ms history (target >= 1.8x), and {:.2}x with\nthe default 1 ms history (each landing then allocates and fills a history of about 130 kB).\n\n",
+        "\nOne reference landing (1 s simulated, every event located, default tolerances rtol {},\natol {}, steps of at most {} s): {} with the default 1 ms history, {} for the metrics alone\n(target <= 200 µs).\n\nThe 1000-landing grid (40 sink speeds in 1-5 m/s by 25 yield stresses in 0-48 kPa) runs {:.2}x\nfaster on 2 threads than on 1 with a design study's 10 ms history (target >= 1.8x), and {:.2}x with\nthe default 1 ms history (each landing then allocates and fills a history of about 130 kB).\n\n",
+        tol.rtol,
+        tol.atol,
+        tol.max_step,
         duration(landing),
+        duration(metrics_only),
         speedups[0],
         speedups[1]
     ));
+    tolerance_table(root, &mut md)?;
 
     md.push_str("## Against SciPy\n\n");
-    md.push_str("`python3 benches/scipy/baseline.py scenarios/reference-25kpa.toml --repeat 7 --rtol 1e-7 --atol 1e-9`\n(needs `pip install scipy`; `cargo xtask bench` installs it when missing).\n\n");
+    md.push_str(&format!("`python3 benches/scipy/baseline.py scenarios/reference-25kpa.toml {}`\n(needs `pip install scipy`; `cargo xtask bench` installs it when missing).\n\n", scipy_args.join(" ")));
     md.push_str("`benches/scipy/baseline.py` integrates the same model (the same modes, guards and impacts, each switch a\n");
     md.push_str("terminal `solve_ivp` event with a restart) with `solve_ivp(method=\"RK45\")` at the same tolerances\n");
     md.push_str(&format!(
-        "(rtol {}, atol {}), SciPy {}; median of {} runs.\n\n",
+        "(rtol {}, atol {}, max_step {}), SciPy {}; median of {} runs.\n\n",
         scipy["rtol"],
         scipy["atol"],
+        scipy["max_step"],
         scipy["scipy"].as_str().unwrap_or("?"),
         scipy["repeat"]
     ));

@@ -266,6 +266,9 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 self.evaluations += 1;
                 f0 = f;
                 ev = e;
+                // The forces just after a jump of the applied yield stress (an on-off law) can
+                // be the peak: no later point of the step sees them.
+                self.tracker.observe_point(self.t, &self.y, &ev, self.mode);
                 guards = self.guards(self.mode, self.on_ground, &self.y, &ev);
                 offsets = self.offsets(&guards);
                 continue;
