@@ -8,10 +8,9 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use rayon::prelude::*;
 use touchdown::dynamics::{Direction, Mode, Settings, State, simulate};
 use touchdown::scenario::ControlSpec;
-use touchdown::{Scenario, simulate as simulate_scenario};
+use touchdown::{Scenario, Simulation, simulate as simulate_scenario, simulate_batch};
 
 fn rhs(c: &mut Criterion) {
     let scenario = Scenario::default();
@@ -188,7 +187,13 @@ fn batch(c: &mut Criterion) {
             b.iter(|| scenarios.iter().map(peak).sum::<f64>())
         });
         group.bench_function(format!("parallel_2_threads{suffix}"), |b| {
-            b.iter(|| pool.install(|| scenarios.par_iter().map(peak).sum::<f64>()))
+            b.iter(|| {
+                let peak =
+                    |r: Result<_, _>| r.map_or(f64::NAN, |s: Simulation| s.metrics.strut_force_max);
+                pool.install(|| simulate_batch(&scenarios, peak))
+                    .iter()
+                    .sum::<f64>()
+            })
         });
     }
     group.finish();

@@ -345,3 +345,25 @@ fn impact_that_unloads_the_tyre_switches_contact() {
         assert!(!s.on_ground || margin >= -1e-6, "t = {}", s.time);
     }
 }
+
+/// A batch gives each scenario's own result, in order, bit for bit the serial one, and keeps
+/// a bad scenario's error in its place.
+#[test]
+fn a_batch_is_the_serial_runs_in_order() {
+    let mut scenarios: Vec<touchdown::Scenario> = (0..12)
+        .map(|i| {
+            let mut s = touchdown::Scenario::default();
+            s.aircraft.sink_speed = 1.0 + 0.4 * f64::from(i);
+            s.simulation.output_interval = 0.01;
+            s
+        })
+        .collect();
+    scenarios[5].aircraft.upper_mass = -1.0;
+    let batch = touchdown::simulate_batch(&scenarios, |r| r.map(|s| s.metrics));
+    assert_eq!(batch.len(), scenarios.len());
+    for (i, (scenario, got)) in scenarios.iter().zip(&batch).enumerate() {
+        let want = touchdown::simulate(scenario).map(|s| s.metrics);
+        assert_eq!(got, &want, "scenario {i}");
+    }
+    assert!(batch[5].is_err());
+}

@@ -186,9 +186,8 @@ fn compare(path: Option<&Path>, out: &Path, controls: &[String]) -> Result<(), F
             }
         })
         .collect();
-    let runs = variants
-        .iter()
-        .map(simulate)
+    let runs = touchdown::simulate_batch(&variants, |r| r)
+        .into_iter()
         .collect::<Result<Vec<_>, _>>()?;
     let base = &runs[0].metrics;
     let two_way = runs.len() == 2;

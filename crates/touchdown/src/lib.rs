@@ -8,6 +8,8 @@
 //! which composes them into the 2-DOF hybrid ODE and integrates it. It adds the scenario file
 //! format ([`Scenario`]) and one [`Error`] for the whole pipeline.
 //!
+//! [`simulate_batch`] runs a design study's scenarios in parallel.
+//!
 //! # Example
 //! ```
 //! use touchdown::{Scenario, simulate};
@@ -83,4 +85,25 @@ pub fn simulate(scenario: &Scenario) -> Result<Simulation, Error> {
     let settings = scenario.settings()?;
     let gear = scenario.gear()?;
     Ok(touchdown_dynamics::simulate(&gear, &settings)?)
+}
+
+/// Simulate many scenarios in parallel on rayon's current thread pool (every core, unless
+/// called inside `rayon::ThreadPool::install`), and return what `keep` takes from each result,
+/// in the order of `scenarios`. A design study keeps the metrics and lets each history go as
+/// soon as its landing ends: `simulate_batch(&grid, |r| r.map(|s| s.metrics))`.
+///
+/// Each landing is its own task. Landings differ in cost several-fold (a harder landing takes
+/// more steps and events), and rayon's default splitting of a slice leaves pieces of about a
+/// quarter of it on two threads, so one thread could finish a costly quarter alone.
+pub fn simulate_batch<T, F>(scenarios: &[Scenario], keep: F) -> Vec<T>
+where
+    T: Send,
+    F: Fn(Result<Simulation, Error>) -> T + Sync,
+{
+    use rayon::prelude::*;
+    scenarios
+        .par_iter()
+        .with_max_len(1)
+        .map(|s| keep(simulate(s)))
+        .collect()
 }
