@@ -60,8 +60,9 @@ impl Rheology for Bingham {
 /// the plug fraction `x = 2 P_τ / P` (from `x³ - (3 + 1/Bn) x + 2 = 0`) when the flow dominates,
 /// and the sheared fraction `u = 1 - x` (from `u² (3 - u) = (1 - u) / Bn`, which has no
 /// cancellation near the plug limit) when the yield stress does. Both functions are convex and
-/// monotone on `[0, 1]`; from starting points within 6 % of the root, Halley's method reaches
-/// full precision in at most three iterations.
+/// monotone on `[0, 1]`. Halley's method reaches full precision in at most three iterations
+/// from the plug-fraction start (within 6 % of the root) and in one from the sheared-fraction
+/// start (a fit within 8e-8).
 ///
 /// Why not a general cubic solver: `roots::find_roots_cubic` on the cubic in `P` (leading
 /// coefficient 1) is two to four times slower and loses digits near the plug limit (worst
@@ -123,11 +124,23 @@ fn plug_fraction(beta: f64) -> f64 {
     x
 }
 
+/// `u / √β` as a polynomial in `√β` on `0 < β <= 1.25` (a weighted least-squares fit to the
+/// root; relative error below 8e-8, and exactly `1/√3` in the limit up to that error).
+const SHEARED_START: [f64; 6] = [
+    0.5773503134272475,
+    -0.11111450823099002,
+    -0.010649153799176896,
+    0.003916674207592505,
+    0.001918012463213993,
+    -0.0006102464576324693,
+];
+
 /// Root in `[0, 1/2)` of `k(u) = u² (3 - u) - β (1 - u)`, for `0 < β <= 1.25`.
 fn sheared_fraction(beta: f64) -> f64 {
-    // Root of 3u² + βu - β (k without its u³ term), within 6 % of the root; written to avoid
-    // cancellation when β is small: u = 2β / (β + sqrt(β² + 12β)).
-    let mut u = 2.0 * beta / (beta + (beta * beta + 12.0 * beta).sqrt());
+    // Within 8e-8 of the root: the first Halley step is below LAST_STEP and the only one.
+    // (The root of the quadratic 3u² + βu - β, within 6 %, took three.)
+    let s = beta.sqrt();
+    let mut u = s * SHEARED_START.iter().rev().fold(0.0, |p, &c| p * s + c);
     for _ in 0..MAX_ITERATIONS {
         let k = u * u * (3.0 - u) - beta * (1.0 - u);
         let dk = u * (6.0 - 3.0 * u) + beta;
