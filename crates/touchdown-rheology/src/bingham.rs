@@ -135,12 +135,17 @@ const SHEARED_START: [f64; 6] = [
     -0.0006102464576324693,
 ];
 
+/// The fit [`SHEARED_START`] at `β`.
+fn sheared_start(beta: f64) -> f64 {
+    let s = beta.sqrt();
+    s * SHEARED_START.iter().rev().fold(0.0, |p, &c| p * s + c)
+}
+
 /// Root in `[0, 1/2)` of `k(u) = u² (3 - u) - β (1 - u)`, for `0 < β <= 1.25`.
 fn sheared_fraction(beta: f64) -> f64 {
     // Within 8e-8 of the root: the first Halley step is below LAST_STEP and the only one.
     // (The root of the quadratic 3u² + βu - β, within 6 %, took three.)
-    let s = beta.sqrt();
-    let mut u = s * SHEARED_START.iter().rev().fold(0.0, |p, &c| p * s + c);
+    let mut u = sheared_start(beta);
     for _ in 0..MAX_ITERATIONS {
         let k = u * u * (3.0 - u) - beta * (1.0 - u);
         let dk = u * (6.0 - 3.0 * u) + beta;
@@ -158,6 +163,18 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
     use proptest::prelude::*;
+
+    /// The fitted start of the sheared fraction is within 8e-8 of the converged root on the
+    /// whole of its range, so the first Halley step is the last.
+    #[test]
+    fn sheared_fraction_start_is_within_its_fit_error() {
+        for i in 0..=4000 {
+            let beta = 1.25 * 10f64.powf(-12.0 * f64::from(i) / 4000.0);
+            let start = sheared_start(beta);
+            let root = sheared_fraction(beta);
+            assert!((start - root).abs() <= 8e-8 * root, "beta {beta}: {start} vs {root}");
+        }
+    }
 
     /// `|p(P)| / Σ|terms|`: the backward error of `P` as a root of the Buckingham cubic.
     fn relative_residual(p_tau: f64, p_mu: f64, p: f64) -> f64 {
