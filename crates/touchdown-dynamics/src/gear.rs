@@ -176,11 +176,19 @@ pub struct Gear<G, D, T, L, C> {
     tyre: T,
     lift: L,
     control: C,
+    /// `1/m_u`, `1/m_l`, `1/(m_u + m_l)`: the right-hand side multiplies (a division's
+    /// latency, several per evaluation, is most of what the arithmetic costs).
+    inverse_masses: [f64; 3],
 }
 
 impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> {
     /// Assemble a gear from validated parts.
     pub fn new(aircraft: Aircraft, gas: G, damper: D, tyre: T, lift: L, control: C) -> Self {
+        let inverse_masses = [
+            1.0 / aircraft.upper_mass,
+            1.0 / aircraft.lower_mass,
+            1.0 / aircraft.total_mass(),
+        ];
         Self {
             aircraft,
             gas,
@@ -188,6 +196,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
             tyre,
             lift,
             control,
+            inverse_masses,
         }
     }
 
@@ -312,27 +321,29 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
     fn assemble(&self, mode: Mode, t: f64, y: &State, yield_stress: f64, tyre: f64) -> Evaluation {
         let a = &self.aircraft;
         let (m_u, m_l, g) = (a.upper_mass, a.lower_mass, a.gravity);
-        let (w_u, w_l) = (m_u * g, m_l * g);
+        let [inv_u, inv_l, inv_total] = self.inverse_masses;
         let stroke = y[0] - y[2];
         let rate = y[1] - y[3];
         let tau = sanitize(yield_stress);
         let breakaway = self.damper.breakaway_force(tau);
         let lift = self.lift.force(t);
         let gas = self.gas.force(stroke);
-        let locking = a.reduced_mass() * ((w_u - lift) / m_u - (w_l - tyre) / m_l);
+        // m_r ((W_u - F_L)/m_u - (W_l - F_t)/m_l), with the weights cancelled.
+        let locking = (m_u * tyre - m_l * lift) * inv_total;
         let (strut, acc_u, acc_l) = match mode {
             Mode::Stroking(direction) => {
                 let strut = gas + self.hydraulic_force(direction, rate, tau, breakaway);
                 (
                     strut,
-                    (w_u - lift - strut) / m_u,
-                    (w_l + strut - tyre) / m_l,
+                    g - (lift + strut) * inv_u,
+                    g + (strut - tyre) * inv_l,
                 )
             }
-            _ => {
-                let acc = (w_u + w_l - lift - tyre) / a.total_mass();
-                (locking, acc, acc)
-            }
+            _ => (
+                locking,
+                g - (lift + tyre) * inv_total,
+                g - (lift + tyre) * inv_total,
+            ),
         };
         Evaluation {
             derivative: State::new(y[1], acc_u, y[3], acc_l),

@@ -33,6 +33,8 @@ pub struct Polytropic {
     volume: f64,
     index: f64,
     stroke: f64,
+    /// `A_a / V0` [1/m]: the force law multiplies by it rather than divides by the volume.
+    area_per_volume: f64,
 }
 
 impl Polytropic {
@@ -65,6 +67,7 @@ impl Polytropic {
             volume,
             index,
             stroke,
+            area_per_volume: area / volume,
         })
     }
 
@@ -94,9 +97,9 @@ impl Polytropic {
     }
 
     fn force_inside(&self, s: f64) -> f64 {
-        // exp(n ln r) rather than powf: half the instructions of the general pow, and within
-        // a few ulp for the ratios a strut reaches (n ln r stays below about 2).
-        self.area * self.pressure * (self.index * self.ratio(s).ln()).exp()
+        // (V0/V)^n as exp(-n ln(1 - A s/V0)): no division, half the instructions of the
+        // general pow, and within a few ulp for the ratios a strut reaches (n ln r < 2).
+        self.area * self.pressure * (-self.index * (1.0 - self.area_per_volume * s).ln()).exp()
     }
 
     fn stiffness_inside(&self, s: f64) -> f64 {

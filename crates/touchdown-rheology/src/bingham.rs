@@ -172,7 +172,10 @@ mod tests {
             let beta = 1.25 * 10f64.powf(-12.0 * f64::from(i) / 4000.0);
             let start = sheared_start(beta);
             let root = sheared_fraction(beta);
-            assert!((start - root).abs() <= 8e-8 * root, "beta {beta}: {start} vs {root}");
+            assert!(
+                (start - root).abs() <= 8e-8 * root,
+                "beta {beta}: {start} vs {root}"
+            );
         }
     }
 
