@@ -12,6 +12,8 @@ pub struct Slit {
     length: f64,
     /// `12 l / (b h³)`, kept because every flow evaluation needs it.
     resistance: f64,
+    /// `l / h`, kept for the same reason (the yield term `τ l / h`).
+    aspect: f64,
 }
 
 impl Slit {
@@ -49,6 +51,7 @@ impl Slit {
             height,
             length,
             resistance,
+            aspect: length / height,
         })
     }
 
@@ -72,6 +75,11 @@ impl Slit {
     pub fn poiseuille_resistance(&self) -> f64 {
         self.resistance
     }
+
+    /// Length over height `l / h` [-]: a yield stress τ holds a pressure drop of order `τ l / h`.
+    pub fn aspect_ratio(&self) -> f64 {
+        self.aspect
+    }
 }
 
 #[cfg(test)]
@@ -86,6 +94,7 @@ mod tests {
             s.poiseuille_resistance(),
             12.0 * 0.024 / (std::f64::consts::PI * 0.05 * 0.0078_f64.powi(3))
         );
+        approx::assert_relative_eq!(s.aspect_ratio(), 0.024 / 0.0078);
         assert!(Slit::annulus(0.05, 0.0, 0.024).is_err());
         assert!(Slit::new(1.0, 1.0, f64::NAN).is_err());
         // Positive but so narrow that 12 l / (b h³) overflows.

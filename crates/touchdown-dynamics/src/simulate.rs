@@ -468,7 +468,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
     /// Bookkeeping for an accepted step that ends without a switch: extrema inside it, the
     /// sampled history, and the step's end point.
     fn finish_step(&mut self, step: &rk::Step<7>, f0: &Full, ev0: &Evaluation, ev1: &Evaluation) {
-        self.observe_extrema(step, f0, ev0);
+        self.observe_extrema(step, f0, ev0, ev1);
         let dt = self.settings.output_interval;
         loop {
             let t_out = self.next_output as f64 * dt;
@@ -491,7 +491,13 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
     /// Locate and record the interior maxima and minima the metrics need: max x_u (ẋ_u = 0),
     /// min ẋ_u (ẍ_u = 0), peak tyre force and, during the first compression stroke, peak strut
     /// force (zero of their rate along the flow).
-    fn observe_extrema(&mut self, step: &rk::Step<7>, f0: &Full, ev0: &Evaluation) {
+    fn observe_extrema(
+        &mut self,
+        step: &rk::Step<7>,
+        f0: &Full,
+        ev0: &Evaluation,
+        ev1: &Evaluation,
+    ) {
         let mode = self.mode;
         let y0 = step.interpolate(0.0);
         let at = |theta: f64| {
@@ -514,12 +520,12 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         // Peaks of tyre and strut force: their rates along the flow from + to -.
         let r0 = match self.rate_cache {
             Some((t, r)) if t.to_bits() == step.t0.to_bits() => r,
-            _ => self.force_rates(mode, step.t0, &y0, f0, ev0.yield_stress),
+            _ => self.force_rates(mode, step.t0, &y0, f0, ev0),
         };
-        let r1 = self.force_rates(mode, step.t1(), &step.y1, &step.f1, ev0.yield_stress);
+        let r1 = self.force_rates(mode, step.t1(), &step.y1, &step.f1, ev1);
         let rate_at = |slot: usize, th: f64| {
             let (t, y, f, ev) = at(th);
-            self.force_rates(mode, t, &y, &f, ev.yield_stress)[slot]
+            self.force_rates(mode, t, &y, &f, &ev)[slot]
         };
         if r0[0] > 0.0 && r1[0] <= 0.0 && ev0.forces.tyre > 0.0 {
             found[2] = Some(locate(&|th| rate_at(0, th), r1[0]));
@@ -535,11 +541,13 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
     }
 
     /// Rates of change [N/s] of the tyre force and the strut force along the flow at `(t, y)`
-    /// with derivative `f`, by central differences along the motion (second order: the
-    /// first-order terms of the shift cancel). Only the force laws are evaluated, at the yield
-    /// stress `tau`, except for the locked strut, whose constraint force needs the whole
-    /// right-hand side.
-    fn force_rates(&self, mode: Mode, t: f64, y: &Full, f: &Full, tau: f64) -> [f64; 2] {
+    /// with derivative `f` and evaluation `ev` there. The tyre's by central differences along
+    /// the motion; the strut's, which costs a valve solve per point, by a forward difference
+    /// from `ev`'s strut force: its error of order `δ F̈` moves the located peak by about `δ/2`
+    /// (`δ` = 1e-7 s), which changes the peak force by a relative 1e-15. Only the force laws
+    /// are evaluated, at `ev`'s yield stress, except for the locked strut, whose constraint
+    /// force needs the whole right-hand side.
+    fn force_rates(&self, mode: Mode, t: f64, y: &Full, f: &Full, ev: &Evaluation) -> [f64; 2] {
         let delta = 1e-7 * self.settings.duration.min(1.0);
         let tyre = self.gear.tyre();
         let tyre_rate = if self.on_ground {
@@ -551,22 +559,20 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         };
         let (stroke, rate) = (y[0] - y[2], y[1] - y[3]);
         let (d_stroke, d_rate) = (f[0] - f[2], f[1] - f[3]);
-        let strut_rate = if !self.tracker.first_stroke_open() {
+        let ahead = if !self.tracker.first_stroke_open() {
             // Only the first compression stroke's peak is wanted.
-            0.0
+            None
         } else if mode.is_locked() {
-            let ep = self.rhs(mode, t + delta, &(y + f * delta)).1;
-            let em = self.rhs(mode, t - delta, &(y - f * delta)).1;
-            (ep.forces.strut - em.forces.strut) / (2.0 * delta)
+            Some(self.rhs(mode, t + delta, &(y + f * delta)).1.forces.strut)
         } else {
-            let plus =
-                self.gear
-                    .strut_force(mode, stroke + delta * d_stroke, rate + delta * d_rate, tau);
-            let minus =
-                self.gear
-                    .strut_force(mode, stroke - delta * d_stroke, rate - delta * d_rate, tau);
-            (plus - minus) / (2.0 * delta)
+            Some(self.gear.strut_force(
+                mode,
+                stroke + delta * d_stroke,
+                rate + delta * d_rate,
+                ev.yield_stress,
+            ))
         };
+        let strut_rate = ahead.map_or(0.0, |ahead| (ahead - ev.forces.strut) / delta);
         [tyre_rate, strut_rate]
     }
 

@@ -38,11 +38,11 @@ impl Rheology for Bingham {
     }
 
     fn slit_yield_pressure(&self, slit: &Slit, yield_stress: f64) -> f64 {
-        2.0 * yield_stress.max(0.0) * slit.length() / slit.height()
+        2.0 * yield_stress.max(0.0) * slit.aspect_ratio()
     }
 
     fn slit_pressure_drop(&self, slit: &Slit, flow: f64, yield_stress: f64) -> Option<f64> {
-        let p_tau = yield_stress.max(0.0) * slit.length() / slit.height();
+        let p_tau = yield_stress.max(0.0) * slit.aspect_ratio();
         let p_mu = self.plastic_viscosity * slit.poiseuille_resistance() * flow.abs();
         Some(buckingham_root(p_tau, p_mu).copysign(flow))
     }

@@ -51,7 +51,7 @@ impl Rheology for HerschelBulkley {
     }
 
     fn slit_yield_pressure(&self, slit: &Slit, yield_stress: f64) -> f64 {
-        2.0 * yield_stress.max(0.0) * slit.length() / slit.height()
+        2.0 * yield_stress.max(0.0) * slit.aspect_ratio()
     }
 }
 
