@@ -367,3 +367,32 @@ fn a_batch_is_the_serial_runs_in_order() {
     }
     assert!(batch[5].is_err());
 }
+
+/// Regression: a located lift-off is the redone step's end, off the located zero by the local
+/// error; at rtol 1e-6 that exceeded the contact slack and the driver switched straight back
+/// (lift-off, contact, lift-off within 2 ns). A contact switch never follows its own reverse
+/// within a microsecond, at any tolerance, over a range of sink speeds.
+#[test]
+fn a_located_lift_off_does_not_switch_back() {
+    for rtol in [1e-5, 1e-6, 1e-7] {
+        for sink in [1.5, 2.5, 3.2, 4.0] {
+            let mut scenario = touchdown::Scenario::default();
+            scenario.aircraft.sink_speed = sink;
+            scenario.simulation.rtol = rtol;
+            let run = touchdown::simulate(&scenario).unwrap();
+            let contacts: Vec<_> = run
+                .events
+                .iter()
+                .filter(|e| matches!(e.kind, EventKind::LiftOff | EventKind::Contact))
+                .collect();
+            for pair in contacts.windows(2) {
+                assert!(
+                    pair[1].time - pair[0].time > 1e-6,
+                    "rtol {rtol}, sink {sink}: {:?} then {:?}",
+                    pair[0],
+                    pair[1]
+                );
+            }
+        }
+    }
+}

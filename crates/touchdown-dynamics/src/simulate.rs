@@ -650,7 +650,11 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 self.push_event(kind, ev)?;
             }
         }
-        self.settle()
+        if guard == Guard::Contact {
+            self.settle_mode()
+        } else {
+            self.settle()
+        }
     }
 
     fn end_first_stroke(&mut self) {
@@ -671,10 +675,17 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         self.y[3] = v;
     }
 
-    /// Leave a locked mode at once when the load already exceeds its band (e.g. a top-out
-    /// under a load beyond breakout); repeated for chains of such switches.
+    /// Settle the tyre contact and the mode after a transition (e.g. a top-out under a load
+    /// beyond breakout leaves the top stop at once).
     fn settle(&mut self) -> Result<(), SolveError> {
-        // A state reset (a plastic impact) can unload or load the tyre at once.
+        self.settle_contact()?;
+        self.settle_mode()
+    }
+
+    /// A state reset (a plastic impact) can unload or load the tyre at once. Not after a
+    /// located contact switch: the state there is the redone step's end, off the located zero
+    /// by the step's local error, which can exceed the slack and would switch straight back.
+    fn settle_contact(&mut self) -> Result<(), SolveError> {
         let margin = self.gear.tyre().contact_margin(self.y[2], self.y[3]);
         let slack = self.slack(Guard::Contact);
         if (self.on_ground && margin < -slack) || (!self.on_ground && margin > slack) {
@@ -687,6 +698,12 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             };
             self.push_event(kind, &e)?;
         }
+        Ok(())
+    }
+
+    /// Leave a locked mode at once when the load already exceeds its band; repeated for chains
+    /// of such switches.
+    fn settle_mode(&mut self) -> Result<(), SolveError> {
         for _ in 0..4 {
             let (_, e) = self.rhs(self.mode, self.t, &self.y);
             let f = e.forces;
