@@ -62,19 +62,11 @@ impl TanhLift {
 
 impl Lift for TanhLift {
     fn force(&self, time: f64) -> f64 {
-        self.weight * (self.initial - self.decay * tanh_non_negative(self.rate * time.max(0.0)))
-    }
-}
-
-/// `tanh x` for `x >= 0`. Beyond 0.55, `(1 - e)/(1 + e)` with `e = exp(-2x) < 1/3` has no
-/// cancellation and costs one `exp` (about half of libm's `tanh`, which goes through `expm1`);
-/// below, libm.
-fn tanh_non_negative(x: f64) -> f64 {
-    if x > 0.55 {
-        let e = (-2.0 * x).exp();
-        (1.0 - e) / (1.0 + e)
-    } else {
-        x.tanh()
+        // r_0 - (r_0 - r_∞) tanh(kt) = r_∞ + (r_0 - r_∞)(1 - tanh(kt)), and 1 - tanh x =
+        // 2e / (1 + e) with e = exp(-2x) in (0, 1]: one exp, no cancellation at any t.
+        let e = (-2.0 * self.rate * time.max(0.0)).exp();
+        let last = self.initial - self.decay;
+        self.weight * (last + self.decay * (2.0 * e / (1.0 + e)))
     }
 }
 
@@ -203,9 +195,10 @@ mod tests {
 
     proptest! {
         #[test]
-        fn fast_tanh_is_within_a_few_ulp_of_libm(x in 0.0..40.0_f64) {
-            let (fast, libm) = (tanh_non_negative(x), x.tanh());
-            prop_assert!((fast - libm).abs() <= 4.0 * f64::EPSILON * libm, "{} vs {}", fast, libm);
+        fn tanh_schedule_matches_its_closed_form(t in 0.0..20.0_f64, k in 0.1..50.0_f64, r0 in 0.0..2.0_f64, r1 in 0.0..2.0_f64) {
+            let lift = TanhLift::new(1000.0, r0, r1, k).unwrap();
+            let direct = 1000.0 * (r0 - (r0 - r1) * (k * t).tanh());
+            prop_assert!((lift.force(t) - direct).abs() <= 1e-12 * 1000.0 * (r0 + r1).max(1e-3), "{} vs {}", lift.force(t), direct);
         }
 
         /// The seed schedule falls monotonically from 1.2 W to 0.3 W over t in [0, 100] s.
