@@ -167,33 +167,79 @@ fn grid(interval: f64) -> Vec<Scenario> {
     out
 }
 
+/// The grid once serial, summing the peak strut forces.
+fn serial_peaks(scenarios: &[Scenario]) -> f64 {
+    scenarios
+        .iter()
+        .map(|s| {
+            simulate_scenario(s)
+                .map(|r| r.metrics.strut_force_max)
+                .unwrap_or(f64::NAN)
+        })
+        .sum()
+}
+
+/// The grid once through `simulate_batch` on `pool`, summing the peak strut forces.
+fn parallel_peaks(pool: &rayon::ThreadPool, scenarios: &[Scenario]) -> f64 {
+    let peak = |r: Result<Simulation, _>| r.map_or(f64::NAN, |s| s.metrics.strut_force_max);
+    pool.install(|| simulate_batch(scenarios, peak))
+        .iter()
+        .sum()
+}
+
+/// Serial and parallel runs of the grid in alternation, seven pairs: each pair's ratio
+/// compares the two under the same load on a shared machine, where criterion's groups, a
+/// minute apart, may not. The median ratio and the range are printed and written to
+/// `target/criterion/batch_scaling.json`.
+fn report_scaling(pool: &rayon::ThreadPool) {
+    let mut entries = Vec::new();
+    for (name, interval) in [("10ms_history", 0.01), ("1ms_history", 0.001)] {
+        let scenarios = grid(interval);
+        let mut ratios: Vec<f64> = (0..7)
+            .map(|_| {
+                let start = std::time::Instant::now();
+                black_box(serial_peaks(&scenarios));
+                let serial = start.elapsed().as_secs_f64();
+                let start = std::time::Instant::now();
+                black_box(parallel_peaks(pool, &scenarios));
+                serial / start.elapsed().as_secs_f64()
+            })
+            .collect();
+        ratios.sort_by(f64::total_cmp);
+        let (low, median, high) = (ratios[0], ratios[3], ratios[6]);
+        eprintln!(
+            "dynamics/batch_1000 {name}: 2 threads / 1, median of 7 interleaved pairs {median:.2}x (range {low:.2}-{high:.2})"
+        );
+        entries.push(format!(
+            "\"{name}\": {{\"median\": {median}, \"low\": {low}, \"high\": {high}}}"
+        ));
+    }
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/criterion");
+    if std::fs::create_dir_all(&dir).is_ok() {
+        let _ = std::fs::write(
+            dir.join("batch_scaling.json"),
+            format!("{{{}}}\n", entries.join(", ")),
+        );
+    }
+}
+
 /// The grid serial and on two threads: with a design study's 10 ms history (the metrics come
 /// from located events, not from the history) and with the default 1 ms history.
 fn batch(c: &mut Criterion) {
-    let peak = |s: &Scenario| {
-        simulate_scenario(s)
-            .map(|r| r.metrics.strut_force_max)
-            .unwrap_or(f64::NAN)
-    };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(2)
         .build()
         .unwrap();
+    report_scaling(&pool);
     let mut group = c.benchmark_group("dynamics/batch_1000");
     group.sample_size(10);
     for (suffix, interval) in [("", 0.01), ("_1ms_history", 0.001)] {
         let scenarios = grid(interval);
         group.bench_function(format!("serial{suffix}"), |b| {
-            b.iter(|| scenarios.iter().map(peak).sum::<f64>())
+            b.iter(|| serial_peaks(&scenarios))
         });
         group.bench_function(format!("parallel_2_threads{suffix}"), |b| {
-            b.iter(|| {
-                let peak =
-                    |r: Result<_, _>| r.map_or(f64::NAN, |s: Simulation| s.metrics.strut_force_max);
-                pool.install(|| simulate_batch(&scenarios, peak))
-                    .iter()
-                    .sum::<f64>()
-            })
+            b.iter(|| parallel_peaks(&pool, &scenarios))
         });
     }
     group.finish();

@@ -44,6 +44,10 @@ struct Tolerances {
 }
 
 impl Tolerances {
+    fn rtol_value(&self) -> Result<f64> {
+        self.rtol.parse().context("rtol is not a number")
+    }
+
     fn of(scenario: &Path) -> Result<Self> {
         let text =
             fs::read_to_string(scenario).with_context(|| format!("read {}", scenario.display()))?;
@@ -305,12 +309,28 @@ pub fn run(root: &Path) -> Result<()> {
         speedups.push(serial / parallel);
     }
     md.push_str(&format!(
-        "\nOne reference landing (1 s simulated, every event located, default tolerances rtol {},\natol {}, steps of at most {} s): {} with the default 1 ms history, {} for the metrics alone\n(target <= 200 µs).\n\nThe 1000-landing grid (40 sink speeds in 1-5 m/s by 25 yield stresses in 0-48 kPa) runs {:.2}x\nfaster on 2 threads than on 1 with a design study's 10 ms history (target >= 1.8x), and {:.2}x with\nthe default 1 ms history (each landing then allocates and fills a history of about 130 kB).\n\n",
+        "\nOne reference landing (1 s simulated, every event located, default tolerances rtol {},\natol {}, steps of at most {} s): {} with the default 1 ms history, {} for the metrics alone\n(target <= 200 µs). The same landing in the tolerance sweep below, measured later in the same run: {}.\n\n",
         tol.rtol,
         tol.atol,
         tol.max_step,
         duration(landing),
         duration(metrics_only),
+        duration(median(root, &format!("dynamics_tolerance/rtol={:.0e}", tol.rtol_value()?))?),
+    ));
+    let scaling = read_json(&root.join("target/criterion/batch_scaling.json"))?;
+    let pair = |key: &str| -> Result<String> {
+        let v = &scaling[key];
+        Ok(format!(
+            "{:.2}x (range {:.2}-{:.2})",
+            number(v, "median")?,
+            number(v, "low")?,
+            number(v, "high")?
+        ))
+    };
+    md.push_str(&format!(
+        "The 1000-landing grid (40 sink speeds in 1-5 m/s by 25 yield stresses in 0-48 kPa, through\n`touchdown::simulate_batch`) runs {} faster on 2 threads than on 1 with a design study's\n10 ms history and {} with the default 1 ms history (target >= 1.8x): medians of seven\nserial/parallel pairs run in alternation, printed by the bench before the criterion groups and\nwritten to `target/criterion/batch_scaling.json`. From the criterion medians above, taken a\nminute apart on a shared machine: {:.2}x and {:.2}x.\n\n",
+        pair("10ms_history")?,
+        pair("1ms_history")?,
         speedups[0],
         speedups[1]
     ));
