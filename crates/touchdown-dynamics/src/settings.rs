@@ -27,7 +27,7 @@ impl Settings {
     /// The defaults over `duration` [s]: 1 ms output, `rtol = 1e-6`, `atol = 1e-9`, steps of
     /// at most 50 ms. On the four reference landings every metric is then within 5e-6 of its
     /// value at `rtol = 1e-11` (BENCHMARKS.md, "Tolerances"); `rtol = 1e-7` gets 1e-7 for
-    /// about 35 % more work.
+    /// about 40 % more right-hand-side evaluations.
     pub fn new(duration: f64) -> Self {
         Self {
             duration,
