@@ -134,6 +134,48 @@ fn machine() -> String {
     )
 }
 
+/// Instructions of one default landing, with the default history and for the metrics alone,
+/// counted by callgrind on `benches/examples/landings.rs` (the count of two landings minus
+/// that of one); `None` without valgrind.
+fn instructions(root: &Path) -> Result<Option<[u64; 2]>> {
+    if Command::new("valgrind").arg("--version").output().is_err() {
+        return Ok(None);
+    }
+    crate::cargo(
+        root,
+        &[
+            "build",
+            "--release",
+            "--quiet",
+            "--package",
+            "touchdown-benches",
+            "--example",
+            "landings",
+        ],
+    )?;
+    let exe = root.join("target/release/examples/landings");
+    let count = |runs: &str, interval: &str| -> Result<u64> {
+        let out_file = root.join("target/callgrind.out");
+        let out = Command::new("valgrind")
+            .arg("--tool=callgrind")
+            .arg(format!("--callgrind-out-file={}", path(&out_file)?))
+            .arg(&exe)
+            .args([runs, interval])
+            .output()
+            .context("run valgrind")?;
+        let log = String::from_utf8_lossy(&out.stderr);
+        log.lines()
+            .find_map(|l| l.split("Collected :").nth(1))
+            .and_then(|n| n.trim().parse().ok())
+            .with_context(|| format!("no instruction count from callgrind: {log}"))
+    };
+    let mut per_landing = [0; 2];
+    for (slot, interval) in per_landing.iter_mut().zip(["0.001", "1.0"]) {
+        *slot = count("2", interval)?.saturating_sub(count("1", interval)?);
+    }
+    Ok(Some(per_landing))
+}
+
 /// Make sure SciPy is importable, installing it with pip if it is not.
 fn ensure_scipy() -> Result<()> {
     let ok = Command::new("python3")
@@ -334,6 +376,14 @@ pub fn run(root: &Path) -> Result<()> {
         speedups[0],
         speedups[1]
     ));
+    match instructions(root)? {
+        Some([history, metrics]) => md.push_str(&format!(
+            "Instructions of one default landing, which do not depend on the machine's load\n(callgrind on `cargo run --release -p touchdown-benches --example landings`, two landings\nless one): {:.2} M with the 1 ms history, {:.2} M for the metrics alone.\n\n",
+            history as f64 / 1e6,
+            metrics as f64 / 1e6
+        )),
+        None => md.push_str("(valgrind not found: no instruction count.)\n\n"),
+    }
     tolerance_table(root, &mut md)?;
 
     md.push_str("## Against SciPy\n\n");
