@@ -141,18 +141,7 @@ fn instructions(root: &Path) -> Result<Option<[u64; 2]>> {
     if Command::new("valgrind").arg("--version").output().is_err() {
         return Ok(None);
     }
-    crate::cargo(
-        root,
-        &[
-            "build",
-            "--release",
-            "--quiet",
-            "--package",
-            "touchdown-benches",
-            "--example",
-            "landings",
-        ],
-    )?;
+    crate::reproduce::build_release(root, "touchdown-benches", &["--example", "landings"])?;
     let exe = root.join("target/release/examples/landings");
     let count = |runs: &str, interval: &str| -> Result<u64> {
         let out_file = root.join("target/callgrind.out");

@@ -59,18 +59,16 @@ const COLUMNS: [(&str, &str); 7] = [
     ("efficiency", "efficiency"),
 ];
 
+/// Build `package` (and `extra` targets of it) in release mode, quietly.
+pub fn build_release(root: &Path, package: &str, extra: &[&str]) -> Result<()> {
+    let mut args = vec!["build", "--release", "--quiet", "--package", package];
+    args.extend_from_slice(extra);
+    crate::cargo(root, &args)
+}
+
 /// Build the command in release mode; its path.
 pub fn build_cli(root: &Path) -> Result<PathBuf> {
-    crate::cargo(
-        root,
-        &[
-            "build",
-            "--release",
-            "--quiet",
-            "--package",
-            "touchdown-cli",
-        ],
-    )?;
+    build_release(root, "touchdown-cli", &[])?;
     Ok(root.join("target/release/touchdown"))
 }
 
