@@ -9,7 +9,9 @@ would write it. Only what the reference scenario uses is implemented (MR valve, 
 constant yield stress, seed lift, linear tyre).
 
 Usage: python3 baseline.py SCENARIO.toml [--repeat N] [--rtol R] [--atol A] [--max-step H]
-Prints one JSON object: the metrics, the median wall time per landing, and the counts.
+Prints one JSON object: the metrics, the median wall time per landing (all of it, and the part
+inside solve_ivp: the rest evaluates the forces on the 0.1 ms output grid for the peaks), and
+the counts.
 """
 
 import argparse
@@ -158,11 +160,14 @@ def land(p, duration=1.0, rtol=1e-9, atol=1e-10, max_step=0.05, grid=1e-4):
     mode, contact = settle(p, 0, 0.0, y), True
     ts, ys, ms = [], [], []
     first_end, events, steps = None, 0, 0
+    solving = 0.0  # time inside solve_ivp [s]; the rest is the metrics on the output grid
     while t < duration and events < 10_000:
         named = guards(p, mode, contact)
         t_eval = np.arange(math.ceil(t / grid) * grid, duration, grid)
+        started = time.perf_counter()
         sol = solve_ivp(rhs(p, mode), (t, duration), y, method="RK45", rtol=rtol, atol=atol,
                         events=[g for _, g in named], t_eval=t_eval, max_step=max_step)
+        solving += time.perf_counter() - started
         steps += sol.t.size
         ts.extend(sol.t); ys.extend(sol.y.T); ms.extend([mode] * sol.t.size)
         if sol.status != 1:
@@ -217,6 +222,7 @@ def land(p, duration=1.0, rtol=1e-9, atol=1e-10, max_step=0.05, grid=1e-4):
         efficiency=float(first_end[2] / (f_max * first_end[1])),
         events=events,
         points=steps,
+        solve_seconds=solving,
     )
 
 
@@ -230,14 +236,18 @@ def main():
     args = ap.parse_args()
     with open(args.scenario, "rb") as fh:
         p = build(tomllib.load(fh))
-    times = []
+    times, solves = [], []
     for _ in range(args.repeat):
         start = time.perf_counter()
         metrics = land(p, rtol=args.rtol, atol=args.atol, max_step=args.max_step)
         times.append(time.perf_counter() - start)
+        solves.append(metrics.pop("solve_seconds"))
     metrics["median_seconds"] = statistics.median(times)
+    metrics["median_solve_seconds"] = statistics.median(solves)
     metrics["repeat"] = args.repeat
-    metrics["rtol"], metrics["atol"], metrics["max_step"] = args.rtol, args.atol, args.max_step
+    metrics["rtol"], metrics["atol"] = args.rtol, args.atol
+    # JSON has no infinity: no step bound is null.
+    metrics["max_step"] = args.max_step if math.isfinite(args.max_step) else None
     metrics["scipy"] = __import__("scipy").__version__
     print(json.dumps(metrics))
 
