@@ -7,7 +7,7 @@
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use touchdown::core::Damper;
+use touchdown::core::{Damper, Rheology};
 use touchdown::rheology::{Bingham, Newtonian, buckingham_root};
 use touchdown::valve::{MrValve, Orifice};
 use touchdown_benches::{brent, newton_naive, reference_root, roots_cubic, trigonometric};
@@ -79,27 +79,15 @@ fn bingham_root(c: &mut Criterion) {
     group.finish();
 }
 
+/// The seed's valve geometry with `fluid`.
+fn seed_valve<R: Rheology>(fluid: R) -> MrValve<R> {
+    MrValve::new(fluid, 0.0165, 0.024, 0.024, 0.0078, 0.05).unwrap()
+}
+
 fn valve_force(c: &mut Criterion) {
     let mut group = c.benchmark_group("valve/force");
-    // The seed's valve geometry, with either fluid.
-    let bingham = MrValve::new(
-        Bingham::new(0.1).unwrap(),
-        0.0165,
-        0.024,
-        0.024,
-        0.0078,
-        0.05,
-    )
-    .unwrap();
-    let newtonian = MrValve::new(
-        Newtonian::new(0.1).unwrap(),
-        0.0165,
-        0.024,
-        0.024,
-        0.0078,
-        0.05,
-    )
-    .unwrap();
+    let bingham = seed_valve(Bingham::new(0.1).unwrap());
+    let newtonian = seed_valve(Newtonian::new(0.1).unwrap());
     let orifice = Orifice::new(0.0165, 1.2e-3, 3.6e-4, 0.7, 850.0).unwrap();
     let boxed: Box<dyn Damper> = Box::new(bingham.clone());
     group.bench_function("mr_bingham_25kPa", |b| {

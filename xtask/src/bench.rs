@@ -36,18 +36,14 @@ fn duration(ns: f64) -> String {
     }
 }
 
-/// The integration settings of a scenario file, as written there.
+/// The integration settings of a scenario file.
 struct Tolerances {
-    rtol: String,
-    atol: String,
-    max_step: String,
+    rtol: f64,
+    atol: f64,
+    max_step: f64,
 }
 
 impl Tolerances {
-    fn rtol_value(&self) -> Result<f64> {
-        self.rtol.parse().context("rtol is not a number")
-    }
-
     fn of(scenario: &Path) -> Result<Self> {
         let text =
             fs::read_to_string(scenario).with_context(|| format!("read {}", scenario.display()))?;
@@ -56,7 +52,6 @@ impl Tolerances {
             table["simulation"]
                 .get(key)
                 .and_then(toml::Value::as_float)
-                .map(|v| format!("{v:e}"))
                 .with_context(|| format!("no simulation.{key} in {}", scenario.display()))
         };
         Ok(Self {
@@ -65,6 +60,18 @@ impl Tolerances {
             max_step: get("max_step")?,
         })
     }
+}
+
+/// One table row `| id | median |` per criterion benchmark id, the group's first `_` shown as `/`.
+fn median_rows(root: &Path, md: &mut String, ids: &[&str]) -> Result<()> {
+    for id in ids {
+        md.push_str(&format!(
+            "| `{}` | {} |\n",
+            id.replacen('_', "/", 1),
+            duration(median(root, id)?)
+        ));
+    }
+    Ok(())
 }
 
 /// The work-precision table: the landing bench's sweep (`landing_precision.json`) beside the
@@ -215,11 +222,11 @@ pub fn run(root: &Path) -> Result<()> {
         "--repeat".to_string(),
         "7".to_string(),
         "--rtol".to_string(),
-        tol.rtol.clone(),
+        format!("{:e}", tol.rtol),
         "--atol".to_string(),
-        tol.atol.clone(),
+        format!("{:e}", tol.atol),
         "--max-step".to_string(),
-        tol.max_step.clone(),
+        format!("{:e}", tol.max_step),
     ];
     let scipy = baseline(&script, &scenario, &scipy_args)?;
     // What a user gets from SciPy's default tolerances (rtol 1e-3, atol 1e-6, no step bound).
@@ -308,37 +315,33 @@ pub fn run(root: &Path) -> Result<()> {
 |---|---:|
 ",
     );
-    for id in [
-        "valve_force/mr_bingham_25kPa",
-        "valve_force/mr_bingham_25kPa_boxed",
-        "valve_force/mr_newtonian",
-        "valve_force/orifice",
-        "dynamics_evaluate/stroking",
-        "dynamics_evaluate/stuck",
-    ] {
-        md.push_str(&format!(
-            "| `{}` | {} |\n",
-            id.replacen('_', "/", 1),
-            duration(median(root, id)?)
-        ));
-    }
+    median_rows(
+        root,
+        &mut md,
+        &[
+            "valve_force/mr_bingham_25kPa",
+            "valve_force/mr_bingham_25kPa_boxed",
+            "valve_force/mr_newtonian",
+            "valve_force/orifice",
+            "dynamics_evaluate/stroking",
+            "dynamics_evaluate/stuck",
+        ],
+    )?;
 
     md.push_str("\n## Whole landings\n\n");
     md.push_str("`cargo bench -p touchdown-benches --bench landing -- dynamics/landing` and `-- dynamics/batch_1000`.\n\n");
     md.push_str("| benchmark | median |\n|---|---:|\n");
     let landing = median(root, "dynamics_landing/reference_25kPa_1s")?;
     let metrics_only = median(root, "dynamics_landing/reference_25kPa_1s_metrics_only")?;
-    for id in [
-        "dynamics_landing/reference_25kPa_1s",
-        "dynamics_landing/reference_25kPa_1s_metrics_only",
-        "dynamics_landing/reference_inactive_1s",
-    ] {
-        md.push_str(&format!(
-            "| `{}` | {} |\n",
-            id.replacen('_', "/", 1),
-            duration(median(root, id)?)
-        ));
-    }
+    median_rows(
+        root,
+        &mut md,
+        &[
+            "dynamics_landing/reference_25kPa_1s",
+            "dynamics_landing/reference_25kPa_1s_metrics_only",
+            "dynamics_landing/reference_inactive_1s",
+        ],
+    )?;
     let mut speedups = Vec::new();
     for suffix in ["", "_1ms_history"] {
         let serial = median(root, &format!("dynamics_batch_1000/serial{suffix}"))?;
@@ -357,13 +360,13 @@ pub fn run(root: &Path) -> Result<()> {
         speedups.push(serial / parallel);
     }
     md.push_str(&format!(
-        "\nOne reference landing (1 s simulated, every event located, default tolerances rtol {},\natol {}, steps of at most {} s): {} with the default 1 ms history, {} for the metrics alone\n(target <= 200 µs). The same landing in the tolerance sweep below, measured later in the same run: {}.\n\n",
+        "\nOne reference landing (1 s simulated, every event located, default tolerances rtol {:e},\natol {:e}, steps of at most {:e} s): {} with the default 1 ms history, {} for the metrics alone\n(target <= 200 µs). The same landing in the tolerance sweep below, measured later in the same run: {}.\n\n",
         tol.rtol,
         tol.atol,
         tol.max_step,
         duration(landing),
         duration(metrics_only),
-        duration(median(root, &format!("dynamics_tolerance/rtol={:.0e}", tol.rtol_value()?))?),
+        duration(median(root, &format!("dynamics_tolerance/rtol={:.0e}", tol.rtol))?),
     ));
     let scaling = read_json(&root.join("target/criterion/batch_scaling.json"))?;
     let pair = |key: &str| -> Result<String> {
@@ -422,15 +425,7 @@ pub fn run(root: &Path) -> Result<()> {
     ));
     let mut worst: f64 = 0.0;
     let mut worst_defaults: (f64, &str) = (0.0, "");
-    for key in [
-        "stroke_max",
-        "time_of_stroke_max",
-        "strut_force_max",
-        "tyre_force_max",
-        "upper_displacement_max",
-        "upper_velocity_min",
-        "efficiency",
-    ] {
+    for (key, _) in crate::reproduce::COLUMNS {
         let (a, b, c) = (
             number(&ours, key)?,
             number(&scipy, key)?,

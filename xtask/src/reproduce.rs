@@ -49,7 +49,7 @@ fn reference_cases(root: &Path) -> Result<Vec<(String, String, Vec<f64>)>> {
 }
 
 /// summary.json keys of the reference table's columns, with their headings.
-const COLUMNS: [(&str, &str); 7] = [
+pub const COLUMNS: [(&str, &str); 7] = [
     ("stroke_max", "max stroke [m]"),
     ("time_of_stroke_max", "time of max stroke [s]"),
     ("strut_force_max", "peak strut force [N]"),

@@ -339,11 +339,10 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
                     g + (strut - tyre) * inv_l,
                 )
             }
-            _ => (
-                locking,
-                g - (lift + tyre) * inv_total,
-                g - (lift + tyre) * inv_total,
-            ),
+            _ => {
+                let acc = g - (lift + tyre) * inv_total;
+                (locking, acc, acc)
+            }
         };
         Evaluation {
             derivative: State::new(y[1], acc_u, y[3], acc_l),

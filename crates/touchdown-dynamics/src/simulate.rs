@@ -39,6 +39,17 @@ enum Guard {
     Never,
 }
 
+impl Guard {
+    /// A function of the state alone (no force law): checkable inside a step on the dense
+    /// output at no cost.
+    fn of_state_alone(self) -> bool {
+        matches!(
+            self,
+            Self::RateZero | Self::TopStop | Self::BottomStop | Self::Contact
+        )
+    }
+}
+
 /// Guard values, by slot: the mode's guard, the stop guard, the contact guard.
 type Guards = [(Guard, f64); 3];
 
@@ -195,8 +206,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         [first, second, state(Guard::Contact)]
     }
 
-    /// The value of a guard that is a function of the state alone (no force law), so that it
-    /// can be checked inside a step on the dense output for free; infinite for the others.
+    /// The value of a guard of the state alone ([`Guard::of_state_alone`]); infinite for the
+    /// others.
     fn state_guard(&self, kind: Guard, mode: Mode, on_ground: bool, y: &Full) -> f64 {
         let stroke = y[0] - y[2];
         match (kind, mode) {
@@ -430,9 +441,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             if !positive {
                 continue;
             }
-            let state_only = self
-                .state_guard(kind, self.mode, self.on_ground, &step.y1)
-                .is_finite();
+            let state_only = kind.of_state_alone();
             let end = if g1 <= 0.0 {
                 Some((1.0, g1))
             } else if state_only {

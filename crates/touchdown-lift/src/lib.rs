@@ -28,7 +28,9 @@ use touchdown_core::{Lift, ParamError, check_finite, check_non_negative, check_p
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TanhLift {
     weight: f64,
-    initial: f64,
+    /// r_∞.
+    last: f64,
+    /// r_0 - r_∞.
     decay: f64,
     rate: f64,
 }
@@ -48,7 +50,7 @@ impl TanhLift {
         let rate = check_positive("lift decay rate", rate)?;
         Ok(Self {
             weight,
-            initial,
+            last,
             decay: initial - last,
             rate,
         })
@@ -65,8 +67,7 @@ impl Lift for TanhLift {
         // r_0 - (r_0 - r_∞) tanh(kt) = r_∞ + (r_0 - r_∞)(1 - tanh(kt)), and 1 - tanh x =
         // 2e / (1 + e) with e = exp(-2x) in (0, 1]: one exp, no cancellation at any t.
         let e = (-2.0 * self.rate * time.max(0.0)).exp();
-        let last = self.initial - self.decay;
-        self.weight * (last + self.decay * (2.0 * e / (1.0 + e)))
+        self.weight * (self.last + self.decay * (2.0 * e / (1.0 + e)))
     }
 }
 
