@@ -151,15 +151,27 @@ pub fn step_factor(error: f64) -> f64 {
     (0.9 * error.powf(-1.0 / ERROR_ORDER)).clamp(0.2, 5.0)
 }
 
-/// Step-size control across trials: [`step_factor`], except that a step right after a
-/// rejection may not grow (Hairer's rule), and that a second rejection from the same point
-/// shrinks by the order the two errors show rather than the asymptotic one. Near a
-/// non-smooth point (the valve law's `sqrt` at `ṡ = 0`, a breakaway) the error falls far
-/// slower than `h⁵` and the asymptotic rule would reject again and again.
+/// `0.01^(-1/5)`: the root of the smallest error the prediction of the next step counts.
+const FLOOR_ROOT: f64 = 2.511_886_431_509_58;
+
+/// Step-size control across trials: [`step_factor`], with three refinements.
+/// - After an accepted step, the next is also no larger than Gustafsson's prediction from the
+///   last two accepted errors (Hairer & Wanner, *Solving ODEs II*, §IV.8, as in RADAU5). An
+///   error that rises step after step (the wheel's velocity nearing zero shrinks its error
+///   scale) is met before it forces a rejection.
+/// - A step right after a rejection may not grow (Hairer's rule).
+/// - A second rejection from the same point shrinks by the order the two errors show rather
+///   than the asymptotic one. Near a non-smooth point (the valve law's `sqrt` at `ṡ = 0`, a
+///   breakaway) the error falls far slower than `h⁵` and the asymptotic rule would reject
+///   again and again.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Controller {
     /// The last rejected trial from the current point: its size and error norm.
     rejected: Option<(f64, f64)>,
+    /// The last accepted step taken at its full proposed size: its size and `error^(-1/5)`.
+    accepted: Option<(f64, f64)>,
+    /// The last step size proposed.
+    proposed: Option<f64>,
 }
 
 impl Controller {
@@ -173,23 +185,38 @@ impl Controller {
             _ => step_factor(error),
         };
         self.rejected = Some((h, error));
-        h * factor
+        self.propose(h * factor)
     }
 
     /// The next step size after accepting a step of size `h` with error norm `error`.
     pub fn accept(&mut self, h: f64, error: f64) -> f64 {
-        let factor = step_factor(error);
-        let factor = if self.rejected.take().is_some() {
-            factor.min(1.0)
-        } else {
-            factor
-        };
-        h * factor
+        // A step cut short of the proposal (at a stop, by `max_step`) says nothing of the trend.
+        let cut = self.proposed.is_some_and(|p| h < p);
+        // error^(-1/5), taken once: the standard factor and the prediction both use it.
+        let root = (error > 0.0 && error.is_finite()).then(|| error.powf(-1.0 / ERROR_ORDER));
+        let mut factor = root.map_or_else(|| step_factor(error), |r| (0.9 * r).clamp(0.2, 5.0));
+        if let (Some(r), Some((h_prev, r_prev)), false) = (root, self.accepted, cut) {
+            // 0.9 (h / h_prev) (error_prev / error²)^(1/5)
+            let predicted = 0.9 * (h / h_prev) * r * r / r_prev;
+            factor = factor.min(predicted.clamp(0.2, 5.0));
+        }
+        // The floor on the error (1e-2) keeps a step with a vanishing error from predicting a
+        // collapse of the next.
+        self.accepted = (!cut).then_some((h, root.map_or(FLOOR_ROOT, |r| r.min(FLOOR_ROOT))));
+        if self.rejected.take().is_some() {
+            factor = factor.min(1.0);
+        }
+        self.propose(h * factor)
     }
 
-    /// Forget the trials from the last point (after a switch, the integration restarts).
+    fn propose(&mut self, h: f64) -> f64 {
+        self.proposed = Some(h);
+        h
+    }
+
+    /// Forget the trials so far (after a switch, the integration restarts).
     pub fn restart(&mut self) {
-        self.rejected = None;
+        *self = Self::default();
     }
 }
 
@@ -257,5 +284,24 @@ mod tests {
         // After a rejection the accepted step does not grow, then growth resumes.
         assert!(control.accept(h2, 1e-6) <= h2);
         assert!(control.accept(h2, 1e-6) > h2);
+    }
+
+    #[test]
+    fn controller_meets_a_rising_error_before_it_rejects() {
+        // The error quadruples while the step grows by a quarter, faster than h⁵ explains:
+        // the prediction from the trend binds before the standard factor does.
+        let mut control = Controller::default();
+        let h = control.accept(1e-3, 0.2);
+        let next = control.accept(h, 0.8);
+        let standard = h * step_factor(0.8);
+        let predicted = h * 0.9 * (h / 1e-3) * (0.2_f64 / 0.64).powf(0.2);
+        assert!(predicted < 0.95 * standard, "{predicted} vs {standard}");
+        assert_relative_eq!(next, predicted, max_relative = 1e-12);
+        // A step cut short of the proposal (at a stop) says nothing of the trend: the
+        // standard factor alone, and no prediction from it for the step after.
+        let cut = 0.1 * next;
+        assert_relative_eq!(control.accept(cut, 0.01), cut * step_factor(0.01));
+        let full = cut * step_factor(0.01);
+        assert_relative_eq!(control.accept(full, 0.5), full * step_factor(0.5));
     }
 }

@@ -2,7 +2,7 @@
 //! redoes the step up to it, applies the transition, and records history, events and metrics.
 
 use nalgebra::SVector;
-use roots::{Convergency, find_root_brent};
+use roots::{Convergency, find_root_regula_falsi};
 use touchdown_core::{Control, Damper, GasSpring, Hold, Lift, Tyre};
 
 use crate::gear::{Direction, Evaluation, Gear, Mode, State};
@@ -465,7 +465,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 let (_, ev) = self.rhs(self.mode, step.t0 + theta * step.h, &y);
                 self.guards(self.mode, self.on_ground, &y, &ev)[slot].1 + offset
             };
-            let theta = theta_end * locate(&value, g_end);
+            let theta = theta_end * locate(&value, g0, g_end, EVENT_THETA_TOL);
             let t = step.t0 + theta * step.h;
             if best.is_none_or(|(_, tb)| t < tb) {
                 best = Some((slot, t));
@@ -519,12 +519,17 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         // Max x_u: ẋ_u from + to -.
         let (v0, v1) = (y0[1], step.y1[1]);
         if v0 > 0.0 && v1 <= 0.0 {
-            found[0] = Some(locate(&|th| step.interpolate(th)[1], v1));
+            found[0] = Some(locate(
+                &|th| step.interpolate(th)[1],
+                v0,
+                v1,
+                PEAK_THETA_TOL,
+            ));
         }
         // Min ẋ_u: ẍ_u from - to +.
         let (a0, a1) = (f0[1], step.f1[1]);
         if a0 < 0.0 && a1 >= 0.0 {
-            found[1] = Some(locate(&|th| -at(th).2[1], -a1));
+            found[1] = Some(locate(&|th| -at(th).2[1], -a0, -a1, PEAK_THETA_TOL));
         }
         // Peaks of tyre and strut force: their rates along the flow from + to -.
         let r0 = match self.rate_cache {
@@ -537,10 +542,10 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             self.force_rates(mode, t, &y, &f, &ev)[slot]
         };
         if r0[0] > 0.0 && r1[0] <= 0.0 && ev0.forces.tyre > 0.0 {
-            found[2] = Some(locate(&|th| rate_at(0, th), r1[0]));
+            found[2] = Some(locate(&|th| rate_at(0, th), r0[0], r1[0], PEAK_THETA_TOL));
         }
         if self.tracker.first_stroke_open() && r0[1] > 0.0 && r1[1] <= 0.0 {
-            found[3] = Some(locate(&|th| rate_at(1, th), r1[1]));
+            found[3] = Some(locate(&|th| rate_at(1, th), r0[1], r1[1], PEAK_THETA_TOL));
         }
         let points = found.map(|theta| theta.map(at));
         self.rate_cache = Some((step.t1(), r1));
@@ -960,36 +965,89 @@ impl Tracker {
     }
 }
 
-/// Relative tolerance on the located fraction of a step.
-const THETA_TOL: f64 = 1e-13;
+/// Tolerance on the located fraction of a step for a switch: its time is reported and the
+/// next mode starts there.
+const EVENT_THETA_TOL: f64 = 1e-13;
 
-struct ThetaConvergence;
+/// Tolerance on the located fraction of a step for an extremum, whose value alone is reported.
+/// At a smooth extremum the value errs by `½ |g''| (δθ h)²`: for a step that resolves the
+/// curvature, a relative 1e-15 or less at `δθ = 1e-7`.
+const PEAK_THETA_TOL: f64 = 1e-7;
+
+struct ThetaConvergence(f64);
 
 impl Convergency<f64> for ThetaConvergence {
     fn is_root_found(&mut self, value: f64) -> bool {
         value == 0.0
     }
     fn is_converged(&mut self, a: f64, b: f64) -> bool {
-        (a - b).abs() <= THETA_TOL
+        (a - b).abs() <= self.0
     }
     fn is_iteration_limit_reached(&mut self, iter: usize) -> bool {
         iter >= 100
     }
 }
 
-/// The zero in `[0, 1]` of a function positive at 0 and `g_end <= 0` at 1, by Brent's method
-/// (`roots`), falling back to bisection.
-fn locate(g: &dyn Fn(f64) -> f64, g_end: f64) -> f64 {
+/// The zero in `[0, 1]`, to within `tol`, of a function with `g_start > 0` at 0 and
+/// `g_end <= 0` at 1, by the Illinois method (`roots`' regula falsi), falling back to
+/// bisection. Illinois takes one evaluation per iteration and closes the bracket from both
+/// sides; `roots`' Brent evaluates twice per iteration and, on a rate known only to a forward
+/// difference's round-off, can stall near the root for dozens of them.
+fn locate(g: &dyn Fn(f64) -> f64, g_start: f64, g_end: f64, tol: f64) -> f64 {
     if g_end == 0.0 {
         return 1.0;
     }
-    let root = find_root_brent(0.0, 1.0, g, &mut ThetaConvergence).unwrap_or_else(|_| {
-        let (mut a, mut b) = (0.0, 1.0);
-        for _ in 0..60 {
-            let m = 0.5 * (a + b);
-            if g(m) > 0.0 { a = m } else { b = m }
+    // The ends are known: the method's first two evaluations are free.
+    let known = |theta: f64| {
+        if theta <= 0.0 {
+            g_start
+        } else if theta >= 1.0 {
+            g_end
+        } else {
+            g(theta)
         }
-        b
-    });
+    };
+    let root =
+        find_root_regula_falsi(0.0, 1.0, known, &mut ThetaConvergence(tol)).unwrap_or_else(|_| {
+            let (mut a, mut b) = (0.0, 1.0);
+            while b - a > tol {
+                let m = 0.5 * (a + b);
+                if g(m) > 0.0 { a = m } else { b = m }
+            }
+            b
+        });
     root.clamp(0.0, 1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::cell::Cell;
+
+    #[test]
+    fn locate_finds_a_smooth_zero_to_its_tolerance() {
+        let root = 0.3141592653589793;
+        let g = |x: f64| (root - x) * (1.0 + x * x);
+        let found = locate(&g, g(0.0), g(1.0), EVENT_THETA_TOL);
+        assert!((found - root).abs() <= 2.0 * EVENT_THETA_TOL, "{found}");
+    }
+
+    #[test]
+    fn locate_takes_few_evaluations_on_a_rate_known_to_round_off() {
+        // A forward-difference rate: its zero is fuzzy at the level of round-off over δ.
+        let calls = Cell::new(0);
+        let delta = 1e-7;
+        let force = |x: f64| 26_000.0 * (1.0 - (x - 0.6).powi(2));
+        let rate = |x: f64| {
+            calls.set(calls.get() + 1);
+            (force(x + delta) - force(x)) / delta
+        };
+        let found = locate(&rate, 1.0, -1.0, PEAK_THETA_TOL);
+        assert!((found - 0.6).abs() < 1e-6, "{found}");
+        assert!(calls.get() <= 12, "{} evaluations", calls.get());
+        // The known ends are not evaluated again.
+        calls.set(0);
+        locate(&rate, 1.0, -1.0, EVENT_THETA_TOL);
+        assert!(calls.get() <= 60, "{} evaluations", calls.get());
+    }
 }
