@@ -1,5 +1,5 @@
 //! The dynamics: the right-hand side per step, one reference landing (with its history and
-//! metrics only), the default landing at four tolerances beside the precision each gives, and
+//! metrics only), the default landing at six tolerances beside the precision each gives, and
 //! a batch of 1000 landings over a grid of sink speed and yield stress, serial and parallel.
 
 // Benchmarks set up known-good reference values.
@@ -32,8 +32,21 @@ fn rhs(c: &mut Criterion) {
     group.finish();
 }
 
-/// Relative tolerances of the work-precision sweep (atol stays at its default).
-const TOLERANCES: [f64; 4] = [1e-5, 1e-6, 1e-7, 1e-8];
+/// Relative tolerances of the work-precision sweep (atol stays at its default). The loosest
+/// is MATLAB's and SciPy's default.
+const TOLERANCES: [f64; 6] = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8];
+
+/// The keys of [`metrics_row`]'s first seven entries, as `touchdown run` writes them to
+/// `summary.json` (and the SciPy baseline prints them).
+const METRIC_KEYS: [&str; 7] = [
+    "stroke_max",
+    "time_of_stroke_max",
+    "strut_force_max",
+    "tyre_force_max",
+    "upper_displacement_max",
+    "upper_velocity_min",
+    "efficiency",
+];
 
 /// The reference scenarios of `scenarios/`.
 fn reference_scenarios() -> Vec<(String, Scenario)> {
@@ -69,23 +82,38 @@ fn metrics_row(s: &Scenario) -> ([f64; 8], usize) {
     (row, run.evaluations)
 }
 
+/// The metrics of [`METRIC_KEYS`] from `row`, as a JSON object.
+fn metrics_json(row: &[f64; 8]) -> String {
+    let fields: Vec<String> = METRIC_KEYS
+        .iter()
+        .zip(row)
+        .map(|(key, value)| format!("\"{key}\": {value:e}"))
+        .collect();
+    format!("{{{}}}", fields.join(", "))
+}
+
 /// Work against precision on the four reference landings: for each relative tolerance, the
 /// right-hand-side evaluations and the worst relative deviation of any metric from a run at
 /// `rtol = 1e-11`, `atol = 1e-13`. Printed, and written to
-/// `target/criterion/landing_precision.json` for the benchmark report.
+/// `target/criterion/landing_precision.json` for the benchmark report, with the metrics of
+/// the 25 kPa landing themselves (converged and at each tolerance) in
+/// `target/criterion/landing_metrics.json`, for the comparison with SciPy at equal accuracy.
 fn report_precision() {
     eprintln!("\ndynamics/tolerance: evaluations and worst metric deviation from rtol 1e-11");
     let mut entries = Vec::new();
+    let mut metrics = String::new();
     for (name, scenario) in reference_scenarios() {
         let mut exact = scenario.clone();
         exact.simulation.rtol = 1e-11;
         exact.simulation.atol = 1e-13;
         let (reference, _) = metrics_row(&exact);
         let mut rows = Vec::new();
+        let mut swept = Vec::new();
         for rtol in TOLERANCES {
             let mut s = scenario.clone();
             s.simulation.rtol = rtol;
             let (row, evaluations) = metrics_row(&s);
+            swept.push(format!("\"{rtol:e}\": {}", metrics_json(&row)));
             let worst = (0..row.len())
                 .map(|i| {
                     let scale = reference[i].abs().max(f64::MIN_POSITIVE);
@@ -100,6 +128,13 @@ fn report_precision() {
             ));
         }
         entries.push(format!("\"{name}\": [{}]", rows.join(", ")));
+        if name == "reference-25kpa" {
+            metrics = format!(
+                "{{\"converged\": {}, \"swept\": {{{}}}}}\n",
+                metrics_json(&reference),
+                swept.join(", ")
+            );
+        }
     }
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/criterion");
     if std::fs::create_dir_all(&dir).is_ok() {
@@ -107,6 +142,7 @@ fn report_precision() {
             dir.join("landing_precision.json"),
             format!("{{{}}}\n", entries.join(", ")),
         );
+        let _ = std::fs::write(dir.join("landing_metrics.json"), metrics);
     }
 }
 

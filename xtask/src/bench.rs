@@ -208,6 +208,90 @@ fn ensure_scipy() -> Result<()> {
     Ok(())
 }
 
+/// The worst relative deviation of the metrics of `run` from `converged`, and its key.
+fn worst_deviation(run: &Value, converged: &Value) -> Result<(f64, &'static str)> {
+    let mut worst = (0.0, "");
+    for (key, _) in crate::reproduce::COLUMNS {
+        let c = number(converged, key)?;
+        let deviation = (number(run, key)? - c).abs() / c.abs();
+        if deviation > worst.0 {
+            worst = (deviation, key);
+        }
+    }
+    Ok(worst)
+}
+
+/// Both solvers over the landing bench's tolerance sweep (`landing_metrics.json`), each
+/// metric against touchdown's converged landing, and the ratio where each first reaches the
+/// target's 0.1 %.
+fn equal_accuracy(
+    root: &Path,
+    script: &Path,
+    scenario: &Path,
+    tol: &Tolerances,
+    md: &mut String,
+) -> Result<()> {
+    const TARGET: f64 = 1e-3;
+    let metrics = read_json(&root.join("target/criterion/landing_metrics.json"))?;
+    let converged = &metrics["converged"];
+    let swept = metrics["swept"]
+        .as_object()
+        .context("landing_metrics.json has no sweep")?;
+    let mut rtols: Vec<f64> = swept.keys().filter_map(|k| k.parse().ok()).collect();
+    rtols.sort_by(|a, b| b.total_cmp(a));
+    md.push_str("\n### At equal accuracy\n\n");
+    md.push_str(&format!(
+        "Each solver over the tolerance sweep (atol {:e}, max_step {:e}), every metric against\ntouchdown's landing at rtol 1e-11, atol 1e-13; touchdown's times are the `dynamics/tolerance`\nmedians (with the 1 ms history), SciPy's the medians of 3 runs of\n`benches/scipy/baseline.py scenarios/reference-25kpa.toml --repeat 3 --rtol <rtol> --atol {:e} --max-step {:e}`.\n\n",
+        tol.atol, tol.max_step, tol.atol, tol.max_step
+    ));
+    md.push_str("| rtol | touchdown: worst deviation | time | SciPy: worst deviation | time with metrics | inside `solve_ivp` |\n|---:|---:|---:|---:|---:|---:|\n");
+    let mut ours_first: Option<(f64, f64)> = None;
+    let mut scipy_first: Option<(f64, f64, f64)> = None;
+    for rtol in rtols {
+        let run = &swept[&format!("{rtol:e}")];
+        let (ours_worst, ours_key) = worst_deviation(run, converged)?;
+        let ours_time = median(root, &format!("dynamics_tolerance/rtol={rtol:.0e}"))?;
+        let args = [
+            "--repeat".to_string(),
+            "3".to_string(),
+            "--rtol".to_string(),
+            format!("{rtol:e}"),
+            "--atol".to_string(),
+            format!("{:e}", tol.atol),
+            "--max-step".to_string(),
+            format!("{:e}", tol.max_step),
+        ];
+        let scipy = baseline(script, scenario, &args)?;
+        let (scipy_worst, scipy_key) = worst_deviation(&scipy, converged)?;
+        let whole = number(&scipy, "median_seconds")? * 1e9;
+        let solve = number(&scipy, "median_solve_seconds")? * 1e9;
+        md.push_str(&format!(
+            "| {rtol:.0e} | {ours_worst:.1e} ({ours_key}) | {} | {scipy_worst:.1e} ({scipy_key}) | {} | {} |\n",
+            duration(ours_time),
+            duration(whole),
+            duration(solve)
+        ));
+        if ours_worst <= TARGET && ours_first.is_none() {
+            ours_first = Some((rtol, ours_time));
+        }
+        if scipy_worst <= TARGET && scipy_first.is_none() {
+            scipy_first = Some((rtol, whole, solve));
+        }
+    }
+    match (ours_first, scipy_first) {
+        (Some((r_ours, ours)), Some((r_scipy, whole, solve))) => md.push_str(&format!(
+            "\nLoosest tolerance of the sweep with every metric within 0.1 %: touchdown rtol {r_ours:.0e} ({}),\nSciPy rtol {r_scipy:.0e} ({} with its metrics, {} inside `solve_ivp`): {:.0}x and {:.0}x.\n",
+            duration(ours),
+            duration(whole),
+            duration(solve),
+            whole / ours,
+            solve / ours
+        )),
+        _ => md.push_str("\nOne of the two does not reach 0.1 % within the sweep.\n"),
+    }
+    Ok(())
+}
+
 pub fn run(root: &Path) -> Result<()> {
     crate::cargo(root, &["bench", "--package", "touchdown-benches"])?;
     let exe = crate::reproduce::build_cli(root)?;
@@ -448,6 +532,7 @@ pub fn run(root: &Path) -> Result<()> {
         worst_defaults.0,
         worst_defaults.1
     ));
+    equal_accuracy(root, &script, &scenario, &tol, &mut md)?;
     fs::write(root.join("BENCHMARKS.md"), md).context("write BENCHMARKS.md")?;
     eprintln!("xtask: BENCHMARKS.md written");
     Ok(())

@@ -547,10 +547,17 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         if self.tracker.first_stroke_open() && r0[1] > 0.0 && r1[1] <= 0.0 {
             found[3] = Some(locate(&|th| rate_at(1, th), r0[1], r1[1], PEAK_THETA_TOL));
         }
-        let points = found.map(|theta| theta.map(at));
+        // Evaluated first, observed after: the tracker cannot be borrowed while `at` is.
+        let mut points: [Option<(f64, Full, Evaluation)>; 4] = [None; 4];
+        for (point, theta) in points.iter_mut().zip(found) {
+            if let Some(theta) = theta {
+                let (t, y, _, ev) = at(theta);
+                *point = Some((t, y, ev));
+            }
+        }
         self.rate_cache = Some((step.t1(), r1));
-        for (t, y, _, ev) in points.into_iter().flatten() {
-            self.tracker.observe_point(t, &y, &ev, mode);
+        for (t, y, ev) in points.iter().flatten() {
+            self.tracker.observe_point(*t, y, ev, mode);
         }
     }
 

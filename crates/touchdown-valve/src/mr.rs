@@ -11,6 +11,9 @@ pub struct MrValve<R> {
     hydraulic_area: f64,
     inactive: Option<Slit>,
     active: Slit,
+    /// The inactive length's yield pressure [Pa] (the rheology's at zero applied stress: a
+    /// fluid may yield with the field off), fixed at construction.
+    inactive_yield_pressure: f64,
 }
 
 impl<R: Rheology> MrValve<R> {
@@ -35,11 +38,15 @@ impl<R: Rheology> MrValve<R> {
         } else {
             None
         };
+        let inactive_yield_pressure = inactive
+            .as_ref()
+            .map_or(0.0, |slit| rheology.slit_yield_pressure(slit, 0.0));
         Ok(Self {
             rheology,
             hydraulic_area,
             inactive,
             active: Slit::annulus(diameter, gap, active_length)?,
+            inactive_yield_pressure,
         })
     }
 
@@ -80,12 +87,8 @@ impl<R: Rheology> Damper for MrValve<R> {
     }
 
     fn breakaway_force(&self, yield_stress: f64) -> f64 {
-        let inactive = self
-            .inactive
-            .as_ref()
-            .map_or(0.0, |slit| self.rheology.slit_yield_pressure(slit, 0.0));
         self.hydraulic_area
-            * (inactive
+            * (self.inactive_yield_pressure
                 + self
                     .rheology
                     .slit_yield_pressure(&self.active, yield_stress))
