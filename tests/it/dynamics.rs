@@ -396,3 +396,104 @@ fn a_located_lift_off_does_not_switch_back() {
         }
     }
 }
+
+/// The default scenario with another aircraft (upper and lower mass [kg], sink speed [m/s]),
+/// constant yield stress [Pa] and tyre (stiffness [N/m], damping [N·s/m]).
+fn landing(aircraft: (f64, f64, f64), yield_stress: f64, tyre: (f64, f64)) -> touchdown::Scenario {
+    let mut s = touchdown::Scenario::default();
+    (
+        s.aircraft.upper_mass,
+        s.aircraft.lower_mass,
+        s.aircraft.sink_speed,
+    ) = aircraft;
+    s.control = touchdown::scenario::ControlSpec::constant(yield_stress);
+    (s.tyre.stiffness, s.tyre.damping) = tyre;
+    s
+}
+
+/// A strut that bottoms twice reaches its max stroke, the stroke limit, first at the first
+/// bottoming. At the stop `(x_l + S) - x_l` misses `S` by an ulp either way, which once let the
+/// second bottoming take the time (these landings are ones where it did).
+#[test]
+fn a_second_bottoming_does_not_take_the_time_of_max_stroke() {
+    // (upper mass [kg], lower mass [kg], sink speed [m/s], yield stress [Pa], k_t [N/m],
+    // c_t [N·s/m]).
+    let landings = [
+        (5031.63, 132.898, 4.41082, 11644.8, 432747.0, 1431.84),
+        (2394.02, 188.807, 4.28314, 7902.34, 121788.0, 257.526),
+        (1121.98, 97.1712, 6.43044, 2905.76, 449255.0, 2170.77),
+    ];
+    for (m_u, m_l, v0, tau, k, c) in landings {
+        let mut s = landing((m_u, m_l, v0), tau, (k, c));
+        s.simulation.rtol = 1e-5;
+        let run = touchdown::simulate(&s).unwrap();
+        let bottomings: Vec<f64> = run
+            .events
+            .iter()
+            .filter(|e| e.kind == EventKind::Bottoming)
+            .map(|e| e.time)
+            .collect();
+        assert!(bottomings.len() >= 2, "{m_u} kg: {bottomings:?}");
+        let (stroke, time) = (run.metrics.stroke_max, run.metrics.time_of_stroke_max);
+        assert_eq!(
+            stroke.to_bits(),
+            s.gas.stroke.to_bits(),
+            "{m_u} kg: {stroke}"
+        );
+        assert_eq!(time.to_bits(), bottomings[0].to_bits(), "{m_u} kg: {time}");
+    }
+}
+
+/// A strut that sticks at its max stroke and later slips into extension reaches the max at the
+/// stick. While stuck, the stroke drifts by round-off (here up by 2e-16 over 0.25 s at rtol
+/// 1e-11); that drift once passed for a new max just after the slip.
+#[test]
+fn round_off_drift_while_stuck_does_not_move_the_time_of_max_stroke() {
+    let mut s = landing((4066.96, 58.632, 1.79627), 56925.7, (348797.0, 3326.47));
+    s.simulation.rtol = 1e-11;
+    s.simulation.atol = 1e-13;
+    let run = touchdown::simulate(&s).unwrap();
+    let kinds: Vec<EventKind> = run.events.iter().map(|e| e.kind).collect();
+    let stick = run
+        .events
+        .iter()
+        .find(|e| e.kind == EventKind::Stick)
+        .unwrap_or_else(|| panic!("no stick: {kinds:?}"));
+    assert!(
+        kinds.contains(&EventKind::Slip(touchdown_dynamics::Direction::Extension)),
+        "{kinds:?}"
+    );
+    let time = run.metrics.time_of_stroke_max;
+    assert_eq!(
+        time.to_bits(),
+        stick.time.to_bits(),
+        "{time} vs {}",
+        stick.time
+    );
+}
+
+/// A wheel that hops on a stiff tyre lifts off and touches down again within one step. The
+/// guard of contact starts the airborne phase about `atol` below zero (the switch point comes
+/// from the redone step, not the dense output), and the touch-down 0.8 ms later was once
+/// missed: the wheel flew on 1.7 mm inside the ground. At rtol 1e-5 the events are those of
+/// rtol 1e-10, to within 1e-5 s.
+#[test]
+fn a_touch_down_right_after_a_lift_off_is_located() {
+    let mut s = landing((5066.65, 144.046, 1.20282), 8958.78, (6.94188e6, 1217.94));
+    s.simulation.rtol = 1e-5;
+    let loose = touchdown::simulate(&s).unwrap();
+    s.simulation.rtol = 1e-10;
+    s.simulation.atol = 1e-12;
+    let tight = touchdown::simulate(&s).unwrap();
+    let kinds = |r: &touchdown::Simulation| r.events.iter().map(|e| e.kind).collect::<Vec<_>>();
+    assert_eq!(kinds(&loose), kinds(&tight));
+    for (a, b) in loose.events.iter().zip(&tight.events) {
+        assert!(
+            (a.time - b.time).abs() < 1e-5,
+            "{:?}: {} vs {}",
+            a.kind,
+            a.time,
+            b.time
+        );
+    }
+}

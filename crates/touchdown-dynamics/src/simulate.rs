@@ -140,6 +140,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             next_output: 0,
             tracker: Tracker {
                 upper_velocity_min: f64::INFINITY,
+                stroke_limit: gear.stroke_limit(),
                 ..Tracker::default()
             },
             steps: 0,
@@ -222,8 +223,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         }
     }
 
-    /// How far below zero an unarmed guard (one that starts a phase at or below zero) may go
-    /// before it counts as crossed: guards that start at zero must first rise.
+    /// How far below its starting value an unarmed guard (one that starts a phase at or below
+    /// zero) may go before it counts as crossed: guards that start at zero must first rise.
     fn slack(&self, guard: Guard) -> f64 {
         match guard {
             Guard::Breakout | Guard::Slip | Guard::Release => self.force_tol,
@@ -234,8 +235,19 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         }
     }
 
+    /// The offsets that arm a phase's guards: zero for a guard that starts positive; for one
+    /// that starts at or below zero, its slack below the starting value. A switch point comes
+    /// from the step redone up to it, which differs from the dense output the zero was found on
+    /// by the local error: a guard may start the next phase below zero by about `atol`, and if
+    /// it then rose and fell back within one step, a fixed slack would miss the crossing.
     fn offsets(&self, g: &Guards) -> [f64; 3] {
-        g.map(|(kind, value)| if value > 0.0 { 0.0 } else { self.slack(kind) })
+        g.map(|(kind, value)| {
+            if value > 0.0 {
+                0.0
+            } else {
+                self.slack(kind) - value
+            }
+        })
     }
 
     fn run(mut self) -> Result<Simulation, SolveError> {
@@ -887,6 +899,11 @@ struct Tracker {
     broke_out: bool,
     /// The last point observed was in a locked mode.
     was_locked: bool,
+    /// The gear's stroke limit [m].
+    stroke_limit: f64,
+    /// The largest stroke seen in a locked mode without passing the max [m]: the max's
+    /// plateau with its round-off drift.
+    held_level: f64,
     residual_max: f64,
 }
 
@@ -931,17 +948,30 @@ impl Tracker {
     }
 
     fn observe_point(&mut self, t: f64, y: &Full, ev: &Evaluation, mode: Mode) {
+        // On the bottom stop the stroke is the limit, but `(x_l + S) - x_l` may miss `S` by an
+        // ulp either way: snapped, a later bottoming cannot displace the first.
         let stroke = y[0] - y[2];
+        let round_off = 4.0 * f64::EPSILON * (y[0].abs() + y[2].abs());
+        let stroke = if stroke >= self.stroke_limit - round_off {
+            self.stroke_limit
+        } else {
+            stroke
+        };
         // Strictly greater keeps the first time of a plateau. A locked strut holds its stroke,
         // which drifts by round-off only, up to the point where it is released: the margin
         // ignores that drift. Stroking, a margin would bias the time early (by
         // sqrt(2 margin / s̈) at a stick), so there is none.
         let held = mode.is_locked() || self.was_locked;
         self.was_locked = mode.is_locked();
+        // The level a point must pass: the max so far, or the drifted stroke of a hold on it,
+        // so that the drift does not count once the strut strokes again.
+        let level = self.stroke_max.max(self.held_level);
         let margin = if held { 1e-12 } else { 0.0 };
-        if stroke > self.stroke_max + margin {
+        if stroke > level + margin {
             self.stroke_max = stroke;
             self.time_of_stroke_max = t;
+        } else if held {
+            self.held_level = self.held_level.max(stroke);
         }
         self.tyre_force_max = self.tyre_force_max.max(ev.forces.tyre);
         self.upper_displacement_max = self.upper_displacement_max.max(y[0]);
