@@ -452,17 +452,16 @@ fn round_off_drift_while_stuck_does_not_move_the_time_of_max_stroke() {
     let mut s = landing((4066.96, 58.632, 1.79627), 56925.7, (348797.0, 3326.47));
     s.simulation.rtol = 1e-11;
     s.simulation.atol = 1e-13;
-    let run = touchdown::simulate(&s).unwrap();
+    assert_max_stroke_at_the_stick(&touchdown::simulate(&s).unwrap());
+}
+
+/// `run` sticks, slips into extension, and reaches its max stroke at the first stick.
+fn assert_max_stroke_at_the_stick(run: &touchdown::Simulation) {
     let kinds: Vec<EventKind> = run.events.iter().map(|e| e.kind).collect();
-    let stick = run
-        .events
-        .iter()
-        .find(|e| e.kind == EventKind::Stick)
-        .unwrap_or_else(|| panic!("no stick: {kinds:?}"));
-    assert!(
-        kinds.contains(&EventKind::Slip(touchdown_dynamics::Direction::Extension)),
-        "{kinds:?}"
-    );
+    let stick = run.events.iter().find(|e| e.kind == EventKind::Stick);
+    let stick = stick.unwrap_or_else(|| panic!("no stick: {kinds:?}"));
+    let extension = EventKind::Slip(touchdown_dynamics::Direction::Extension);
+    assert!(kinds.contains(&extension), "{kinds:?}");
     let time = run.metrics.time_of_stroke_max;
     assert_eq!(
         time.to_bits(),
@@ -496,4 +495,128 @@ fn a_touch_down_right_after_a_lift_off_is_located() {
             b.time
         );
     }
+}
+
+/// A strut that sticks at its max stroke and slips into extension reaches the max at the stick.
+/// Just after the slip, the stroke of the first step may lie above the plateau by the local
+/// error (here about 1e-9 m at rtol 1e-6); extending, the stroke falls, and such a point once
+/// took the time of max stroke.
+#[test]
+fn a_slip_into_extension_does_not_take_the_time_of_max_stroke() {
+    let s = touchdown::Scenario::from_toml(
+        r#"
+[aircraft]
+upper_mass = 2887.19
+lower_mass = 19.4957
+sink_speed = 0.892633
+
+[lift]
+model = "constant"
+ratio = 0.97948
+
+[gas]
+area = 0.0144711
+pressure = 1.27394e+06
+volume = 0.00615622
+polytropic_index = 1.28594
+stroke = 0.170171
+
+[valve]
+model = "mr"
+hydraulic_area = 0.00874923
+inactive_length = 0
+active_length = 0.0457137
+gap = 0.00377263
+diameter = 0.0718019
+
+[fluid]
+model = "herschel-bulkley"
+viscosity = 1.35315
+flow_index = 0.628208
+
+[control]
+model = "constant"
+yield_stress = 36231.8
+fail_time = 0.474035
+
+[tyre]
+model = "linear"
+stiffness = 561938
+damping = 1654.41
+tension = true
+
+[simulation]
+duration = 0.5
+output_interval = 0.001
+rtol = 1e-6
+atol = 1e-9
+max_step = 0.01
+"#,
+    )
+    .unwrap();
+    assert_max_stroke_at_the_stick(&touchdown::simulate(&s).unwrap());
+}
+
+/// A heavily damped strut strokes so slowly after breakout that its stroke rate lies within the
+/// dense output's error of zero. A zero of the rate that the strut compresses on through is not
+/// the end of the first stroke: that once ended at breakout, with an efficiency of 2e-7.
+#[test]
+fn a_rate_that_touches_zero_does_not_end_the_first_stroke() {
+    let s = touchdown::Scenario::from_toml(
+        r#"
+[aircraft]
+upper_mass = 3257.44
+lower_mass = 197.069
+sink_speed = 1.41288
+
+[lift]
+model = "constant"
+ratio = 1.01976
+
+[gas]
+area = 0.00638234
+pressure = 708203
+volume = 0.00544164
+polytropic_index = 1.27376
+stroke = 0.218706
+
+[valve]
+model = "mr"
+hydraulic_area = 0.0295414
+inactive_length = 0.0064519
+active_length = 0.0454408
+gap = 0.000878743
+diameter = 0.0384072
+
+[fluid]
+model = "bingham"
+viscosity = 1.07239
+
+[control]
+model = "off"
+
+[tyre]
+model = "linear"
+stiffness = 174746
+damping = 4664.78
+tension = false
+
+[simulation]
+duration = 2
+output_interval = 0.001
+rtol = 1e-6
+atol = 1e-9
+max_step = 0.01
+"#,
+    )
+    .unwrap();
+    let run = touchdown::simulate(&s).unwrap();
+    let reversal = run
+        .events
+        .iter()
+        .find(|e| e.kind == EventKind::Reversal(touchdown_dynamics::Direction::Extension))
+        .unwrap_or_else(|| panic!("no reversal: {:?}", run.events));
+    assert_eq!(run.metrics.first_stroke_end, Some(reversal.time));
+    let efficiency = run.metrics.efficiency.unwrap();
+    assert!((0.5..1.0).contains(&efficiency), "{efficiency}");
 }

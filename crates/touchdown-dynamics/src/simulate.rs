@@ -641,10 +641,11 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                     self.mode = Mode::Stuck;
                     self.push_event(EventKind::Stick, &e)?;
                 } else {
-                    if compressing {
+                    let dir = Direction::of(load);
+                    // A rate that only touches zero and compresses on does not end the stroke.
+                    if compressing && dir == Direction::Extension {
                         self.end_first_stroke();
                     }
-                    let dir = Direction::of(load);
                     self.mode = Mode::Stroking(dir);
                     if Mode::Stroking(dir) != was {
                         self.push_event(EventKind::Reversal(dir), &e)?;
@@ -967,7 +968,10 @@ impl Tracker {
         // so that the drift does not count once the strut strokes again.
         let level = self.stroke_max.max(self.held_level);
         let margin = if held { 1e-12 } else { 0.0 };
-        if stroke > level + margin {
+        // Extending, the stroke falls: a point there above the max (just after a slip or a
+        // rebound from a plateau) is above it by the local error only.
+        let extending = mode == Mode::Stroking(Direction::Extension);
+        if stroke > level + margin && !extending {
             self.stroke_max = stroke;
             self.time_of_stroke_max = t;
         } else if held {
