@@ -159,13 +159,19 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         y.fixed_rows::<4>(0).into_owned()
     }
 
+    /// The yield stress applied at `(t, y)` [Pa]: the sampled command's held response, or the
+    /// continuous law's.
+    fn applied_yield_stress(&self, t: f64, y: &Full) -> f64 {
+        match &self.hold {
+            Some(hold) => self.gear.control().applied(hold, t),
+            None => self.gear.yield_stress(t, &Self::mech(y)),
+        }
+    }
+
     /// The full right-hand side in `mode`.
     fn rhs(&self, mode: Mode, t: f64, y: &Full) -> (Full, Evaluation) {
         let mech = Self::mech(y);
-        let tau = match &self.hold {
-            Some(hold) => self.gear.control().applied(hold, t),
-            None => self.gear.yield_stress(t, &mech),
-        };
+        let tau = self.applied_yield_stress(t, y);
         let ev = self
             .gear
             .evaluate_on_ground(mode, self.on_ground, t, &mech, tau);
@@ -578,8 +584,9 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
     /// the motion; the strut's, which costs a valve solve per point, by a forward difference
     /// from `ev`'s strut force: its error of order `δ F̈` moves the located peak by about `δ/2`
     /// (`δ` = 1e-7 s), which changes the peak force by a relative 1e-15. Only the force laws
-    /// are evaluated, at `ev`'s yield stress, except for the locked strut, whose constraint
-    /// force needs the whole right-hand side.
+    /// are evaluated, at the yield stress applied at `t + δ` (a lagging actuator's or a
+    /// continuous law's moves along the flow too), except for the locked strut, whose
+    /// constraint force needs the whole right-hand side.
     fn force_rates(&self, mode: Mode, t: f64, y: &Full, f: &Full, ev: &Evaluation) -> [f64; 2] {
         let delta = 1e-7 * self.settings.duration.min(1.0);
         let tyre = self.gear.tyre();
@@ -602,7 +609,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 mode,
                 stroke + delta * d_stroke,
                 rate + delta * d_rate,
-                ev.yield_stress,
+                self.applied_yield_stress(t + delta, &(y + f * delta)),
             ))
         };
         let strut_rate = ahead.map_or(0.0, |ahead| (ahead - ev.forces.strut) / delta);
