@@ -168,13 +168,16 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         }
     }
 
+    /// The gear's evaluation in `mode` at `(t, y)`: forces and the mechanical derivative.
+    fn evaluate(&self, mode: Mode, t: f64, y: &Full) -> Evaluation {
+        let tau = self.applied_yield_stress(t, y);
+        self.gear
+            .evaluate_on_ground(mode, self.on_ground, t, &Self::mech(y), tau)
+    }
+
     /// The full right-hand side in `mode`.
     fn rhs(&self, mode: Mode, t: f64, y: &Full) -> (Full, Evaluation) {
-        let mech = Self::mech(y);
-        let tau = self.applied_yield_stress(t, y);
-        let ev = self
-            .gear
-            .evaluate_on_ground(mode, self.on_ground, t, &mech, tau);
+        let ev = self.evaluate(mode, t, y);
         let d = ev.derivative;
         let rate = y[1] - y[3];
         let valve_power = if mode.is_locked() {
@@ -266,7 +269,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 initial: 0.0,
             });
         }
-        let (_, ev0) = self.rhs(self.mode, 0.0, &self.y);
+        let ev0 = self.evaluate(self.mode, 0.0, &self.y);
         self.push_event(EventKind::Touchdown, &ev0)?;
         self.settle()?;
         let duration = self.settings.duration;
@@ -354,7 +357,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                         _ => {}
                     }
                     let (y_event, ev_event) = if t_event > t0 {
-                        let (_, e) = self.rhs(self.mode, cut.t1(), &cut.y1);
+                        let e = self.evaluate(self.mode, cut.t1(), &cut.y1);
                         self.finish_step(&cut, &f_start, &ev_start, &e);
                         (cut.y1, e)
                     } else {
@@ -435,7 +438,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         };
         let s = rk::step(&mut f, t0, y0, f0, h, self.settings.rtol, &self.atol);
         self.evaluations += count;
-        let end = last.unwrap_or_else(|| self.rhs(mode, s.t1(), &s.y1).1);
+        let end = last.unwrap_or_else(|| self.evaluate(mode, s.t1(), &s.y1));
         (s, end)
     }
 
@@ -480,7 +483,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 if state_only {
                     return self.state_guard(kind, self.mode, self.on_ground, &y) + offset;
                 }
-                let (_, ev) = self.rhs(self.mode, step.t0 + theta * step.h, &y);
+                let ev = self.evaluate(self.mode, step.t0 + theta * step.h, &y);
                 self.guards(self.mode, self.on_ground, &y, &ev)[slot].1 + offset
             };
             let theta = theta_end * locate(&value, g0, g_end, EVENT_THETA_TOL);
@@ -504,7 +507,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             }
             if t_out >= step.t0 {
                 let y = step.at(t_out);
-                let (_, ev) = self.rhs(self.mode, t_out, &y);
+                let ev = self.evaluate(self.mode, t_out, &y);
                 self.record(t_out, &y, &ev, false);
             }
             self.next_output += 1;
@@ -603,7 +606,11 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             // Only the first compression stroke's peak is wanted.
             None
         } else if mode.is_locked() {
-            Some(self.rhs(mode, t + delta, &(y + f * delta)).1.forces.strut)
+            Some(
+                self.evaluate(mode, t + delta, &(y + f * delta))
+                    .forces
+                    .strut,
+            )
         } else {
             Some(self.gear.strut_force(
                 mode,
@@ -638,7 +645,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 let was = self.mode;
                 self.lock_velocities();
                 let compressing = was == Mode::Stroking(Direction::Compression);
-                let (_, e) = self.rhs(Mode::Stuck, self.t, &self.y);
+                let e = self.evaluate(Mode::Stuck, self.t, &self.y);
                 let load = e.forces.locking - e.forces.gas;
                 if load.abs() <= e.forces.breakaway + self.force_tol && e.forces.breakaway > 0.0 {
                     if compressing {
@@ -676,7 +683,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 };
                 self.y[0] = self.y[2] + stroke;
                 self.mode = mode;
-                let (_, e) = self.rhs(self.mode, self.t, &self.y);
+                let e = self.evaluate(self.mode, self.t, &self.y);
                 self.push_event(kind, &e)?;
             }
             // Its value is +∞: it never crosses.
@@ -731,7 +738,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         let slack = self.slack(Guard::Contact);
         if (self.on_ground && margin < -slack) || (!self.on_ground && margin > slack) {
             self.on_ground = !self.on_ground;
-            let (_, e) = self.rhs(self.mode, self.t, &self.y);
+            let e = self.evaluate(self.mode, self.t, &self.y);
             let kind = if self.on_ground {
                 EventKind::Contact
             } else {
@@ -746,7 +753,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
     /// of such switches.
     fn settle_mode(&mut self) -> Result<(), SolveError> {
         for _ in 0..4 {
-            let (_, e) = self.rhs(self.mode, self.t, &self.y);
+            let e = self.evaluate(self.mode, self.t, &self.y);
             let f = e.forces;
             let tol = self.force_tol;
             let next = match self.mode {
