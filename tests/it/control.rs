@@ -301,58 +301,8 @@ fn a_peak_right_after_a_sampled_jump_is_seen_at_every_tolerance() {
 /// point's own, the located peak was once 0.3 % low at rtol 1e-6.
 #[test]
 fn a_lagging_actuators_peak_strut_force_is_located() {
-    let mut s = touchdown::Scenario::from_toml(
-        r#"
-[aircraft]
-upper_mass = 2321.86
-lower_mass = 143.146
-sink_speed = 0.382619
-
-[lift]
-model = "constant"
-ratio = 1.0485
-
-[gas]
-area = 0.00845357
-pressure = 2.14575e+06
-volume = 0.00943183
-polytropic_index = 1.0489
-stroke = 0.344874
-
-[valve]
-model = "mr"
-hydraulic_area = 0.0121092
-inactive_length = 0
-active_length = 0.0399823
-gap = 0.0065682
-diameter = 0.0263002
-
-[fluid]
-model = "herschel-bulkley"
-viscosity = 1.55021
-flow_index = 1.35366
-
-[control]
-model = "force-target"
-stroke_margin = 0.0059483
-time_constant = 0.000573105
-sample_rate = 500
-
-[tyre]
-model = "linear"
-stiffness = 2.65633e+06
-damping = 174.725
-tension = true
-
-[simulation]
-duration = 2
-output_interval = 0.001
-rtol = 1e-6
-atol = 1e-9
-max_step = 0.001
-"#,
-    )
-    .unwrap();
+    let mut s =
+        touchdown::Scenario::from_toml(include_str!("fixtures/lagging-actuator.toml")).unwrap();
     let loose = touchdown::simulate(&s).unwrap().metrics.strut_force_max;
     s.simulation.rtol = 1e-10;
     s.simulation.atol = 1e-12;

@@ -457,11 +457,19 @@ fn round_off_drift_while_stuck_does_not_move_the_time_of_max_stroke() {
 
 /// `run` sticks, slips into extension, and reaches its max stroke at the first stick.
 fn assert_max_stroke_at_the_stick(run: &touchdown::Simulation) {
-    let kinds: Vec<EventKind> = run.events.iter().map(|e| e.kind).collect();
-    let stick = run.events.iter().find(|e| e.kind == EventKind::Stick);
-    let stick = stick.unwrap_or_else(|| panic!("no stick: {kinds:?}"));
     let extension = EventKind::Slip(touchdown_dynamics::Direction::Extension);
-    assert!(kinds.contains(&extension), "{kinds:?}");
+    assert!(
+        run.events.iter().any(|e| e.kind == extension),
+        "{:?}",
+        run.events
+    );
+    assert_max_stroke_at_the_first_stick(run);
+}
+
+/// `run` sticks and reaches its max stroke at the first stick.
+fn assert_max_stroke_at_the_first_stick(run: &touchdown::Simulation) {
+    let stick = run.events.iter().find(|e| e.kind == EventKind::Stick);
+    let stick = stick.unwrap_or_else(|| panic!("no stick: {:?}", run.events));
     let time = run.metrics.time_of_stroke_max;
     assert_eq!(
         time.to_bits(),
@@ -503,57 +511,8 @@ fn a_touch_down_right_after_a_lift_off_is_located() {
 /// took the time of max stroke.
 #[test]
 fn a_slip_into_extension_does_not_take_the_time_of_max_stroke() {
-    let s = touchdown::Scenario::from_toml(
-        r#"
-[aircraft]
-upper_mass = 2887.19
-lower_mass = 19.4957
-sink_speed = 0.892633
-
-[lift]
-model = "constant"
-ratio = 0.97948
-
-[gas]
-area = 0.0144711
-pressure = 1.27394e+06
-volume = 0.00615622
-polytropic_index = 1.28594
-stroke = 0.170171
-
-[valve]
-model = "mr"
-hydraulic_area = 0.00874923
-inactive_length = 0
-active_length = 0.0457137
-gap = 0.00377263
-diameter = 0.0718019
-
-[fluid]
-model = "herschel-bulkley"
-viscosity = 1.35315
-flow_index = 0.628208
-
-[control]
-model = "constant"
-yield_stress = 36231.8
-fail_time = 0.474035
-
-[tyre]
-model = "linear"
-stiffness = 561938
-damping = 1654.41
-tension = true
-
-[simulation]
-duration = 0.5
-output_interval = 0.001
-rtol = 1e-6
-atol = 1e-9
-max_step = 0.01
-"#,
-    )
-    .unwrap();
+    let s =
+        touchdown::Scenario::from_toml(include_str!("fixtures/slip-into-extension.toml")).unwrap();
     assert_max_stroke_at_the_stick(&touchdown::simulate(&s).unwrap());
 }
 
@@ -562,54 +521,8 @@ max_step = 0.01
 /// the end of the first stroke: that once ended at breakout, with an efficiency of 2e-7.
 #[test]
 fn a_rate_that_touches_zero_does_not_end_the_first_stroke() {
-    let s = touchdown::Scenario::from_toml(
-        r#"
-[aircraft]
-upper_mass = 3257.44
-lower_mass = 197.069
-sink_speed = 1.41288
-
-[lift]
-model = "constant"
-ratio = 1.01976
-
-[gas]
-area = 0.00638234
-pressure = 708203
-volume = 0.00544164
-polytropic_index = 1.27376
-stroke = 0.218706
-
-[valve]
-model = "mr"
-hydraulic_area = 0.0295414
-inactive_length = 0.0064519
-active_length = 0.0454408
-gap = 0.000878743
-diameter = 0.0384072
-
-[fluid]
-model = "bingham"
-viscosity = 1.07239
-
-[control]
-model = "off"
-
-[tyre]
-model = "linear"
-stiffness = 174746
-damping = 4664.78
-tension = false
-
-[simulation]
-duration = 2
-output_interval = 0.001
-rtol = 1e-6
-atol = 1e-9
-max_step = 0.01
-"#,
-    )
-    .unwrap();
+    let s =
+        touchdown::Scenario::from_toml(include_str!("fixtures/rate-touches-zero.toml")).unwrap();
     let run = touchdown::simulate(&s).unwrap();
     let reversal = run
         .events
@@ -619,4 +532,14 @@ max_step = 0.01
     assert_eq!(run.metrics.first_stroke_end, Some(reversal.time));
     let efficiency = run.metrics.efficiency.unwrap();
     assert!((0.5..1.0).contains(&efficiency), "{efficiency}");
+}
+
+/// A strut that slows to a stick at a small deceleration reaches its max stroke at the stick.
+/// The stroke rises through the compression, but on so flat an approach the local error could
+/// put an earlier point above the stick's, which once left the time 19 µs early at rtol 1e-7.
+#[test]
+fn a_flat_approach_to_a_stick_keeps_the_time_of_max_stroke_at_the_stick() {
+    let s = touchdown::Scenario::from_toml(include_str!("fixtures/flat-approach-to-a-stick.toml"))
+        .unwrap();
+    assert_max_stroke_at_the_first_stick(&touchdown::simulate(&s).unwrap());
 }

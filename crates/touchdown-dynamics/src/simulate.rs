@@ -141,6 +141,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             tracker: Tracker {
                 upper_velocity_min: f64::INFINITY,
                 stroke_limit: gear.stroke_limit(),
+                rtol: settings.rtol,
+                atol: settings.atol,
                 ..Tracker::default()
             },
             steps: 0,
@@ -577,6 +579,9 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             }
         }
         self.rate_cache = Some((step.t1(), r1));
+        // In time order: the max stroke's time follows the latest point of a compression.
+        let time = |p: &Option<(f64, Full, Evaluation)>| p.as_ref().map_or(f64::INFINITY, |p| p.0);
+        points.sort_by(|a, b| time(a).total_cmp(&time(b)));
         for (t, y, ev) in points.iter().flatten() {
             self.tracker.observe_point(*t, y, ev, mode);
         }
@@ -916,6 +921,11 @@ struct Tracker {
     was_locked: bool,
     /// The gear's stroke limit [m].
     stroke_limit: f64,
+    /// The integration's tolerances, for the noise on a stroke.
+    rtol: f64,
+    atol: f64,
+    /// The max stroke was set in the compression phase still running.
+    max_in_phase: bool,
     /// The largest stroke seen in a locked mode without passing the max [m]: the max's
     /// plateau with its round-off drift.
     held_level: f64,
@@ -985,12 +995,23 @@ impl Tracker {
         // Extending, the stroke falls: a point there above the max (just after a slip or a
         // rebound from a plateau) is above it by the local error only.
         let extending = mode == Mode::Stroking(Direction::Extension);
-        if stroke > level + margin && !extending {
+        // Compressing, the stroke rises: once the max is set in a compression phase, every
+        // later point of that phase is truly above it, even one the local error puts a little
+        // below. Without this, a flat approach to a stick (ṡ → 0 at a small s̈) leaves the time
+        // early by up to sqrt(2 error / s̈).
+        let compressing = mode == Mode::Stroking(Direction::Compression);
+        let noise = self.atol + self.rtol * stroke.abs();
+        if compressing && self.max_in_phase && stroke > level - noise {
+            self.stroke_max = self.stroke_max.max(stroke);
+            self.time_of_stroke_max = t;
+        } else if stroke > level + margin && !extending {
             self.stroke_max = stroke;
             self.time_of_stroke_max = t;
+            self.max_in_phase = compressing;
         } else if held {
             self.held_level = self.held_level.max(stroke);
         }
+        self.max_in_phase &= compressing;
         self.tyre_force_max = self.tyre_force_max.max(ev.forces.tyre);
         self.upper_displacement_max = self.upper_displacement_max.max(y[0]);
         self.upper_velocity_min = self.upper_velocity_min.min(y[1]);
