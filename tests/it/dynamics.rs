@@ -282,6 +282,43 @@ fn pathological_inputs_end_with_a_result_or_a_typed_error() {
 }
 
 proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// Sink speed 0.5-6 m/s, sprung mass 300-8000 kg, unsprung 5-300 kg, yield stress 0-60 kPa,
+    /// tyre 1e5-5e6 N/m and 0-5000 N·s/m, constant lift 0-1.1 W: every metric at rtol 1e-6 is
+    /// within 1e-3 of the same landing at rtol 1e-10 (random landings show at most a few
+    /// hundred times rtol, where an event's time is ill-conditioned). Round-off ties, a missed
+    /// switch or a stroke ended early show here as errors of 1e-2 to 1.
+    #[test]
+    fn metrics_agree_with_a_tight_tolerance(
+        v0 in 0.5..6.0_f64, m_u in 300.0..8000.0_f64, m_l in 5.0..300.0_f64,
+        tau in 0.0..6.0e4_f64, k in 1.0e5..5.0e6_f64, c in 0.0..5000.0_f64,
+        ratio in 0.0..1.1_f64,
+    ) {
+        let a = touchdown_dynamics::Aircraft::new(m_u, m_l, v0, GRAVITY).unwrap();
+        let lift = ConstantLift::new(a.total_weight(), ratio).unwrap();
+        let tyre = LinearTyre::new(k, c, false).unwrap();
+        let g = Gear::new(a, gas(), mr_valve(), tyre, lift, Constant::new(tau).unwrap());
+        let run = |rtol: f64, atol: f64| {
+            simulate(&g, &Settings { rtol, atol, ..Settings::new(1.0) }).unwrap().metrics
+        };
+        let (loose, tight) = (run(1e-6, 1e-9), run(1e-10, 1e-12));
+        let pairs = [
+            ("stroke_max", loose.stroke_max, tight.stroke_max),
+            ("time_of_stroke_max", loose.time_of_stroke_max, tight.time_of_stroke_max),
+            ("strut_force_max", loose.strut_force_max, tight.strut_force_max),
+            ("tyre_force_max", loose.tyre_force_max, tight.tyre_force_max),
+            ("upper_displacement_max", loose.upper_displacement_max, tight.upper_displacement_max),
+            ("upper_velocity_min", loose.upper_velocity_min, tight.upper_velocity_min),
+            ("efficiency", loose.efficiency.unwrap_or(0.0), tight.efficiency.unwrap_or(0.0)),
+        ];
+        for (name, a, b) in pairs {
+            prop_assert!((a - b).abs() <= 1e-3 * b.abs() + 1e-9, "{}: {} vs {}", name, a, b);
+        }
+    }
+}
+
+proptest! {
     #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
 
     /// Sink speed 0.5-5 m/s, sprung mass 300-3000 kg, unsprung 5-150 kg, yield stress
