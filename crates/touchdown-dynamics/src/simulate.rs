@@ -580,8 +580,11 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         }
         self.rate_cache = Some((step.t1(), r1));
         // In time order: the max stroke's time follows the latest point of a compression.
-        let time = |p: &Option<(f64, Full, Evaluation)>| p.as_ref().map_or(f64::INFINITY, |p| p.0);
-        points.sort_by(|a, b| time(a).total_cmp(&time(b)));
+        if points.iter().flatten().count() > 1 {
+            let time =
+                |p: &Option<(f64, Full, Evaluation)>| p.as_ref().map_or(f64::INFINITY, |p| p.0);
+            points.sort_by(|a, b| time(a).total_cmp(&time(b)));
+        }
         for (t, y, ev) in points.iter().flatten() {
             self.tracker.observe_point(*t, y, ev, mode);
         }
