@@ -8,7 +8,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use touchdown::dynamics::{Direction, Mode, Settings, State, simulate};
+use touchdown::dynamics::{Direction, Metrics, Mode, Settings, State, simulate};
 use touchdown::scenario::ControlSpec;
 use touchdown::{Scenario, Simulation, simulate as simulate_scenario, simulate_batch};
 
@@ -36,18 +36,6 @@ fn rhs(c: &mut Criterion) {
 /// is MATLAB's and SciPy's default.
 const TOLERANCES: [f64; 6] = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8];
 
-/// The keys of [`metrics_row`]'s first seven entries, as `touchdown run` writes them to
-/// `summary.json` (and the SciPy baseline prints them).
-const METRIC_KEYS: [&str; 7] = [
-    "stroke_max",
-    "time_of_stroke_max",
-    "strut_force_max",
-    "tyre_force_max",
-    "upper_displacement_max",
-    "upper_velocity_min",
-    "efficiency",
-];
-
 /// The reference scenarios of `scenarios/`.
 fn reference_scenarios() -> Vec<(String, Scenario)> {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios");
@@ -65,26 +53,21 @@ fn reference_scenarios() -> Vec<(String, Scenario)> {
     .collect()
 }
 
-/// The metrics a user reads, in one row.
+/// The metrics a user reads, in one row: REFERENCE.md's ([`Metrics::REFERENCE_KEYS`]), then the
+/// end of the first stroke (a missing value as zero).
 fn metrics_row(s: &Scenario) -> ([f64; 8], usize) {
     let run = simulate_scenario(s).unwrap();
     let m = run.metrics;
-    let row = [
-        m.stroke_max,
-        m.time_of_stroke_max,
-        m.strut_force_max,
-        m.tyre_force_max,
-        m.upper_displacement_max,
-        m.upper_velocity_min,
-        m.efficiency.unwrap_or(0.0),
-        m.first_stroke_end.unwrap_or(0.0),
-    ];
+    let mut row = [m.first_stroke_end.unwrap_or(0.0); 8];
+    for (cell, value) in row.iter_mut().zip(m.reference_values()) {
+        *cell = if value.is_nan() { 0.0 } else { value };
+    }
     (row, run.evaluations)
 }
 
-/// The metrics of [`METRIC_KEYS`] from `row`, as a JSON object.
+/// The metrics of [`Metrics::REFERENCE_KEYS`] from `row`, as a JSON object.
 fn metrics_json(row: &[f64; 8]) -> String {
-    let fields: Vec<String> = METRIC_KEYS
+    let fields: Vec<String> = Metrics::REFERENCE_KEYS
         .iter()
         .zip(row)
         .map(|(key, value)| format!("\"{key}\": {value:e}"))

@@ -4,7 +4,7 @@ use crate::common::*;
 use proptest::prelude::*;
 use touchdown_control::{Constant, Off};
 use touchdown_core::{Damper, Tyre};
-use touchdown_dynamics::{EventKind, Gear, Mode, Settings, SolveError, simulate};
+use touchdown_dynamics::{EventKind, Gear, Metrics, Mode, Settings, SolveError, simulate};
 use touchdown_gas::Polytropic;
 use touchdown_lift::ConstantLift;
 use touchdown_rheology::Newtonian;
@@ -303,17 +303,11 @@ proptest! {
             simulate(&g, &Settings { rtol, atol, ..Settings::new(1.0) }).unwrap().metrics
         };
         let (loose, tight) = (run(1e-6, 1e-9), run(1e-10, 1e-12));
-        let pairs = [
-            ("stroke_max", loose.stroke_max, tight.stroke_max),
-            ("time_of_stroke_max", loose.time_of_stroke_max, tight.time_of_stroke_max),
-            ("strut_force_max", loose.strut_force_max, tight.strut_force_max),
-            ("tyre_force_max", loose.tyre_force_max, tight.tyre_force_max),
-            ("upper_displacement_max", loose.upper_displacement_max, tight.upper_displacement_max),
-            ("upper_velocity_min", loose.upper_velocity_min, tight.upper_velocity_min),
-            ("efficiency", loose.efficiency.unwrap_or(0.0), tight.efficiency.unwrap_or(0.0)),
-        ];
-        for (name, a, b) in pairs {
-            prop_assert!((a - b).abs() <= 1e-3 * b.abs() + 1e-9, "{}: {} vs {}", name, a, b);
+        prop_assert_eq!(loose.efficiency.is_some(), tight.efficiency.is_some());
+        let values = loose.reference_values().into_iter().zip(tight.reference_values());
+        for (name, (a, b)) in Metrics::REFERENCE_KEYS.into_iter().zip(values) {
+            let both_none = a.is_nan() && b.is_nan(); // efficiency, the strut never stroking
+            prop_assert!(both_none || (a - b).abs() <= 1e-3 * b.abs() + 1e-9, "{}: {} vs {}", name, a, b);
         }
     }
 }

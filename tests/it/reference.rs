@@ -7,15 +7,7 @@ use touchdown::Scenario;
 use touchdown::dynamics::Metrics;
 
 /// The metrics REFERENCE.md tabulates, by their `summary.json` keys.
-pub const COLUMNS: [&str; 7] = [
-    "stroke_max",
-    "time_of_stroke_max",
-    "strut_force_max",
-    "tyre_force_max",
-    "upper_displacement_max",
-    "upper_velocity_min",
-    "efficiency",
-];
+pub const COLUMNS: [&str; 7] = Metrics::REFERENCE_KEYS;
 
 fn scenarios() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios")
@@ -40,25 +32,16 @@ fn cases() -> Vec<(String, PathBuf, [f64; 7])> {
         .collect()
 }
 
-fn row(m: &Metrics) -> [f64; 7] {
-    [
-        m.stroke_max,
-        m.time_of_stroke_max,
-        m.strut_force_max,
-        m.tyre_force_max,
-        m.upper_displacement_max,
-        m.upper_velocity_min,
-        m.efficiency.unwrap_or(f64::NAN),
-    ]
-}
-
 #[test]
 fn the_four_reference_cases_match_to_half_a_percent() {
     let cases = cases();
     assert_eq!(cases.len(), 4);
     for (name, file, want) in cases {
         let scenario = Scenario::from_toml(&std::fs::read_to_string(&file).unwrap()).unwrap();
-        let got = row(&touchdown::simulate(&scenario).unwrap().metrics);
+        let got = touchdown::simulate(&scenario)
+            .unwrap()
+            .metrics
+            .reference_values();
         let bad: Vec<String> = (0..7)
             .filter(|&i| {
                 let rel = (got[i] - want[i]).abs() / want[i].abs();

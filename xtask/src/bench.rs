@@ -173,6 +173,20 @@ fn instructions(root: &Path) -> Result<Option<[u64; 2]>> {
 }
 
 /// Run the SciPy baseline on `scenario` with `args`; its JSON output.
+/// The SciPy baseline's arguments: `repeat` runs at `rtol`, `atol` and `max_step` [s].
+fn baseline_args(repeat: u32, rtol: f64, atol: f64, max_step: f64) -> [String; 8] {
+    [
+        "--repeat".to_string(),
+        repeat.to_string(),
+        "--rtol".to_string(),
+        format!("{rtol:e}"),
+        "--atol".to_string(),
+        format!("{atol:e}"),
+        "--max-step".to_string(),
+        format!("{max_step:e}"),
+    ]
+}
+
 fn baseline(script: &Path, scenario: &Path, args: &[String]) -> Result<Value> {
     let out = Command::new("python3")
         .arg(path(script)?)
@@ -251,16 +265,7 @@ fn equal_accuracy(
         let run = &swept[&format!("{rtol:e}")];
         let (ours_worst, ours_key) = worst_deviation(run, converged)?;
         let ours_time = median(root, &format!("dynamics_tolerance/rtol={rtol:.0e}"))?;
-        let args = [
-            "--repeat".to_string(),
-            "3".to_string(),
-            "--rtol".to_string(),
-            format!("{rtol:e}"),
-            "--atol".to_string(),
-            format!("{:e}", tol.atol),
-            "--max-step".to_string(),
-            format!("{:e}", tol.max_step),
-        ];
+        let args = baseline_args(3, rtol, tol.atol, tol.max_step);
         let scipy = baseline(script, scenario, &args)?;
         let (scipy_worst, scipy_key) = worst_deviation(&scipy, converged)?;
         let whole = number(&scipy, "median_seconds")? * 1e9;
@@ -302,29 +307,10 @@ pub fn run(root: &Path) -> Result<()> {
     let tol = Tolerances::of(&scenario)?;
     ensure_scipy()?;
     let script = root.join("benches/scipy/baseline.py");
-    let scipy_args = [
-        "--repeat".to_string(),
-        "7".to_string(),
-        "--rtol".to_string(),
-        format!("{:e}", tol.rtol),
-        "--atol".to_string(),
-        format!("{:e}", tol.atol),
-        "--max-step".to_string(),
-        format!("{:e}", tol.max_step),
-    ];
+    let scipy_args = baseline_args(7, tol.rtol, tol.atol, tol.max_step);
     let scipy = baseline(&script, &scenario, &scipy_args)?;
     // What a user gets from SciPy's default tolerances (rtol 1e-3, atol 1e-6, no step bound).
-    let default_args = [
-        "--repeat",
-        "3",
-        "--rtol",
-        "1e-3",
-        "--atol",
-        "1e-6",
-        "--max-step",
-        "inf",
-    ]
-    .map(String::from);
+    let default_args = baseline_args(3, 1e-3, 1e-6, f64::INFINITY);
     let scipy_defaults = baseline(&script, &scenario, &default_args)?;
 
     let mut md = String::new();

@@ -196,6 +196,34 @@ pub struct Metrics {
     pub energy_residual_max: f64,
 }
 
+impl Metrics {
+    /// The metrics REFERENCE.md tabulates, by the keys `touchdown run` gives them in
+    /// `summary.json`, in the table's order.
+    pub const REFERENCE_KEYS: [&'static str; 7] = [
+        "stroke_max",
+        "time_of_stroke_max",
+        "strut_force_max",
+        "tyre_force_max",
+        "upper_displacement_max",
+        "upper_velocity_min",
+        "efficiency",
+    ];
+
+    /// The values of [`Metrics::REFERENCE_KEYS`], in that order; the efficiency is NaN if the
+    /// strut never strokes.
+    pub fn reference_values(&self) -> [f64; 7] {
+        [
+            self.stroke_max,
+            self.time_of_stroke_max,
+            self.strut_force_max,
+            self.tyre_force_max,
+            self.upper_displacement_max,
+            self.upper_velocity_min,
+            self.efficiency.unwrap_or(f64::NAN),
+        ]
+    }
+}
+
 /// Where the touch-down energy went, at the end of the run [J].
 ///
 /// `kinetic + potential + gas + tyre_stored + lift_work + valve_dissipation +

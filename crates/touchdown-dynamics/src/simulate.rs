@@ -608,25 +608,20 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         } else {
             0.0
         };
-        let (stroke, rate) = (y[0] - y[2], y[1] - y[3]);
-        let (d_stroke, d_rate) = (f[0] - f[2], f[1] - f[3]);
-        let ahead = if !self.tracker.first_stroke_open() {
-            // Only the first compression stroke's peak is wanted.
-            None
-        } else if mode.is_locked() {
-            Some(
-                self.evaluate(mode, t + delta, &(y + f * delta))
-                    .forces
-                    .strut,
-            )
-        } else {
-            Some(self.gear.strut_force(
-                mode,
-                stroke + delta * d_stroke,
-                rate + delta * d_rate,
-                self.applied_yield_stress(t + delta, &(y + f * delta)),
-            ))
-        };
+        // Only the first compression stroke's peak is wanted.
+        let ahead = self.tracker.first_stroke_open().then(|| {
+            let y_ahead = y + f * delta;
+            if mode.is_locked() {
+                self.evaluate(mode, t + delta, &y_ahead).forces.strut
+            } else {
+                self.gear.strut_force(
+                    mode,
+                    y_ahead[0] - y_ahead[2],
+                    y_ahead[1] - y_ahead[3],
+                    self.applied_yield_stress(t + delta, &y_ahead),
+                )
+            }
+        });
         let strut_rate = ahead.map_or(0.0, |ahead| (ahead - ev.forces.strut) / delta);
         [tyre_rate, strut_rate]
     }
