@@ -36,21 +36,19 @@ fn rhs(c: &mut Criterion) {
 /// is MATLAB's and SciPy's default.
 const TOLERANCES: [f64; 6] = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8];
 
-/// The reference scenarios of `scenarios/`.
+/// The reference scenarios: the embedded default (25 kPa) and those of `scenarios/`.
 fn reference_scenarios() -> Vec<(String, Scenario)> {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios");
-    [
-        "reference-25kpa",
-        "reference-50kpa",
-        "reference-inactive",
-        "reference-orifice",
-    ]
-    .iter()
-    .map(|name| {
-        let text = std::fs::read_to_string(dir.join(format!("{name}.toml"))).unwrap();
-        (name.to_string(), Scenario::from_toml(&text).unwrap())
-    })
-    .collect()
+    let mut scenarios = vec![("reference-25kpa".to_string(), Scenario::default())];
+    scenarios.extend(
+        ["reference-50kpa", "reference-inactive", "reference-orifice"]
+            .iter()
+            .map(|name| {
+                let file = dir.join(format!("{name}.toml"));
+                (name.to_string(), Scenario::load(&file).unwrap())
+            }),
+    );
+    scenarios
 }
 
 /// The metrics a user reads, in one row: REFERENCE.md's ([`Metrics::REFERENCE_KEYS`]), then the

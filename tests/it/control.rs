@@ -9,10 +9,8 @@ use touchdown_dynamics::{Settings, Simulation, simulate};
 use touchdown_rheology::FieldCurve;
 
 fn with_control(text: &str) -> Scenario {
-    Scenario {
-        control: ControlSpec::from_inline(text).unwrap(),
-        ..Scenario::default()
-    }
+    let (control, actuator) = ControlSpec::from_inline(text).unwrap();
+    Scenario::default().with_control(control, actuator)
 }
 
 fn run(text: &str) -> Simulation {
@@ -38,8 +36,9 @@ fn constant_through_an_ideal_actuator_is_the_constant_case_exactly() {
     assert_eq!(plain.metrics, ideal.metrics);
     assert_eq!(plain.events, ideal.events);
     // Sampled without lag: the same landing, integrated with stops at every sample.
-    let mut scenario =
-        with_control(r#"model = "constant", yield_stress = 25e3, sample_rate = 1000.0"#);
+    let mut scenario = with_control(
+        r#"model = "constant", yield_stress = 25e3, actuator = { sample_rate = 1000.0 }"#,
+    );
     scenario.simulation.rtol = settings.rtol;
     let sampled = touchdown::simulate(&scenario).unwrap();
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
@@ -56,7 +55,7 @@ fn constant_through_an_ideal_actuator_is_the_constant_case_exactly() {
 fn field_lag_follows_its_closed_form_through_the_landing() {
     let t_c = 5.0e-3;
     let sim = run(
-        r#"model = "constant", yield_stress = 30e3, time_constant = 5e-3, sample_rate = 1000.0"#,
+        r#"model = "constant", yield_stress = 30e3, actuator = { time_constant = 5e-3, sample_rate = 1000.0 }"#,
     );
     let curve = FieldCurve::mrf_132dg();
     let h_cmd = FieldResponse::field(&curve, 30.0e3).unwrap();
@@ -76,7 +75,9 @@ fn field_lag_follows_its_closed_form_through_the_landing() {
 
 #[test]
 fn a_sampled_law_holds_its_command_between_samples() {
-    let sim = run(r#"model = "skyhook", gain = 2e3, switching = "on-off", sample_rate = 100.0"#);
+    let sim = run(
+        r#"model = "skyhook", gain = 2e3, switching = "on-off", actuator = { sample_rate = 100.0 }"#,
+    );
     let mut last: Option<(i64, f64)> = None;
     let mut changes = 0;
     // Samples at a sample instant may show the hold before or after it; the rest must not
@@ -114,9 +115,9 @@ fn every_law_lands_within_its_limits() {
         r#"model = "hybrid", gain = 2e3, alpha = 0.5"#,
         r#"model = "hybrid", gain = 2e3, alpha = 0.5, switching = "on-off""#,
         r#"model = "force-target""#,
-        r#"model = "force-target", stroke_margin = 0.02, time_constant = 5e-3, sample_rate = 1000.0"#,
-        r#"model = "constant", yield_stress = 25e3, fail_time = 0.1"#,
-        r#"model = "constant", yield_stress = 60e3, max_current = 2.0, coil_turns = 300, coil_length = 0.0024"#,
+        r#"model = "force-target", stroke_margin = 0.02, actuator = { time_constant = 5e-3, sample_rate = 1000.0 }"#,
+        r#"model = "constant", yield_stress = 25e3, actuator = { fail_time = 0.1 }"#,
+        r#"model = "constant", yield_stress = 60e3, actuator = { max_current = 2.0, coil_turns = 300, coil_length = 0.0024 }"#,
     ];
     for law in laws {
         let sim = run(law);
@@ -144,7 +145,7 @@ fn every_law_lands_within_its_limits() {
     let target = run(r#"model = "force-target""#);
     assert!(target.metrics.efficiency.unwrap() > inactive.metrics.efficiency.unwrap());
     // The fail-safe: no field after 0.1 s.
-    let failed = run(r#"model = "constant", yield_stress = 25e3, fail_time = 0.1"#);
+    let failed = run(r#"model = "constant", yield_stress = 25e3, actuator = { fail_time = 0.1 }"#);
     assert!(
         failed
             .samples
@@ -161,7 +162,7 @@ fn every_law_lands_within_its_limits() {
     );
     // Current as the command: 2 A through 300 turns over 2.4 mm is 250 kA/m: saturation.
     let by_current = run(
-        r#"model = "constant", yield_stress = 60e3, max_current = 2.0, coil_turns = 300, coil_length = 0.0024"#,
+        r#"model = "constant", yield_stress = 60e3, actuator = { max_current = 2.0, coil_turns = 300, coil_length = 0.0024 }"#,
     );
     assert!(
         by_current
@@ -173,25 +174,48 @@ fn every_law_lands_within_its_limits() {
 
 #[test]
 fn control_keys_are_checked() {
-    let bad = |text: &str| {
-        touchdown::simulate(&with_control(text))
-            .unwrap_err()
-            .to_string()
+    let bad = |text: &str| match ControlSpec::from_inline(text) {
+        Err(e) => e.to_string(),
+        Ok((control, actuator)) => {
+            touchdown::simulate(&Scenario::default().with_control(control, actuator))
+                .unwrap_err()
+                .to_string()
+        }
     };
-    assert!(bad(r#"model = "skyhook""#).contains("control.gain"));
-    assert!(bad(r#"model = "skyhook", gain = 2e3, alpha = 0.5"#).contains("control.alpha"));
-    assert!(bad(r#"model = "hybrid", gain = 2e3, alpha = 1.5"#).contains("control.alpha"));
-    assert!(
-        bad(r#"model = "constant", yield_stress = 1e4, time_constant = 5e-3"#)
-            .contains("control.time_constant")
+    let inline = |text: &str, message: &str| format!("--control: {message} in `{text}`");
+    let text = r#"model = "skyhook""#;
+    assert_eq!(bad(text), inline(text, "missing field `gain`"));
+    let text = r#"model = "skyhook", gain = 2e3, alpha = 0.5"#;
+    assert_eq!(
+        bad(text),
+        inline(
+            text,
+            "unknown field `alpha`, expected `gain` or `switching`"
+        )
     );
-    assert!(bad(r#"model = "off", sample_rate = 100.0"#).contains("off"));
-    assert!(
-        bad(r#"model = "constant", yield_stress = 1e4, max_current = 2.0"#)
-            .contains("control.coil_turns")
+    assert_eq!(
+        bad(r#"model = "hybrid", gain = 2e3, alpha = 1.5"#),
+        "invalid control.alpha: 1.5 is above the largest value 1"
     );
-    assert!(
-        bad(r#"model = "force-target", stroke_margin = 0.5"#).contains("control.stroke_margin")
+    assert_eq!(
+        bad(r#"model = "constant", yield_stress = 1e4, actuator = { time_constant = 5e-3 }"#),
+        "invalid actuator.time_constant: a field lag needs a sampled controller: give \
+         actuator.sample_rate"
+    );
+    assert_eq!(
+        bad(r#"model = "off", actuator = { sample_rate = 100.0 }"#),
+        "invalid actuator: the field is off (control.model = \"off\"): an actuator has \
+         nothing to drive; remove [actuator]"
+    );
+    assert_eq!(
+        bad(r#"model = "constant", yield_stress = 1e4, actuator = { max_current = 2.0 }"#),
+        "2 invalid values:\n  actuator.coil_turns: actuator.max_current needs the coil: give \
+         coil_turns and coil_length\n  actuator.coil_length: actuator.max_current needs the \
+         coil: give coil_turns and coil_length"
+    );
+    assert_eq!(
+        bad(r#"model = "force-target", stroke_margin = 0.5"#),
+        "invalid control.stroke_margin: 0.5 must be below gas.stroke = 0.3"
     );
 }
 
@@ -215,8 +239,9 @@ fn a_brief_stick_early_in_the_stroke_does_not_end_it() {
 /// used to stay pending and the step size collapsed to zero there.
 #[test]
 fn an_event_on_a_breakpoint_does_not_stall_the_solve() {
-    let mut scenario =
-        with_control(r#"model = "constant", yield_stress = 59707.54, fail_time = 0.12"#);
+    let mut scenario = with_control(
+        r#"model = "constant", yield_stress = 59707.54, actuator = { fail_time = 0.12 }"#,
+    );
     scenario.aircraft.sink_speed = 0.8880681394544923;
     scenario.aircraft.upper_mass = 2345.4852827828454;
     scenario.aircraft.lower_mass = 86.82769982373216;
@@ -237,7 +262,7 @@ fn the_force_target_does_not_chatter_where_the_sink_stops() {
     scenario.aircraft.sink_speed = 1.4435579767958233;
     scenario.aircraft.upper_mass = 2408.5890675614796;
     scenario.aircraft.lower_mass = 51.570941007124034;
-    assert_eq!(scenario.control.effective_sample_rate(), Some(1000.0));
+    assert_eq!(scenario.control_sample_rate(), Some(1000.0));
     let sim = touchdown::simulate(&scenario).unwrap();
     assert!(sim.steps < 20_000, "{} steps", sim.steps);
 }
@@ -256,11 +281,11 @@ proptest::proptest! {
         fail in 0.0..0.5_f64, gain in 100.0..3.0e4_f64,
     ) {
         let keys = match law {
-            0 => format!(r#"model = "skyhook", gain = {gain}, sample_rate = {rate}, time_constant = {lag}"#),
-            1 => format!(r#"model = "groundhook", gain = {gain}, switching = "on-off", sample_rate = {rate}"#),
-            2 => format!(r#"model = "hybrid", gain = {gain}, alpha = 0.5, fail_time = {fail}"#),
-            3 => format!(r#"model = "force-target", sample_rate = {rate}, time_constant = {lag}"#),
-            4 => format!(r#"model = "constant", yield_stress = 3e4, sample_rate = {rate}, time_constant = {lag}, fail_time = {fail}"#),
+            0 => format!(r#"model = "skyhook", gain = {gain}, actuator = {{ sample_rate = {rate}, time_constant = {lag} }}"#),
+            1 => format!(r#"model = "groundhook", gain = {gain}, switching = "on-off", actuator = {{ sample_rate = {rate} }}"#),
+            2 => format!(r#"model = "hybrid", gain = {gain}, alpha = 0.5, actuator = {{ fail_time = {fail} }}"#),
+            3 => format!(r#"model = "force-target", actuator = {{ sample_rate = {rate}, time_constant = {lag} }}"#),
+            4 => format!(r#"model = "constant", yield_stress = 3e4, actuator = {{ sample_rate = {rate}, time_constant = {lag}, fail_time = {fail} }}"#),
             _ => r#"model = "off""#.to_string(),
         };
         let mut scenario = with_control(&keys);

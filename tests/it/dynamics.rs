@@ -438,7 +438,11 @@ fn landing(aircraft: (f64, f64, f64), yield_stress: f64, tyre: (f64, f64)) -> to
         s.aircraft.sink_speed,
     ) = aircraft;
     s.control = touchdown::scenario::ControlSpec::constant(yield_stress);
-    (s.tyre.stiffness, s.tyre.damping) = tyre;
+    s.tyre = touchdown::scenario::TyreSpec::Linear {
+        stiffness: tyre.0,
+        damping: tyre.1,
+        tension: false,
+    };
     s
 }
 

@@ -8,3 +8,4 @@ mod components;
 mod control;
 mod dynamics;
 mod reference;
+mod scenario;

@@ -1,12 +1,12 @@
-//! The four reference cases of REFERENCE.md, to 0.5 % in every column: the scenario files of
-//! `scenarios/` against `scenarios/reference-results.toml`.
+//! The four reference cases of docs/model.md, to 0.5 % in every column: the embedded default
+//! and the scenario files of `scenarios/` against `scenarios/reference-results.toml`.
 
 use std::path::{Path, PathBuf};
 
 use touchdown::Scenario;
 use touchdown::dynamics::Metrics;
 
-/// The metrics REFERENCE.md tabulates, by their `summary.json` keys.
+/// The metrics the reference table holds, by their `summary.json` keys.
 pub const COLUMNS: [&str; 7] = Metrics::REFERENCE_KEYS;
 
 fn scenarios() -> PathBuf {
@@ -37,7 +37,11 @@ fn the_four_reference_cases_match_to_half_a_percent() {
     let cases = cases();
     assert_eq!(cases.len(), 4);
     for (name, file, want) in cases {
-        let scenario = Scenario::from_toml(&std::fs::read_to_string(&file).unwrap()).unwrap();
+        let scenario = if file.ends_with("default") {
+            Scenario::embedded().unwrap()
+        } else {
+            Scenario::load(&file).unwrap()
+        };
         let got = touchdown::simulate(&scenario)
             .unwrap()
             .metrics
@@ -55,8 +59,14 @@ fn the_four_reference_cases_match_to_half_a_percent() {
 }
 
 #[test]
-fn the_default_scenario_is_the_25_kpa_case() {
-    let file = scenarios().join("reference-25kpa.toml");
-    let from_file = Scenario::from_toml(&std::fs::read_to_string(file).unwrap()).unwrap();
-    assert_eq!(from_file, Scenario::default());
+fn the_25_kpa_case_is_the_embedded_default() {
+    let (_, file, _) = cases()
+        .into_iter()
+        .find(|(name, ..)| name.contains("25 kPa"))
+        .unwrap();
+    assert!(file.ends_with("default"), "{}", file.display());
+    assert_eq!(
+        Scenario::default().control,
+        touchdown::scenario::ControlSpec::constant(25.0e3)
+    );
 }

@@ -255,7 +255,7 @@ fn equal_accuracy(
     rtols.sort_by(|a, b| b.total_cmp(a));
     md.push_str("\n### At equal accuracy\n\n");
     md.push_str(&format!(
-        "Each solver over the tolerance sweep (atol {:e}, max_step {:e}), every metric against\ntouchdown's landing at rtol 1e-11, atol 1e-13; touchdown's times are the `dynamics/tolerance`\nmedians (with the 1 ms history), SciPy's the medians of 3 runs of\n`benches/scipy/baseline.py scenarios/reference-25kpa.toml --repeat 3 --rtol <rtol> --atol {:e} --max-step {:e}`.\n\n",
+        "Each solver over the tolerance sweep (atol {:e}, max_step {:e}), every metric against\ntouchdown's landing at rtol 1e-11, atol 1e-13; touchdown's times are the `dynamics/tolerance`\nmedians (with the 1 ms history), SciPy's the medians of 3 runs of\n`benches/scipy/baseline.py default.toml --repeat 3 --rtol <rtol> --atol {:e} --max-step {:e}`.\n\n",
         tol.atol, tol.max_step, tol.atol, tol.max_step
     ));
     md.push_str("| rtol | touchdown: worst deviation | time | SciPy: worst deviation | time with metrics | inside `solve_ivp` |\n|---:|---:|---:|---:|---:|---:|\n");
@@ -300,7 +300,11 @@ fn equal_accuracy(
 pub fn run(root: &Path) -> Result<()> {
     crate::cargo(root, &["bench", "--package", "touchdown-benches"])?;
     let exe = crate::reproduce::build_cli(root)?;
-    let scenario = root.join("scenarios/reference-25kpa.toml");
+    // The SciPy baseline reads a file: the embedded default, as `touchdown scenario` prints it.
+    let scenario = root.join("target/xtask/default.toml");
+    fs::create_dir_all(root.join("target/xtask"))?;
+    let printed = Command::new(&exe).arg("scenario").output()?;
+    fs::write(&scenario, printed.stdout)?;
     let ours_dir = root.join("target/bench-run");
     touchdown(&exe, &["run", path(&scenario)?, "--out", path(&ours_dir)?])?;
     let ours = read_json(&ours_dir.join("summary.json"))?;
@@ -466,7 +470,7 @@ pub fn run(root: &Path) -> Result<()> {
     tolerance_table(root, &mut md)?;
 
     md.push_str("## Against SciPy\n\n");
-    md.push_str(&format!("`python3 benches/scipy/baseline.py scenarios/reference-25kpa.toml {}`\n(needs `pip install scipy`; `cargo xtask bench` installs it when missing).\n\n", scipy_args.join(" ")));
+    md.push_str(&format!("`touchdown scenario > default.toml; python3 benches/scipy/baseline.py default.toml {}`\n(needs `pip install scipy`; `cargo xtask bench` installs it when missing).\n\n", scipy_args.join(" ")));
     md.push_str("`benches/scipy/baseline.py` integrates the same model (the same modes, guards and impacts, each switch a\n");
     md.push_str("terminal `solve_ivp` event with a restart) with `solve_ivp(method=\"RK45\")` at the same tolerances\n");
     md.push_str(&format!(

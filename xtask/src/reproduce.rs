@@ -100,8 +100,12 @@ values are REFERENCE.md's, from `scenarios/reference-results.toml`.\n\n",
     let mut worst: f64 = 0.0;
     for (case, file, want) in reference_cases(root)? {
         let out = work.join(file.trim_end_matches(".toml"));
-        let scenario = root.join("scenarios").join(&file);
-        touchdown(&exe, &["run", path(&scenario)?, "--out", path(&out)?])?;
+        if file == "default" {
+            touchdown(&exe, &["run", "--out", path(&out)?])?;
+        } else {
+            let scenario = root.join("scenarios").join(&file);
+            touchdown(&exe, &["run", path(&scenario)?, "--out", path(&out)?])?;
+        }
         let summary = read_json(&out.join("summary.json"))?;
         section.push_str(&format!("| {case} |"));
         for ((key, _), reference) in COLUMNS.iter().zip(want) {

@@ -2,20 +2,27 @@
 //! semi-active strut, print the default scenario.
 //!
 //! Exit status: 0 on success, 2 for bad input (file, TOML, values, output folder), 1 when the
-//! solve itself fails.
+//! solve itself fails or a result cannot be written. A closed stdout ends the command
+//! quietly; files are written whole or not at all ([`output`]).
 
 mod output;
 mod plot;
 mod report;
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use touchdown::scenario::ControlSpec;
 use touchdown::{DEFAULT_SCENARIO, Scenario, Simulation};
 
-use crate::output::Bundle;
-use crate::plot::{chart, series};
+use crate::output::{Output, OutputError};
+use crate::plot::{chart, series, thin};
+
+/// The most points a plotted curve keeps; a longer history is thinned for the plot only,
+/// keeping every extremum ([`plot::thin`]).
+const PLOT_POINTS: usize = 4000;
 
 #[derive(Parser)]
 #[command(
@@ -35,7 +42,7 @@ enum Command {
     Run {
         /// Scenario file (TOML); the embedded default scenario if omitted.
         scenario: Option<PathBuf>,
-        /// Output folder.
+        /// Output folder, replaced as a whole.
         #[arg(long, default_value = "touchdown-out")]
         out: PathBuf,
     },
@@ -45,11 +52,12 @@ enum Command {
     Compare {
         /// Scenario file (TOML); the embedded default scenario if omitted.
         scenario: Option<PathBuf>,
-        /// Output folder.
+        /// Output folder, replaced as a whole.
         #[arg(long, default_value = "touchdown-out")]
         out: PathBuf,
         /// A further control law: the keys of a [control] table written inline, e.g.
-        /// 'model = "skyhook", gain = 2e3'. Repeat for several.
+        /// 'model = "skyhook", gain = 2e3', with an optional 'actuator = { ... }' of its own.
+        /// Repeat for several.
         #[arg(long = "control", value_name = "KEYS")]
         controls: Vec<String>,
     },
@@ -64,24 +72,28 @@ struct Failure {
 }
 
 impl Failure {
-    fn input(message: impl Into<String>) -> Self {
+    fn failed(message: impl Into<String>) -> Self {
         Self {
             message: message.into(),
-            status: 2,
+            status: 1,
         }
     }
 }
 
 impl From<touchdown::Error> for Failure {
     fn from(e: touchdown::Error) -> Self {
-        let status = if matches!(e, touchdown::Error::Solve(_)) {
-            1
-        } else {
-            2
-        };
         Self {
+            status: if e.is_input() { 2 } else { 1 },
             message: e.to_string(),
-            status,
+        }
+    }
+}
+
+impl From<OutputError> for Failure {
+    fn from(e: OutputError) -> Self {
+        Self {
+            status: if e.input { 2 } else { 1 },
+            message: e.message,
         }
     }
 }
@@ -95,53 +107,59 @@ fn main() -> ExitCode {
             out,
             controls,
         } => compare(scenario.as_deref(), &out, &controls),
-        Command::Scenario => {
-            print!("{DEFAULT_SCENARIO}");
-            Ok(())
-        }
+        Command::Scenario => print(DEFAULT_SCENARIO),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
-            eprintln!("touchdown: {}", f.message);
+            // Nothing more can be done if stderr is closed too.
+            let _ = writeln!(std::io::stderr(), "touchdown: {}", f.message);
             ExitCode::from(f.status)
         }
+    }
+}
+
+/// Write `text` to stdout. A closed pipe (`| head`) ends the command quietly, as the reader
+/// wanted no more; any other failure (a full disk) is an error.
+fn print(text: &str) -> Result<(), Failure> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(Failure::failed(format!("cannot write to stdout: {e}"))),
     }
 }
 
 /// The scenario and a name for it.
 fn load(path: Option<&Path>) -> Result<(Scenario, String), Failure> {
     match path {
-        None => Ok((Scenario::default(), "default".to_string())),
-        Some(p) => {
-            let text = std::fs::read_to_string(p).map_err(|e| {
-                Failure::input(format!("cannot read scenario {}: {e}", p.display()))
-            })?;
-            let scenario = Scenario::from_toml(&text)
-                .map_err(|e| Failure::input(format!("{}: {e}", p.display())))?;
-            Ok((scenario, p.display().to_string()))
-        }
+        None => Ok((Scenario::embedded()?, "default".to_string())),
+        Some(p) => Ok((Scenario::load(p)?, p.display().to_string())),
     }
 }
 
-fn simulate(scenario: &Scenario) -> Result<Simulation, Failure> {
-    Ok(touchdown::simulate(scenario)?)
+/// Write a run's history into the output, then keep only a thinned copy for its plots.
+fn write_history(output: &Output, name: &str, run: &mut Simulation) -> Result<(), Failure> {
+    let mut file = output.create(name)?;
+    report::write_history(run, file.writer()).map_err(|e| output.write_error(name, &e))?;
+    output.finish(file)?;
+    run.samples = thin(&run.samples, PLOT_POINTS);
+    Ok(())
 }
 
 fn run(path: Option<&Path>, out: &Path) -> Result<(), Failure> {
     let (scenario, name) = load(path)?;
-    let sim = simulate(&scenario)?;
-    let mut bundle = Bundle::new();
+    let output = Output::open(out)?;
+    let mut sim = touchdown::simulate(&scenario)?;
     let summary = report::summary(&sim, &name);
-    bundle.add("summary.json", pretty(&summary)?);
-    bundle.add(
-        "history.csv",
-        report::history(&sim).map_err(Failure::input)?,
-    );
-    for (file, svg) in plots(&[("", &sim)])? {
-        bundle.add(&file, svg);
+    output.write("summary.json", pretty(&summary)?.as_bytes())?;
+    write_history(&output, "history.csv", &mut sim)?;
+    let plots = plots(&[("", &sim)])?;
+    for (file, svg) in &plots {
+        output.write(file, svg.as_bytes())?;
     }
-    let written = bundle.write(out).map_err(Failure::input)?;
+    let files = plots.len() + 2;
+    output.commit()?;
     let header = vec![
         "metric".to_string(),
         "value".to_string(),
@@ -151,30 +169,27 @@ fn run(path: Option<&Path>, out: &Path) -> Result<(), Failure> {
         .into_iter()
         .map(|(_, label, unit, v)| vec![label.to_string(), report::figure(v), unit.to_string()])
         .collect();
-    println!(
-        "touchdown run: {name}, {} events, energy residual {:.1e}",
+    print(&format!(
+        "touchdown run: {name}, {} events, energy residual {:.1e}\n{}wrote {files} files to {}\n",
         sim.events.len(),
-        sim.metrics.energy_residual_max
-    );
-    print!("{}", report::table(&header, &rows));
-    println!("wrote {} files to {}", written.len(), out.display());
-    Ok(())
+        sim.metrics.energy_residual_max,
+        report::table(&header, &rows),
+        out.display()
+    ))
 }
 
 fn compare(path: Option<&Path>, out: &Path, controls: &[String]) -> Result<(), Failure> {
     let (scenario, name) = load(path)?;
     let mut variants = vec![scenario.inactive(), scenario.clone()];
     for text in controls {
-        let control = touchdown::scenario::ControlSpec::from_inline(text)?;
-        variants.push(Scenario {
-            control,
-            ..scenario.clone()
-        });
+        let (control, actuator) = ControlSpec::from_inline(text)?;
+        variants.push(scenario.with_control(control, actuator));
     }
     // Build every variant before simulating any, so bad input fails fast.
     for v in &variants {
         v.gear()?;
     }
+    let output = Output::open(out)?;
     let labels: Vec<String> = variants
         .iter()
         .enumerate()
@@ -182,13 +197,18 @@ fn compare(path: Option<&Path>, out: &Path, controls: &[String]) -> Result<(), F
             if i == 0 {
                 "inactive".to_string()
             } else {
-                v.control.label()
+                v.control_label()
             }
         })
         .collect();
-    let runs = touchdown::simulate_batch(&variants, |r| r)
-        .into_iter()
-        .collect::<Result<Vec<_>, _>>()?;
+    // One landing at a time: each history goes to its file and only a thinned copy stays,
+    // so memory does not grow with the number of laws.
+    let mut runs = Vec::with_capacity(variants.len());
+    for (i, v) in variants.iter().enumerate() {
+        let mut run = touchdown::simulate(v)?;
+        write_history(&output, &format!("history-{i}.csv"), &mut run)?;
+        runs.push(run);
+    }
     let base = &runs[0].metrics;
     let two_way = runs.len() == 2;
     let mut header = vec!["metric".to_string()];
@@ -232,6 +252,7 @@ fn compare(path: Option<&Path>, out: &Path, controls: &[String]) -> Result<(), F
             let mut summary = report::summary(run, &name);
             summary["label"] = serde_json::json!(label);
             summary["control"] = serde_json::to_value(v.control).unwrap_or_default();
+            summary["actuator"] = serde_json::to_value(v.actuator).unwrap_or_default();
             summary["rebound_speed"] = serde_json::json!(report::rebound_speed(&run.metrics));
             summary["change_percent"] = report::changes(base, &run.metrics);
             summary
@@ -243,30 +264,26 @@ fn compare(path: Option<&Path>, out: &Path, controls: &[String]) -> Result<(), F
         document["semi_active"] = report::summary(&runs[1], &name);
         document["change_percent"] = report::changes(base, &runs[1].metrics);
     }
-    let mut bundle = Bundle::new();
-    bundle.add("compare.json", pretty(&document)?);
-    for (i, run) in runs.iter().enumerate() {
-        bundle.add(
-            &format!("history-{i}.csv"),
-            report::history(run).map_err(Failure::input)?,
-        );
-    }
+    output.write("compare.json", pretty(&document)?.as_bytes())?;
     let labelled: Vec<(&str, &Simulation)> =
         labels.iter().map(String::as_str).zip(runs.iter()).collect();
-    for (file, svg) in plots(&labelled)? {
-        bundle.add(&file, svg);
+    let plots = plots(&labelled)?;
+    for (file, svg) in &plots {
+        output.write(file, svg.as_bytes())?;
     }
-    let written = bundle.write(out).map_err(Failure::input)?;
-    println!("touchdown compare: {name}");
-    print!("{}", report::table(&header, &rows));
-    println!("wrote {} files to {}", written.len(), out.display());
-    Ok(())
+    let files = plots.len() + runs.len() + 1;
+    output.commit()?;
+    print(&format!(
+        "touchdown compare: {name}\n{}wrote {files} files to {}\n",
+        report::table(&header, &rows),
+        out.display()
+    ))
 }
 
 fn pretty(v: &serde_json::Value) -> Result<String, Failure> {
     serde_json::to_string_pretty(v)
         .map(|s| s + "\n")
-        .map_err(|e| Failure::input(e.to_string()))
+        .map_err(|e| Failure::failed(e.to_string()))
 }
 
 /// A quantity of a sample, for plotting.
@@ -362,7 +379,7 @@ fn plots(runs: &[(&str, &Simulation)]) -> Result<Vec<(String, String)>, Failure>
             }
             chart(spec.title, spec.x_label, spec.y_label, &curves)
                 .map(|svg| (spec.file.to_string(), svg))
-                .map_err(|e| Failure::input(format!("plot {}: {e}", spec.file)))
+                .map_err(|e| Failure::failed(format!("plot {}: {e}", spec.file)))
         })
         .collect()
 }

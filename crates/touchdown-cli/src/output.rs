@@ -1,57 +1,225 @@
-//! All-or-nothing output: every file is rendered in memory first, then written beside its
-//! final name and renamed; on any failure the files written so far (and a folder this run
-//! created) are removed, so a failed run leaves no partial output.
+//! Crash-safe, exclusive output. A command writes every file into a fresh staging folder
+//! beside `--out` and, once all are written, puts the staging folder in place of `--out` in
+//! one atomic exchange (Linux `renameat2(RENAME_EXCHANGE)`; elsewhere two renames). So after
+//! any interruption (an error, SIGINT, SIGKILL, a full disk) `--out` holds either the whole
+//! previous result or the whole new one, never a mix and never an earlier command's files.
+//!
+//! A lock file beside the folder (`.NAME.lock`, an exclusive `flock`) makes one command at a
+//! time the writer of `NAME`; a second fails at once. Staging folders a killed command left
+//! (`.NAME.staging-*`) are removed by the next command that takes the lock. A folder is only
+//! replaced if touchdown wrote it (it holds [`MARKER`]) or it is empty, so pointing `--out`
+//! at a folder of other files cannot delete them.
 
-use std::fs;
+use std::fs::{self, File};
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-/// Files to write into one folder: names and contents.
-pub struct Bundle {
-    files: Vec<(String, Vec<u8>)>,
+/// The file that marks a folder as touchdown's output.
+pub const MARKER: &str = ".touchdown-output";
+
+/// What went wrong, and whether the user's input (the folder) is at fault.
+pub struct OutputError {
+    pub message: String,
+    pub input: bool,
 }
 
-impl Bundle {
-    pub fn new() -> Self {
-        Self { files: Vec::new() }
+fn input(message: String) -> OutputError {
+    OutputError {
+        message,
+        input: true,
     }
+}
 
-    pub fn add(&mut self, name: &str, contents: impl Into<Vec<u8>>) {
-        self.files.push((name.to_string(), contents.into()));
+fn io(message: String) -> OutputError {
+    OutputError {
+        message,
+        input: false,
     }
+}
 
-    /// Write every file into `dir`, or none.
-    pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, String> {
-        let created = !dir.exists();
-        fs::create_dir_all(dir)
-            .map_err(|e| format!("cannot create output folder {}: {e}", dir.display()))?;
-        let mut staged: Vec<PathBuf> = Vec::new();
-        let mut done: Vec<PathBuf> = Vec::new();
-        let result = (|| {
-            for (name, contents) in &self.files {
-                let tmp = dir.join(format!(".{name}.partial"));
-                staged.push(tmp.clone());
-                fs::write(&tmp, contents)
-                    .map_err(|e| format!("cannot write {}: {e}", dir.join(name).display()))?;
+/// An output folder being written: the lock held, the staging folder filling.
+pub struct Output {
+    target: PathBuf,
+    staging: PathBuf,
+    committed: bool,
+    // Held until the command ends; the lock goes with the handle.
+    _lock: File,
+}
+
+impl Output {
+    /// Lock `target`, clear staging left by killed commands, and start a new staging folder.
+    pub fn open(target: &Path) -> Result<Self, OutputError> {
+        let name = target
+            .file_name()
+            .and_then(|n| n.to_str())
+            .filter(|n| !n.is_empty() && *n != "." && *n != "..")
+            .ok_or_else(|| {
+                input(format!(
+                    "--out {}: give a folder name (not . or ..)",
+                    target.display()
+                ))
+            })?
+            .to_string();
+        let parent = match target.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        fs::create_dir_all(&parent).map_err(|e| {
+            input(format!(
+                "cannot create the folder of --out {}: {e}",
+                parent.display()
+            ))
+        })?;
+        let lock_path = parent.join(format!(".{name}.lock"));
+        let lock = File::options()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&lock_path)
+            .map_err(|e| input(format!("cannot lock {}: {e}", target.display())))?;
+        match lock.try_lock() {
+            Ok(()) => {}
+            Err(fs::TryLockError::WouldBlock) => {
+                return Err(input(format!(
+                    "{} is being written by another touchdown command; wait for it or \
+                     choose another --out",
+                    target.display()
+                )));
             }
-            for ((name, _), tmp) in self.files.iter().zip(&staged) {
-                let target = dir.join(name);
-                fs::rename(tmp, &target)
-                    .map_err(|e| format!("cannot write {}: {e}", target.display()))?;
-                done.push(target);
-            }
-            Ok(())
-        })();
-        match result {
-            Ok(()) => Ok(done),
-            Err(e) => {
-                for path in staged.iter().chain(&done) {
-                    let _ = fs::remove_file(path);
-                }
-                if created {
-                    let _ = fs::remove_dir(dir);
-                }
-                Err(e)
+            Err(fs::TryLockError::Error(e)) => {
+                return Err(input(format!("cannot lock {}: {e}", target.display())));
             }
         }
+        if target.exists() && !replaceable(target) {
+            return Err(input(format!(
+                "--out {} holds files touchdown did not write; choose a new or empty folder",
+                target.display()
+            )));
+        }
+        let prefix = format!(".{name}.staging-");
+        if let Ok(entries) = fs::read_dir(&parent) {
+            for entry in entries.flatten() {
+                if entry.file_name().to_string_lossy().starts_with(&prefix) {
+                    let _ = fs::remove_dir_all(entry.path());
+                }
+            }
+        }
+        let staging = parent.join(format!("{prefix}{}", std::process::id()));
+        fs::create_dir(&staging)
+            .map_err(|e| input(format!("cannot write beside {}: {e}", target.display())))?;
+        Ok(Self {
+            target: target.to_path_buf(),
+            staging,
+            committed: false,
+            _lock: lock,
+        })
     }
+
+    /// A new file in the staging folder, buffered.
+    pub fn create(&self, name: &str) -> Result<StagedFile, OutputError> {
+        let path = self.staging.join(name);
+        let file = File::create(&path).map_err(|e| self.write_error(name, &e))?;
+        Ok(StagedFile {
+            name: name.to_string(),
+            writer: BufWriter::new(file),
+        })
+    }
+
+    /// A whole file at once.
+    pub fn write(&self, name: &str, contents: &[u8]) -> Result<(), OutputError> {
+        let mut file = self.create(name)?;
+        file.writer
+            .write_all(contents)
+            .map_err(|e| self.write_error(name, &e))?;
+        self.finish(file)
+    }
+
+    /// Flush and sync a staged file: its bytes are on disk before the folder is exchanged.
+    pub fn finish(&self, file: StagedFile) -> Result<(), OutputError> {
+        let StagedFile { name, writer } = file;
+        let file = writer
+            .into_inner()
+            .map_err(|e| self.write_error(&name, e.error()))?;
+        file.sync_all().map_err(|e| self.write_error(&name, &e))
+    }
+
+    /// The error of writing `name`.
+    pub fn write_error(&self, name: &str, e: &std::io::Error) -> OutputError {
+        io(format!(
+            "cannot write {}: {e}; {} is unchanged",
+            self.target.join(name).display(),
+            self.target.display()
+        ))
+    }
+
+    /// Put the staged folder in place of the target, in one step where the system allows.
+    pub fn commit(mut self) -> Result<(), OutputError> {
+        self.write(
+            MARKER,
+            b"written by touchdown; the folder is replaced as a whole\n",
+        )?;
+        if let Ok(dir) = File::open(&self.staging) {
+            let _ = dir.sync_all();
+        }
+        let swap_error = |e: std::io::Error| {
+            io(format!(
+                "cannot put the new results in {}: {e}; it is unchanged",
+                self.target.display()
+            ))
+        };
+        if self.target.exists() {
+            exchange(&self.staging, &self.target).map_err(swap_error)?;
+            // The staging path now holds the previous results.
+            let _ = fs::remove_dir_all(&self.staging);
+        } else {
+            fs::rename(&self.staging, &self.target).map_err(swap_error)?;
+        }
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for Output {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = fs::remove_dir_all(&self.staging);
+        }
+    }
+}
+
+/// A file being written in the staging folder.
+pub struct StagedFile {
+    name: String,
+    writer: BufWriter<File>,
+}
+
+impl StagedFile {
+    /// The buffered writer.
+    pub fn writer(&mut self) -> &mut BufWriter<File> {
+        &mut self.writer
+    }
+}
+
+/// Whether a folder may be replaced: touchdown wrote it, or it is empty.
+fn replaceable(dir: &Path) -> bool {
+    dir.is_dir()
+        && (dir.join(MARKER).is_file()
+            || fs::read_dir(dir).is_ok_and(|mut entries| entries.next().is_none()))
+}
+
+/// Swap two folders atomically.
+#[cfg(any(target_os = "linux", target_os = "android"))]
+fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
+    use rustix::fs::{CWD, RenameFlags, renameat_with};
+    renameat_with(CWD, a, CWD, b, RenameFlags::EXCHANGE).map_err(std::io::Error::from)
+}
+
+/// Swap two folders: the target moves aside, the new one in, the old one to `a`. A kill
+/// between the two renames leaves the previous results at `.NAME.previous`.
+#[cfg(not(any(target_os = "linux", target_os = "android")))]
+fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
+    let aside = a.with_extension("previous");
+    fs::rename(b, &aside)?;
+    fs::rename(a, b)?;
+    fs::rename(&aside, a)
 }

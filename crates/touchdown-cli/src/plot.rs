@@ -2,6 +2,7 @@
 
 use plotters::prelude::*;
 use touchdown::Simulation;
+use touchdown::dynamics::Sample;
 
 /// One curve: a label and its points.
 pub struct Curve {
@@ -112,4 +113,59 @@ pub fn series(
         label: label.to_string(),
         points: run.samples.iter().map(|s| (x(s), y(s))).collect(),
     }
+}
+
+/// The plotted quantities, whose extrema a thinned history keeps.
+const PLOTTED: [fn(&Sample) -> f64; 10] = [
+    |s| s.upper_displacement,
+    |s| s.lower_displacement,
+    |s| s.stroke,
+    |s| s.upper_velocity,
+    |s| s.lower_velocity,
+    |s| s.stroke_rate,
+    |s| s.strut_force,
+    |s| s.tyre_force,
+    |s| s.gas_force,
+    |s| s.hydraulic_force,
+];
+
+/// A history thinned to about `points` samples for plotting: the samples are cut into
+/// buckets, and each bucket keeps its first sample and the samples where any plotted
+/// quantity has its least and greatest value, so no peak is lost. Event points are kept.
+pub fn thin(samples: &[Sample], points: usize) -> Vec<Sample> {
+    let per_bucket = 2 * PLOTTED.len() + 1;
+    let buckets = (points / per_bucket).max(1);
+    if samples.len() <= points {
+        return samples.to_vec();
+    }
+    let size = samples.len().div_ceil(buckets);
+    let mut keep = vec![false; samples.len()];
+    for (b, bucket) in samples.chunks(size).enumerate() {
+        let offset = b * size;
+        keep[offset] = true;
+        for q in PLOTTED {
+            let (mut lo, mut hi) = (0, 0);
+            for (i, s) in bucket.iter().enumerate() {
+                if q(s) < q(&bucket[lo]) {
+                    lo = i;
+                }
+                if q(s) > q(&bucket[hi]) {
+                    hi = i;
+                }
+            }
+            keep[offset + lo] = true;
+            keep[offset + hi] = true;
+        }
+        for (i, s) in bucket.iter().enumerate() {
+            keep[offset + i] |= s.event_point;
+        }
+    }
+    if let Some(last) = keep.last_mut() {
+        *last = true;
+    }
+    samples
+        .iter()
+        .zip(keep)
+        .filter_map(|(s, k)| k.then_some(*s))
+        .collect()
 }

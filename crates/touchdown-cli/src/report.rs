@@ -140,10 +140,10 @@ pub const HISTORY_COLUMNS: [&str; 18] = [
     "event",
 ];
 
-/// `history.csv`: every sample, SI units.
-pub fn history(run: &Simulation) -> Result<Vec<u8>, String> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(HISTORY_COLUMNS).map_err(|e| e.to_string())?;
+/// Write the history as CSV to `out`: a header of [`HISTORY_COLUMNS`], then every sample.
+pub fn write_history(run: &Simulation, out: impl std::io::Write) -> std::io::Result<()> {
+    let mut w = csv::Writer::from_writer(out);
+    w.write_record(HISTORY_COLUMNS)?;
     for s in &run.samples {
         let numbers = [
             s.time,
@@ -162,13 +162,15 @@ pub fn history(run: &Simulation) -> Result<Vec<u8>, String> {
             s.lift_force,
             s.yield_stress,
         ];
-        let mut record: Vec<String> = numbers.iter().map(|v| format!("{v:e}")).collect();
-        record.push(s.mode.name().to_string());
-        record.push(s.on_ground.to_string());
-        record.push(s.event_point.to_string());
-        w.write_record(&record).map_err(|e| e.to_string())?;
+        for v in numbers {
+            w.write_field(format!("{v:e}"))?;
+        }
+        w.write_field(s.mode.name())?;
+        w.write_field(if s.on_ground { "true" } else { "false" })?;
+        w.write_field(if s.event_point { "true" } else { "false" })?;
+        w.write_record(None::<&[u8]>)?;
     }
-    w.into_inner().map_err(|e| e.to_string())
+    w.flush()
 }
 
 /// A number with four significant digits, or a dash.

@@ -6,7 +6,7 @@
 #[non_exhaustive]
 pub enum ParamError {
     /// The value is NaN or infinite.
-    #[error("{name} must be a finite number, got {value}")]
+    #[error("{name} must be a finite number, got {}", Value(*value))]
     NotFinite {
         /// Parameter name.
         name: &'static str,
@@ -14,7 +14,7 @@ pub enum ParamError {
         value: f64,
     },
     /// The value must be strictly positive.
-    #[error("{name} must be positive, got {value}")]
+    #[error("{name} must be positive, got {}", Value(*value))]
     NotPositive {
         /// Parameter name.
         name: &'static str,
@@ -22,7 +22,7 @@ pub enum ParamError {
         value: f64,
     },
     /// The value must not be negative.
-    #[error("{name} must not be negative, got {value}")]
+    #[error("{name} must not be negative, got {}", Value(*value))]
     Negative {
         /// Parameter name.
         name: &'static str,
@@ -30,7 +30,7 @@ pub enum ParamError {
         value: f64,
     },
     /// The value is below the least value the model admits.
-    #[error("{name} must be at least {min}, got {value}")]
+    #[error("{name} must be at least {}, got {}", Value(*min), Value(*value))]
     BelowMinimum {
         /// Parameter name.
         name: &'static str,
@@ -40,7 +40,7 @@ pub enum ParamError {
         min: f64,
     },
     /// The value must be smaller than a bound set by another parameter.
-    #[error("{name} must be below {limit} ({reason}), got {value}")]
+    #[error("{name} must be below {} ({reason}), got {}", Value(*limit), Value(*value))]
     AboveLimit {
         /// Parameter name.
         name: &'static str,
@@ -52,7 +52,7 @@ pub enum ParamError {
         reason: &'static str,
     },
     /// The value must be larger than a bound set by another parameter.
-    #[error("{name} must exceed {limit} ({reason}), got {value}")]
+    #[error("{name} must exceed {} ({reason}), got {}", Value(*limit), Value(*value))]
     BelowLimit {
         /// Parameter name.
         name: &'static str,
@@ -73,6 +73,36 @@ pub enum ParamError {
         /// What is wrong with it.
         problem: &'static str,
     },
+}
+
+/// A number as a message shows it: at most 6 significant digits, plain between 1e-4 and 1e6
+/// and in exponent form beyond (`0.0078`, `250000`, `1.5e-7`, `1e308`), `NaN`, `inf`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Value(pub f64);
+
+impl std::fmt::Display for Value {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        if !v.is_finite() || v == 0.0 {
+            return write!(f, "{v}");
+        }
+        let scientific = format!("{v:.5e}");
+        let (mantissa, exponent) = scientific.split_once('e').unwrap_or((&scientific, "0"));
+        let exponent: i32 = exponent.parse().unwrap_or(0);
+        let trim = |s: &str| {
+            if s.contains('.') {
+                s.trim_end_matches('0').trim_end_matches('.').to_string()
+            } else {
+                s.to_string()
+            }
+        };
+        if (-4..6).contains(&exponent) {
+            let decimals = usize::try_from(5 - exponent).unwrap_or(0);
+            write!(f, "{}", trim(&format!("{v:.decimals$}")))
+        } else {
+            write!(f, "{}e{exponent}", trim(mantissa))
+        }
+    }
 }
 
 /// `value` if it is finite, else [`ParamError::NotFinite`].
@@ -119,6 +149,24 @@ mod tests {
     use super::*;
 
     #[test]
+    fn values_show_at_most_six_significant_digits() {
+        let shown = |v: f64| Value(v).to_string();
+        assert_eq!(shown(0.0078), "0.0078");
+        assert_eq!(shown(250_000.0), "250000");
+        assert_eq!(shown(662_324.17), "662324");
+        assert_eq!(shown(1_234_567.0), "1.23457e6");
+        assert_eq!(shown(1e308), "1e308");
+        assert_eq!(shown(-1e-308), "-1e-308");
+        assert_eq!(shown(1.0 / 3.0), "0.333333");
+        assert_eq!(shown(0.0001), "0.0001");
+        assert_eq!(shown(0.00001234), "1.234e-5");
+        assert_eq!(shown(f64::NAN), "NaN");
+        assert_eq!(shown(f64::NEG_INFINITY), "-inf");
+        assert_eq!(shown(0.0), "0");
+        assert_eq!(shown(3.0), "3");
+    }
+
+    #[test]
     fn checks_name_the_parameter_and_value() {
         assert_eq!(
             check_positive("mass", -2.0),
@@ -144,6 +192,8 @@ mod tests {
             })
         );
         let msg = check_positive("gap", -1.5).unwrap_err().to_string();
-        assert!(msg.contains("gap") && msg.contains("-1.5"), "{msg}");
+        assert_eq!(msg, "gap must be positive, got -1.5");
+        let msg = check_positive("gap", -1e-300).unwrap_err().to_string();
+        assert_eq!(msg, "gap must be positive, got -1e-300");
     }
 }

@@ -42,7 +42,9 @@ mod error;
 mod slit;
 mod traits;
 
-pub use error::{ParamError, check_at_least, check_finite, check_non_negative, check_positive};
+pub use error::{
+    ParamError, Value, check_at_least, check_finite, check_non_negative, check_positive,
+};
 pub use slit::Slit;
 pub use traits::{
     Control, Damper, FieldResponse, GasSpring, Hold, Lift, Measurement, Rheology, Tyre,

@@ -1,5 +1,7 @@
 //! Integration settings and the solver's errors.
 
+use touchdown_core::Value;
+
 /// The most history samples a run may ask for (duration / output interval).
 const MAX_SAMPLES: f64 = 1.0e6;
 
@@ -84,7 +86,7 @@ impl Settings {
 #[non_exhaustive]
 pub enum SolveError {
     /// A setting is out of range.
-    #[error("setting {name} is out of range: {value}")]
+    #[error("setting {name} is out of range: {}", Value(*value))]
     InvalidSetting {
         /// Setting name.
         name: &'static str,
@@ -93,7 +95,7 @@ pub enum SolveError {
     },
     /// The step size fell below what the time's precision resolves.
     #[error(
-        "step size {step:e} s too small at t = {time} s (the model is too stiff or discontinuous here)"
+        "step size {} s too small at t = {} s (the model is too stiff or discontinuous here)", Value(*step), Value(*time)
     )]
     StepSizeTooSmall {
         /// Time [s].
@@ -103,7 +105,7 @@ pub enum SolveError {
     },
     /// The step bound was reached before the end.
     #[error(
-        "gave up after {steps} steps at t = {time} s (raise max_steps or loosen the tolerances)"
+        "gave up after {steps} steps at t = {} s (raise max_steps or loosen the tolerances)", Value(*time)
     )]
     TooManySteps {
         /// Time [s].
@@ -112,7 +114,7 @@ pub enum SolveError {
         steps: usize,
     },
     /// Events repeat without time advancing.
-    #[error("{events} events at t = {time} s without time advancing (event chatter)")]
+    #[error("{events} events at t = {} s without time advancing (event chatter)", Value(*time))]
     EventChatter {
         /// Time [s].
         time: f64,
@@ -120,7 +122,7 @@ pub enum SolveError {
         events: usize,
     },
     /// The event bound was reached before the end.
-    #[error("gave up after {events} events at t = {time} s (raise max_events)")]
+    #[error("gave up after {events} events at t = {} s (raise max_events)", Value(*time))]
     TooManyEvents {
         /// Time [s].
         time: f64,
@@ -128,7 +130,7 @@ pub enum SolveError {
         events: usize,
     },
     /// The state became NaN or infinite.
-    #[error("the state became non-finite at t = {time} s")]
+    #[error("the state became non-finite at t = {} s", Value(*time))]
     NonFinite {
         /// Time [s].
         time: f64,

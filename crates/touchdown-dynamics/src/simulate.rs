@@ -85,6 +85,8 @@ struct Driver<'a, G, D, T, L, C> {
     tracker: Tracker,
     steps: usize,
     rejected: usize,
+    /// Stops at breakpoints and sample instants, bounded with the steps.
+    stops: usize,
     evaluations: usize,
     burst: (f64, usize),
     /// Force rates at the end of the last accepted step, reused as the next step's start.
@@ -147,6 +149,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             },
             steps: 0,
             rejected: 0,
+            stops: 0,
             evaluations: 0,
             burst: (0.0, 0),
             breakpoints,
@@ -284,10 +287,12 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         let mut guards = self.guards(self.mode, self.on_ground, &self.y, &ev);
         let mut offsets = self.offsets(&guards);
         while self.t < duration {
-            if self.steps + self.rejected >= self.settings.max_steps {
+            // Stops at sample instants count too: samples closer than the time resolves
+            // would otherwise loop without stepping.
+            if self.steps + self.rejected + self.stops >= self.settings.max_steps {
                 return Err(SolveError::TooManySteps {
                     time: self.t,
-                    steps: self.steps + self.rejected,
+                    steps: self.steps + self.rejected + self.stops,
                 });
             }
             let limit = self.next_stop();
@@ -295,6 +300,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 // At a breakpoint or sample instant (reached by a step or by an event there):
                 // the applied yield stress may jump.
                 self.t = limit;
+                self.stops += 1;
                 self.arrive_at_stop()?;
                 let (f, e) = self.rhs(self.mode, self.t, &self.y);
                 self.evaluations += 1;

@@ -40,44 +40,74 @@ pub use touchdown_dynamics::Simulation;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// The TOML does not parse or does not fit the format (unknown key, wrong type, missing key).
-    #[error("{0}")]
-    Syntax(String),
-    /// A value is not physical.
-    #[error("invalid {key}: {source}")]
-    Invalid {
-        /// The scenario key.
-        key: &'static str,
-        /// What is wrong with its value.
-        source: touchdown_core::ParamError,
-    },
-    /// A section or key required by another choice is missing.
-    #[error("missing {key}: {reason}")]
-    Missing {
-        /// The scenario key.
-        key: &'static str,
-        /// Why it is needed.
+    /// A file could not be read (missing, not a regular file, too large, not UTF-8).
+    #[error("cannot read {path}: {reason}")]
+    Read {
+        /// The file.
+        path: String,
+        /// Why.
         reason: String,
     },
-    /// A key given that the chosen model does not take.
-    #[error("{key} is not a key of model \"{model}\"")]
-    NotForModel {
-        /// The scenario key.
-        key: &'static str,
-        /// The model chosen in its section.
-        model: &'static str,
+    /// The TOML does not parse or does not fit the format (unknown, missing or misplaced
+    /// key, wrong type).
+    #[error("{}{message}", if key.is_empty() { String::new() } else { format!("{key}: ") })]
+    Syntax {
+        /// The key at fault (a section alone when the section is), empty if unknown.
+        key: String,
+        /// What is wrong, with the line it is on.
+        message: String,
     },
-    /// A `[simulation]` setting is out of range.
-    #[error("invalid simulation.{name}: out of range, got {value}")]
-    Setting {
-        /// The setting.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-    },
+    /// Values out of their ranges: every one of the scenario.
+    #[error("{0}")]
+    Invalid(scenario::Problems),
     /// The solve failed.
     #[error("simulation failed: {0}")]
     Solve(#[from] touchdown_dynamics::SolveError),
+    /// An error in a named file.
+    #[error("{path}: {source}")]
+    InFile {
+        /// The file.
+        path: String,
+        /// The error.
+        source: Box<Error>,
+    },
+}
+
+impl Error {
+    /// The error as one in file `path`.
+    pub fn in_file(self, path: &std::path::Path) -> Self {
+        match self {
+            Self::Read { .. } | Self::InFile { .. } => self,
+            other => Self::InFile {
+                path: path.display().to_string(),
+                source: Box::new(other),
+            },
+        }
+    }
+
+    /// Whether the input is at fault (exit status 2), not the solve (1).
+    pub fn is_input(&self) -> bool {
+        match self {
+            Self::Solve(_) => false,
+            Self::InFile { source, .. } => source.is_input(),
+            _ => true,
+        }
+    }
+
+    /// The scenario keys at fault, if the input is: each problem's key, then the other keys
+    /// of a relation it broke.
+    pub fn keys(&self) -> Vec<String> {
+        match self {
+            Self::Syntax { key, .. } => vec![key.clone()],
+            Self::Invalid(p) => {
+                p.0.iter()
+                    .flat_map(|p| std::iter::once(&p.key).chain(&p.related).cloned())
+                    .collect()
+            }
+            Self::InFile { source, .. } => source.keys(),
+            _ => Vec::new(),
+        }
+    }
 }
 
 /// Build and simulate a scenario.

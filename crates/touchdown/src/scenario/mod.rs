@@ -1,0 +1,172 @@
+//! The scenario file: a gear and a landing in TOML, SI units. The embedded default
+//! ([`DEFAULT_SCENARIO`]) is the one source of the default scenario; every key is documented
+//! there and in the README.
+//!
+//! Reading a scenario takes three steps, each with its own errors: the text is parsed into
+//! typed sections ([`sections`]: a key the chosen model does not take is a parse error that
+//! quotes its line), every value is checked against its range ([`Scenario::validate`]: all
+//! bad values of a file at once, each under its key), and the parts are built.
+
+mod build;
+mod check;
+mod parse;
+pub mod sections;
+mod validate;
+
+use std::sync::LazyLock;
+
+use serde::{Deserialize, Serialize};
+use touchdown_core::{Control, Damper, Lift};
+use touchdown_dynamics::{Gear, Settings};
+use touchdown_gas::Polytropic;
+use touchdown_tyre::LinearTyre;
+
+pub use check::{Problem, Problems, Value};
+pub use parse::{MAX_FILE_BYTES, from_toml, read};
+pub use sections::*;
+pub use validate::{MAX_ATOL_PER_STROKE, MAX_EVENTS, MAX_SAMPLES, MAX_STEPS, MAX_TABLE_LEN};
+
+use crate::Error;
+
+/// The embedded default scenario: the reference gear with a constant 25 kPa yield stress.
+pub const DEFAULT_SCENARIO: &str = include_str!("../default.toml");
+
+/// A gear whose parts were chosen at run time. The gas spring and the tyre have one model
+/// each, so they stay concrete (and inline into the right-hand side); the valve, lift and
+/// control law are chosen at run time. A built gear is `Send + Sync`: design studies may
+/// share or move gears across threads.
+pub type DynGear = Gear<
+    Polytropic,
+    Box<dyn Damper + Send + Sync>,
+    LinearTyre,
+    Box<dyn Lift + Send + Sync>,
+    Box<dyn Control + Send + Sync>,
+>;
+
+/// A landing scenario, as read from TOML.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// `[aircraft]`.
+    pub aircraft: AircraftSpec,
+    /// `[lift]`.
+    pub lift: LiftSpec,
+    /// `[gas]`.
+    pub gas: GasSpec,
+    /// `[valve]`.
+    pub valve: ValveSpec,
+    /// `[fluid]`, the MR valve's fluid (an orifice takes none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fluid: Option<FluidSpec>,
+    /// `[control]`; absent: the field off.
+    #[serde(default)]
+    pub control: ControlSpec,
+    /// `[actuator]`; absent: a constant yield stress applied exactly, the default
+    /// actuator for the other laws.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub actuator: Option<ActuatorSpec>,
+    /// `[tyre]`.
+    pub tyre: TyreSpec,
+    /// `[simulation]`.
+    #[serde(default)]
+    pub simulation: SimulationSpec,
+}
+
+static DEFAULT: LazyLock<Result<Scenario, Error>> =
+    LazyLock::new(|| Scenario::from_toml(DEFAULT_SCENARIO));
+
+impl Scenario {
+    /// The embedded default scenario ([`DEFAULT_SCENARIO`]), parsed once.
+    pub fn embedded() -> Result<Self, Error> {
+        DEFAULT.clone()
+    }
+
+    /// Parse a scenario from TOML text and check every value: unknown, missing and
+    /// misplaced keys quote their line; every value out of range is reported under its key.
+    pub fn from_toml(text: &str) -> Result<Self, Error> {
+        let scenario = parse::scenario(text)?;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// Read and parse a scenario file (a regular file of at most [`MAX_FILE_BYTES`]).
+    pub fn load(path: &std::path::Path) -> Result<Self, Error> {
+        Self::from_toml(&read(path)?).map_err(|e| e.in_file(path))
+    }
+
+    /// Check every value against its range and the rules between sections, reporting all
+    /// problems at once. [`Scenario::gear`] and [`Scenario::settings`] check too; call this
+    /// after changing a parsed scenario to learn every problem before building.
+    pub fn validate(&self) -> Result<(), Error> {
+        validate::validate(self).map_err(Error::Invalid)
+    }
+
+    /// The scenario as TOML, every default filled in.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).unwrap_or_default()
+    }
+
+    /// The same landing with the field off: the inactive strut.
+    pub fn inactive(&self) -> Self {
+        Self {
+            control: ControlSpec::off(),
+            actuator: None,
+            ..self.clone()
+        }
+    }
+
+    /// The same landing under another law and actuator.
+    pub fn with_control(&self, control: ControlSpec, actuator: Option<ActuatorSpec>) -> Self {
+        Self {
+            control,
+            actuator,
+            ..self.clone()
+        }
+    }
+
+    /// A short description of the law for tables: the law, its main parameter, and the
+    /// actuator's lag, sample rate and fail time where they are set.
+    pub fn control_label(&self) -> String {
+        let actuator = self.actuator.unwrap_or_default();
+        format!("{}{}", self.control.label(), actuator.label(&self.control))
+    }
+
+    /// The sample rate [Hz] the law runs at, if it is sampled.
+    pub fn control_sample_rate(&self) -> Option<f64> {
+        self.actuator
+            .unwrap_or_default()
+            .effective_sample_rate(&self.control)
+    }
+
+    /// Integration settings.
+    pub fn settings(&self) -> Result<Settings, Error> {
+        self.validate()?;
+        build::settings(self)
+    }
+
+    /// Build the gear, validating every value; errors name the key.
+    pub fn gear(&self) -> Result<DynGear, Error> {
+        self.validate()?;
+        build::gear(self)
+    }
+}
+
+impl Default for Scenario {
+    /// The embedded default scenario. It is a constant of this crate that a test parses, so
+    /// the `expect` below cannot fire on any input.
+    fn default() -> Self {
+        #[allow(clippy::expect_used)]
+        Self::embedded().expect("the embedded default scenario parses")
+    }
+}
+
+impl ControlSpec {
+    /// Parse one `[control]` table written inline, as `model = "skyhook", gain = 2e3`, with
+    /// an optional inline `actuator = { ... }` of its own.
+    pub fn from_inline(text: &str) -> Result<(Self, Option<ActuatorSpec>), Error> {
+        parse::inline_control(text)
+    }
+}
+
+#[cfg(test)]
+mod tests;
