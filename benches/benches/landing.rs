@@ -51,7 +51,7 @@ fn reference_scenarios() -> Vec<(String, Scenario)> {
     scenarios
 }
 
-/// The metrics a user reads, in one row: REFERENCE.md's ([`Metrics::REFERENCE_KEYS`]), then the
+/// The metrics a user reads, in one row: docs/model.md's ([`Metrics::REFERENCE_KEYS`]), then the
 /// end of the first stroke (a missing value as zero).
 fn metrics_row(s: &Scenario) -> ([f64; 8], usize) {
     let run = simulate_scenario(s).unwrap();

@@ -1,7 +1,7 @@
 """The reference landing integrated with SciPy's solve_ivp: the baseline that touchdown's
 benchmark is compared with.
 
-The same model as touchdown (REFERENCE.md): the 2-DOF gear with the polytropic gas spring, the
+The same model as touchdown (docs/model.md): the 2-DOF gear with the polytropic gas spring, the
 MR valve (Bingham plastic, Buckingham slit equation), the seed's lift, the linear tyre with
 lift-off, and the strut's four modes with stick/slip and plastic impacts at the stops. Each
 switch is a terminal solve_ivp event; the integration restarts after it, as a user of SciPy

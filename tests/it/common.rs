@@ -1,4 +1,4 @@
-//! The reference gear of REFERENCE.md, built from the component crates.
+//! The reference gear of docs/model.md, built from the component crates.
 
 use touchdown_control::Constant;
 use touchdown_core::{Control, Damper};

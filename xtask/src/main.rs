@@ -1,9 +1,12 @@
 //! Project automation, run as `cargo xtask <task>`:
 //!
-//! - `ci`: format check, clippy with warnings as errors, the tests, the docs, and `tidy`.
-//! - `tidy`: the architecture invariants of ARCHITECTURE.md, checked from the manifests.
-//! - `reproduce`: regenerate the README's seed comparison (tables and figures) by running the
-//!   `touchdown` command itself.
+//! - `ci`: everything CI checks (`.ci/run` calls it): the tests (the README's command), the
+//!   format, clippy with warnings as errors, the docs, `tidy`, `reproduce --check`, and the
+//!   README's first command.
+//! - `tidy`: the architecture invariants of ARCHITECTURE.md, checked from the manifests (also a
+//!   test of this package, so `cargo test --workspace` runs it).
+//! - `reproduce [--check]`: regenerate the README's seed comparison (tables and figures) by
+//!   running the `touchdown` command itself; `--check` fails if the committed ones are stale.
 //! - `bench`: the criterion benchmarks and the SciPy baseline, written to BENCHMARKS.md.
 
 mod bench;
@@ -21,9 +24,16 @@ fn main() -> Result<()> {
     match task.as_str() {
         "ci" => ci(&root),
         "tidy" => tidy::check(&root),
-        "reproduce" => reproduce::run(&root),
+        "reproduce" => {
+            let check = match std::env::args().nth(2).as_deref() {
+                None => false,
+                Some("--check") => true,
+                Some(other) => bail!("reproduce takes only --check, got {other}"),
+            };
+            reproduce::run(&root, check)
+        }
         "bench" => bench::run(&root),
-        _ => bail!("usage: cargo xtask <ci | tidy | reproduce | bench>"),
+        _ => bail!("usage: cargo xtask <ci | tidy | reproduce [--check] | bench>"),
     }
 }
 
@@ -48,6 +58,8 @@ fn cargo(dir: &Path, args: &[&str]) -> Result<()> {
 }
 
 fn ci(root: &Path) -> Result<()> {
+    // The README's test command, exactly.
+    cargo(root, &["test", "--workspace"])?;
     tidy::check(root)?;
     cargo(root, &["fmt", "--all", "--", "--check"])?;
     cargo(
@@ -61,7 +73,6 @@ fn ci(root: &Path) -> Result<()> {
             "warnings",
         ],
     )?;
-    cargo(root, &["test", "--workspace"])?;
     // Rustdoc warnings (broken links, missing docs) fail the docs build.
     let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
         .args(["doc", "--workspace", "--no-deps"])
@@ -72,6 +83,32 @@ fn ci(root: &Path) -> Result<()> {
     if !status.success() {
         bail!("cargo doc failed ({status})");
     }
+    reproduce::run(root, true)?;
+    // The README's first command, on the embedded default scenario.
+    cargo(
+        root,
+        &[
+            "run",
+            "--release",
+            "-p",
+            "touchdown-cli",
+            "--",
+            "run",
+            "--out",
+            "target/ci-run",
+        ],
+    )?;
     eprintln!("xtask: ci passed");
     Ok(())
+}
+
+#[cfg(test)]
+#[allow(clippy::panic)]
+mod tests {
+    #[test]
+    fn the_workspace_follows_the_architecture_rules() {
+        if let Err(e) = super::tidy::check(&super::workspace_root()) {
+            panic!("{e:#}");
+        }
+    }
 }

@@ -169,7 +169,7 @@ pub struct Sample {
     pub event_point: bool,
 }
 
-/// Drop-test metrics, as REFERENCE.md defines them.
+/// Drop-test metrics, as docs/model.md defines them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Metrics {
     /// Largest stroke over the run [m].
@@ -197,7 +197,7 @@ pub struct Metrics {
 }
 
 impl Metrics {
-    /// The metrics REFERENCE.md tabulates, by the keys `touchdown run` gives them in
+    /// The metrics docs/model.md tabulates, by the keys `touchdown run` gives them in
     /// `summary.json`, in the table's order.
     pub const REFERENCE_KEYS: [&'static str; 7] = [
         "stroke_max",

@@ -2,7 +2,7 @@
 //!
 //! [`Polytropic`]: the gas, at pressure `p0` and volume `V0` with the strut fully extended, is
 //! compressed by the pneumatic area `A_a` over the stroke `s`:
-//! `F_g(s) = A_a p0 (V0 / (V0 - A_a s))^n` (seed eq. 6, with `A_a = A_u`, see REFERENCE.md),
+//! `F_g(s) = A_a p0 (V0 / (V0 - A_a s))^n` (seed eq. 6, with `A_a = A_u`, see docs/model.md),
 //! `0 <= s <= S_tot`. `n = 1` is isothermal (slow), `n = 1.1` gas and oil mixed, `n = 1.35` gas
 //! separated in an accumulator; any `n >= 1` is accepted. The full stroke must leave gas:
 //! `V0 > A_a S_tot`.
