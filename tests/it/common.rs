@@ -1,5 +1,11 @@
-//! The reference gear of docs/model.md, built from the component crates.
+//! The reference gear of docs/model.md, built from the component crates with the values of the
+//! embedded default scenario (its one statement), so the statically typed gears of these tests
+//! are the same gear the scenario format builds.
 
+use std::sync::LazyLock;
+
+use touchdown::Scenario;
+use touchdown::scenario::{FluidSpec, TyreSpec, ValveSpec};
 use touchdown_control::Constant;
 use touchdown_core::{Control, Damper};
 use touchdown_dynamics::{Aircraft, Gear};
@@ -9,34 +15,90 @@ use touchdown_rheology::Bingham;
 use touchdown_tyre::LinearTyre;
 use touchdown_valve::{MrValve, Orifice};
 
-pub const UPPER_MASS: f64 = 1139.1;
-pub const LOWER_MASS: f64 = 16.45;
-pub const SINK_SPEED: f64 = 3.2;
-pub const GRAVITY: f64 = 9.80665;
+static DEFAULT: LazyLock<Scenario> = LazyLock::new(Scenario::default);
+
+/// The default scenario's sprung mass [kg].
+pub static UPPER_MASS: LazyLock<f64> = LazyLock::new(|| DEFAULT.aircraft.upper_mass);
+/// The default scenario's unsprung mass [kg].
+pub static LOWER_MASS: LazyLock<f64> = LazyLock::new(|| DEFAULT.aircraft.lower_mass);
+/// The default scenario's sink speed [m/s].
+pub static SINK_SPEED: LazyLock<f64> = LazyLock::new(|| DEFAULT.aircraft.sink_speed);
+/// The default scenario's gravity [m/s²].
+pub static GRAVITY: LazyLock<f64> = LazyLock::new(|| DEFAULT.aircraft.gravity);
 
 pub fn aircraft() -> Aircraft {
-    Aircraft::new(UPPER_MASS, LOWER_MASS, SINK_SPEED, GRAVITY).unwrap()
+    Aircraft::new(*UPPER_MASS, *LOWER_MASS, *SINK_SPEED, *GRAVITY).unwrap()
 }
 
 pub fn gas() -> Polytropic {
-    Polytropic::new(0.0182, 662_324.17, 0.010, 1.1, 0.30).unwrap()
+    let g = DEFAULT.gas;
+    Polytropic::new(g.area, g.pressure, g.volume, g.polytropic_index, g.stroke).unwrap()
 }
 
 /// The seed's valve geometry filled with `fluid`.
 pub fn seed_valve<R: touchdown_core::Rheology>(fluid: R) -> MrValve<R> {
-    MrValve::new(fluid, 0.0165, 0.024, 0.024, 0.0078, 0.05).unwrap()
+    let ValveSpec::Mr {
+        hydraulic_area,
+        inactive_length,
+        active_length,
+        gap,
+        diameter,
+    } = DEFAULT.valve
+    else {
+        unreachable!("the default valve is the MR valve")
+    };
+    MrValve::new(
+        fluid,
+        hydraulic_area,
+        inactive_length,
+        active_length,
+        gap,
+        diameter,
+    )
+    .unwrap()
 }
 
 pub fn mr_valve() -> MrValve<Bingham> {
-    seed_valve(Bingham::new(0.1).unwrap())
+    let Some(FluidSpec::Bingham { viscosity }) = DEFAULT.fluid else {
+        unreachable!("the default fluid is Bingham")
+    };
+    seed_valve(Bingham::new(viscosity).unwrap())
 }
 
+/// The passive orifice of `scenarios/reference-orifice.toml`.
 pub fn orifice() -> Orifice {
-    Orifice::new(0.0165, 1.2e-3, 3.6e-4, 0.7, 850.0).unwrap()
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenarios/reference-orifice.toml"
+    );
+    let scenario = Scenario::load(std::path::Path::new(file)).unwrap();
+    let ValveSpec::Orifice {
+        hydraulic_area,
+        area,
+        recoil_area,
+        discharge_coefficient,
+        density,
+    } = scenario.valve
+    else {
+        unreachable!("the orifice scenario has an orifice")
+    };
+    Orifice::new(
+        hydraulic_area,
+        area,
+        recoil_area,
+        discharge_coefficient,
+        density,
+    )
+    .unwrap()
 }
 
 pub fn tyre() -> LinearTyre {
-    LinearTyre::new(5.0e5, 500.0, false).unwrap()
+    let TyreSpec::Linear {
+        stiffness,
+        damping,
+        tension,
+    } = DEFAULT.tyre;
+    LinearTyre::new(stiffness, damping, tension).unwrap()
 }
 
 pub fn seed_lift() -> TanhLift {
