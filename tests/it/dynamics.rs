@@ -51,7 +51,7 @@ fn rigid_strut_on_linear_tyre_is_a_damped_oscillator() {
     let zeta = c / (2.0 * (k * m).sqrt());
     let omega_d = omega * (1.0 - zeta * zeta).sqrt();
     let x_eq = w / k;
-    let b = ((*SINK_SPEED) - zeta * omega * x_eq) / omega_d;
+    let b = (*SINK_SPEED - zeta * omega * x_eq) / omega_d;
     let exact = |t: f64| {
         x_eq + (-zeta * omega * t).exp() * (-x_eq * (omega_d * t).cos() + b * (omega_d * t).sin())
     };
@@ -261,8 +261,7 @@ fn pathological_inputs_end_with_a_result_or_a_typed_error() {
     let run = simulate(&g, &settings).unwrap();
     assert!(run.metrics.energy_residual_max < 1e-6);
     // A sink speed that bottoms the strut: it hits the stop and the impact is booked.
-    let fast =
-        touchdown_dynamics::Aircraft::new((*UPPER_MASS), (*LOWER_MASS), 6.0, (*GRAVITY)).unwrap();
+    let fast = touchdown_dynamics::Aircraft::new(*UPPER_MASS, *LOWER_MASS, 6.0, *GRAVITY).unwrap();
     let g = Gear::new(fast, gas(), mr_valve(), tyre(), seed_lift(), Off);
     let run = simulate(&g, &settings).unwrap();
     assert!(run.events.iter().any(|e| e.kind == EventKind::Bottoming));
@@ -311,7 +310,7 @@ proptest! {
         tau in 0.0..6.0e4_f64, k in 1.0e5..5.0e6_f64, c in 0.0..5000.0_f64,
         ratio in 0.0..1.1_f64,
     ) {
-        let a = touchdown_dynamics::Aircraft::new(m_u, m_l, v0, (*GRAVITY)).unwrap();
+        let a = touchdown_dynamics::Aircraft::new(m_u, m_l, v0, *GRAVITY).unwrap();
         let lift = ConstantLift::new(a.total_weight(), ratio).unwrap();
         let tyre = LinearTyre::new(k, c, false).unwrap();
         let g = Gear::new(a, gas(), mr_valve(), tyre, lift, Constant::new(tau).unwrap());
@@ -339,7 +338,7 @@ proptest! {
         v0 in 0.5..5.0_f64, m_u in 300.0..3000.0_f64, m_l in 5.0..150.0_f64,
         tau in 0.0..6.0e4_f64, ratio in 0.0..1.1_f64,
     ) {
-        let a = touchdown_dynamics::Aircraft::new(m_u, m_l, v0, (*GRAVITY)).unwrap();
+        let a = touchdown_dynamics::Aircraft::new(m_u, m_l, v0, *GRAVITY).unwrap();
         let lift = ConstantLift::new(a.total_weight(), ratio).unwrap();
         let valve = mr_valve();
         let g = Gear::new(a, gas(), valve, tyre(), lift, Constant::new(tau).unwrap());
@@ -360,7 +359,7 @@ proptest! {
 /// impact itself, and the contact state must follow (it used to stay "on the ground").
 #[test]
 fn impact_that_unloads_the_tyre_switches_contact() {
-    let a = touchdown_dynamics::Aircraft::new(2856.95, 125.36, 3.829, (*GRAVITY)).unwrap();
+    let a = touchdown_dynamics::Aircraft::new(2856.95, 125.36, 3.829, *GRAVITY).unwrap();
     let lift = ConstantLift::new(a.total_weight(), 1.0806).unwrap();
     let g = Gear::new(
         a,
