@@ -118,11 +118,6 @@ proptest::proptest! {
             2 => "-inf".to_string(),
             _ => format!("{:e}", mantissa * 10f64.powi(exponent)),
         };
-        let value = if value.contains(['e', 'n', 'i']) && !value.contains('.') && !value.contains("nan") && !value.contains("inf") {
-            value.replacen('e', ".0e", 1)
-        } else {
-            value
-        };
         check(section, key, &value);
     }
 }

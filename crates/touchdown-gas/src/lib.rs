@@ -18,7 +18,11 @@
 //! assert!(gas.force(0.2) > gas.force(0.1));
 //! // A volume the stroke would exhaust is refused, naming the parameter.
 //! let err = Polytropic::new(0.0182, 662_324.17, 0.005, 1.1, 0.30).unwrap_err();
-//! assert!(err.to_string().contains("gas volume"));
+//! assert_eq!(
+//!     err.to_string(),
+//!     "gas volume must exceed 0.00546 (the volume the full stroke sweeps, pneumatic area × \
+//!      stroke), got 0.005"
+//! );
 //! # Ok::<(), touchdown_core::ParamError>(())
 //! ```
 
