@@ -610,8 +610,9 @@ fn a_command_replaces_the_whole_folder_and_leaves_no_stale_files() {
 #[test]
 fn concurrent_writers_never_mix_and_exactly_one_succeeds() {
     let dir = scratch("race");
-    let a = landing_file(&dir, "a.toml", 3.0, 4.0);
-    let b = landing_file(&dir, "b.toml", 3.2, 4.0);
+    // Long enough (12 s of landing) that the two runs of a trial always overlap.
+    let a = landing_file(&dir, "a.toml", 3.0, 12.0);
+    let b = landing_file(&dir, "b.toml", 3.2, 12.0);
     // What each writes alone.
     for (file, reference) in [(&a, "ref-a"), (&b, "ref-b")] {
         assert!(
@@ -739,7 +740,6 @@ fn a_kill_while_writing_leaves_the_old_or_the_new_results_whole() {
             .success()
     );
     let span = start.elapsed().as_micros() as u64;
-    let mut seen_new = false;
     for trial in 0..16u64 {
         let mut child = Command::new(EXE)
             .args(["run", s(&new), "--out", s(&out)])
@@ -758,7 +758,6 @@ fn a_kill_while_writing_leaves_the_old_or_the_new_results_whole() {
             "trial {trial}: a mixed folder"
         );
         if now == after {
-            seen_new = true;
             // Put the old results back for the next trial.
             assert!(
                 touchdown(&["run", s(&old), "--out", s(&out)])
@@ -775,7 +774,6 @@ fn a_kill_while_writing_leaves_the_old_or_the_new_results_whole() {
     );
     assert!(snapshot(&out) == after);
     assert!(leftovers(&dir, ".out.staging-").is_empty());
-    let _ = seen_new;
     let _ = std::fs::remove_dir_all(dir);
 }
 
