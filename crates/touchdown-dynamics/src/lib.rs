@@ -12,7 +12,7 @@
 //! `s̈ = 0`), and locked at the bottom stop. [`simulate`] integrates each mode with an
 //! adaptive Dormand-Prince 5(4) step ([`rk`]), locates every switch (breakout, stick, slip,
 //! reversal, top-out, bottoming, rebound, tyre lift-off and contact) on the dense output with
-//! Brent's method, redoes the step up to it, and applies it: a stop is a plastic impact that
+//! Illinois regula falsi, redoes the step up to it, and applies it: a stop is a plastic impact that
 //! keeps momentum. Nothing is regularised.
 //!
 //! The low-level right-hand side, [`Gear::evaluate`], is public for use with another
