@@ -593,3 +593,67 @@ fn a_flat_approach_to_a_stick_keeps_the_time_of_max_stroke_at_the_stick() {
         .unwrap();
     assert_max_stroke_at_the_first_stick(&touchdown::simulate(&s).unwrap());
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// Over sink speeds 0.5-5 m/s, sprung masses 300-4000 kg, unsprung 5-150 kg, yield
+    /// stresses 0-50 kPa and tyres 1e5-2e6 N/m (many of these bottom, many top out): the
+    /// landing's peak strut force is at least every strut force of the history and the
+    /// first-stroke peak; the stop flags follow the impacts; the impacts' energy losses are the
+    /// energy account's impact loss (a stick books only round-off there), to 1e-9 of the
+    /// touch-down energy.
+    #[test]
+    fn the_landings_peak_load_and_impacts_account_for_everything(
+        v0 in 0.5..5.0_f64, m_u in 300.0..4000.0_f64, m_l in 5.0..150.0_f64,
+        tau in 0.0..5.0e4_f64, k_t in 1.0e5..2.0e6_f64,
+    ) {
+        let run = touchdown::simulate(&landing((m_u, m_l, v0), tau, (k_t, 500.0))).unwrap();
+        let m = run.metrics;
+        let history_max = run.samples.iter().map(|s| s.strut_force).fold(f64::MIN, f64::max);
+        prop_assert!(m.strut_force_peak >= history_max, "{} < {history_max}", m.strut_force_peak);
+        prop_assert!(m.strut_force_peak >= m.strut_force_max);
+        let stops = |stop| run.impacts.iter().any(|i| i.stop == stop);
+        prop_assert_eq!(m.bottomed, stops(touchdown_dynamics::Stop::Bottom));
+        prop_assert_eq!(m.topped_out, stops(touchdown_dynamics::Stop::Top));
+        prop_assert_eq!(m.bottomed, run.warnings.iter().any(|w| w.kind == touchdown_dynamics::WarningKind::Bottomed));
+        let lost: f64 = run.impacts.iter().map(|i| i.energy_lost).sum();
+        let scale = run.energy.initial_kinetic;
+        prop_assert!((lost - run.energy.impact_loss).abs() <= 1e-9 * scale,
+            "impacts {lost} J, account {} J", run.energy.impact_loss);
+        for i in &run.impacts {
+            let reduced = m_u * m_l / (m_u + m_l);
+            prop_assert!((i.impulse - reduced * i.relative_velocity.abs()).abs() <= 1e-12 * i.impulse.max(1.0));
+        }
+    }
+}
+
+/// A heavy aircraft on the reference strut bottoms: the landing's peak strut force is the load
+/// on the stop, far above the first stroke's metered peak, and the result says so.
+#[test]
+fn a_bottoming_landing_reports_the_load_on_the_stop() {
+    let mut s = touchdown::Scenario::default();
+    s.aircraft.upper_mass = 2500.0;
+    let run = touchdown::simulate(&s).unwrap();
+    let m = run.metrics;
+    assert!(m.bottomed);
+    assert!(m.strut_force_peak > 2.0 * m.strut_force_max, "{m:?}");
+    let bottom = run
+        .impacts
+        .iter()
+        .find(|i| i.stop == touchdown_dynamics::Stop::Bottom)
+        .unwrap();
+    assert!(bottom.relative_velocity > 0.0 && bottom.impulse > 0.0);
+    let kinds: Vec<_> = run.warnings.iter().map(|w| w.kind).collect();
+    assert!(kinds.contains(&touchdown_dynamics::WarningKind::Bottomed));
+    assert!(kinds.contains(&touchdown_dynamics::WarningKind::EfficiencyOnStop));
+}
+
+/// The reference landings do not bottom.
+#[test]
+fn the_reference_landings_do_not_bottom() {
+    for tau in [0.0, 25.0e3, 50.0e3] {
+        let run = simulate(&mr_gear(tau), &Settings::new(1.0)).unwrap();
+        assert!(!run.metrics.bottomed, "{tau}");
+    }
+}

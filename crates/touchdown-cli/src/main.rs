@@ -151,7 +151,7 @@ fn run(path: Option<&Path>, out: &Path) -> Result<(), Failure> {
     let (scenario, name) = load(path)?;
     let output = Output::open(out)?;
     let mut sim = touchdown::simulate(&scenario)?;
-    let summary = report::summary(&sim, &name);
+    let summary = report::summary(&sim, &name, &scenario);
     output.write("summary.json", pretty(&summary)?.as_bytes())?;
     write_history(&output, "history.csv", &mut sim)?;
     let plots = plots(&[("", &sim)])?;
@@ -165,17 +165,32 @@ fn run(path: Option<&Path>, out: &Path) -> Result<(), Failure> {
         "value".to_string(),
         "unit".to_string(),
     ];
-    let rows: Vec<Vec<String>> = report::metric_rows(&sim.metrics)
+    let mut rows: Vec<Vec<String>> = report::metric_rows(&sim.metrics)
         .into_iter()
         .map(|(_, label, unit, v)| vec![label.to_string(), report::figure(v), unit.to_string()])
         .collect();
+    rows.push(stop_row("bottomed", sim.metrics.bottomed));
+    rows.push(stop_row("topped out", sim.metrics.topped_out));
     print(&format!(
         "touchdown run: {name}, {} events, energy residual {:.1e}\n{}wrote {files} files to {}\n",
         sim.events.len(),
         sim.metrics.energy_residual_max,
         report::table(&header, &rows),
         out.display()
-    ))
+    ))?;
+    warn(&report::warning_lines("", &sim));
+    Ok(())
+}
+
+/// A table row for a stop flag.
+fn stop_row(label: &str, flag: bool) -> Vec<String> {
+    vec![label.to_string(), report::yes_no(flag), "-".to_string()]
+}
+
+/// Warnings go to stderr, after the table; a closed stderr loses them silently, as it
+/// would lose an error.
+fn warn(lines: &str) {
+    let _ = std::io::stderr().write_all(lines.as_bytes());
 }
 
 fn compare(path: Option<&Path>, out: &Path, controls: &[String]) -> Result<(), Failure> {
@@ -243,13 +258,31 @@ fn compare(path: Option<&Path>, out: &Path, controls: &[String]) -> Result<(), F
     }
     rebound.push("m/s".to_string());
     rows.push(rebound);
+    for (label, flag) in [
+        (
+            "bottomed",
+            runs.iter().map(|r| r.metrics.bottomed).collect::<Vec<_>>(),
+        ),
+        (
+            "topped out",
+            runs.iter().map(|r| r.metrics.topped_out).collect(),
+        ),
+    ] {
+        let mut row = vec![label.to_string()];
+        row.extend(flag.into_iter().map(report::yes_no));
+        if two_way {
+            row.push("-".to_string());
+        }
+        row.push("-".to_string());
+        rows.push(row);
+    }
 
     let entries: Vec<serde_json::Value> = runs
         .iter()
         .zip(&labels)
         .zip(&variants)
         .map(|((run, label), v)| {
-            let mut summary = report::summary(run, &name);
+            let mut summary = report::summary(run, &name, v);
             summary["label"] = serde_json::json!(label);
             summary["control"] = serde_json::to_value(v.control).unwrap_or_default();
             summary["actuator"] = serde_json::to_value(v.actuator).unwrap_or_default();
@@ -260,8 +293,8 @@ fn compare(path: Option<&Path>, out: &Path, controls: &[String]) -> Result<(), F
         .collect();
     let mut document = serde_json::json!({ "scenario": name, "runs": entries });
     if two_way {
-        document["inactive"] = report::summary(&runs[0], &name);
-        document["semi_active"] = report::summary(&runs[1], &name);
+        document["inactive"] = report::summary(&runs[0], &name, &variants[0]);
+        document["semi_active"] = report::summary(&runs[1], &name, &variants[1]);
         document["change_percent"] = report::changes(base, &runs[1].metrics);
     }
     output.write("compare.json", pretty(&document)?.as_bytes())?;
@@ -277,7 +310,14 @@ fn compare(path: Option<&Path>, out: &Path, controls: &[String]) -> Result<(), F
         "touchdown compare: {name}\n{}wrote {files} files to {}\n",
         report::table(&header, &rows),
         out.display()
-    ))
+    ))?;
+    let lines: String = labels
+        .iter()
+        .zip(&runs)
+        .map(|(label, run)| report::warning_lines(label, run))
+        .collect();
+    warn(&lines);
+    Ok(())
 }
 
 fn pretty(v: &serde_json::Value) -> Result<String, Failure> {

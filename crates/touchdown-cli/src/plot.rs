@@ -157,7 +157,7 @@ pub fn thin(samples: &[Sample], points: usize) -> Vec<Sample> {
             keep[offset + hi] = true;
         }
         for (i, s) in bucket.iter().enumerate() {
-            keep[offset + i] |= s.event_point;
+            keep[offset + i] |= s.row != touchdown::dynamics::Row::Sample;
         }
     }
     if let Some(last) = keep.last_mut() {

@@ -16,9 +16,15 @@ pub fn metric_rows(m: &Metrics) -> Vec<(&'static str, &'static str, &'static str
         ),
         (
             "strut_force_max",
-            "peak strut force",
+            "peak strut force, first stroke",
             "N",
             Some(m.strut_force_max),
+        ),
+        (
+            "strut_force_peak",
+            "peak strut force, whole landing",
+            "N",
+            Some(m.strut_force_peak),
         ),
         (
             "tyre_force_max",
@@ -69,9 +75,9 @@ pub fn rebound_speed(m: &Metrics) -> f64 {
 
 /// `summary.json` of one run: the metrics at top level, then the energy account, the events
 /// and the solver's counts.
-pub fn summary(run: &Simulation, scenario: &str) -> Value {
+pub fn summary(run: &Simulation, name: &str, scenario: &touchdown::Scenario) -> Value {
     let mut object = serde_json::Map::new();
-    object.insert("scenario".into(), json!(scenario));
+    object.insert("scenario".into(), json!(name));
     for (key, _, _, value) in metric_rows(&run.metrics) {
         object.insert(key.into(), json!(value));
     }
@@ -79,6 +85,23 @@ pub fn summary(run: &Simulation, scenario: &str) -> Value {
         "first_stroke_end".into(),
         json!(run.metrics.first_stroke_end),
     );
+    object.insert("bottomed".into(), json!(run.metrics.bottomed));
+    object.insert("topped_out".into(), json!(run.metrics.topped_out));
+    let impacts: Vec<Value> = run
+        .impacts
+        .iter()
+        .map(|i| {
+            json!({
+                "time": i.time,
+                "stop": i.stop.name(),
+                "relative_velocity": i.relative_velocity,
+                "impulse": i.impulse,
+                "energy_lost": i.energy_lost,
+            })
+        })
+        .collect();
+    object.insert("impacts".into(), Value::Array(impacts));
+    object.insert("warnings".into(), warnings(run));
     let e = &run.energy;
     object.insert(
         "energy".into(),
@@ -115,35 +138,84 @@ pub fn summary(run: &Simulation, scenario: &str) -> Value {
         "solver".into(),
         json!({ "steps": run.steps, "rejected_steps": run.rejected_steps, "evaluations": run.evaluations }),
     );
+    object.insert("impacts_note".into(), json!(IMPACTS_NOTE));
+    // The scenario as it ran, every default filled in: the file describes itself.
+    object.insert(
+        "parameters".into(),
+        serde_json::to_value(scenario).unwrap_or(Value::Null),
+    );
+    let columns: Vec<Value> = HISTORY_COLUMNS
+        .iter()
+        .map(|(name, unit, meaning)| json!({ "name": name, "unit": unit, "meaning": meaning }))
+        .collect();
+    object.insert("columns".into(), Value::Array(columns));
     Value::Object(object)
 }
 
 /// The CSV header of `history.csv`.
-pub const HISTORY_COLUMNS: [&str; 18] = [
-    "time",
-    "upper_displacement",
-    "upper_velocity",
-    "lower_displacement",
-    "lower_velocity",
-    "upper_acceleration",
-    "lower_acceleration",
-    "stroke",
-    "stroke_rate",
-    "gas_force",
-    "hydraulic_force",
-    "strut_force",
-    "tyre_force",
-    "lift_force",
-    "yield_stress",
-    "mode",
-    "on_ground",
-    "event",
+pub const HISTORY_COLUMNS: [(&str, &str, &str); 18] = [
+    ("time", "s", "time from first contact"),
+    (
+        "upper_displacement",
+        "m",
+        "x_u, sprung mass, positive down from first contact",
+    ),
+    ("upper_velocity", "m/s", "ẋ_u, positive down"),
+    (
+        "lower_displacement",
+        "m",
+        "x_l, unsprung mass (wheel), positive down",
+    ),
+    ("lower_velocity", "m/s", "ẋ_l, positive down"),
+    ("upper_acceleration", "m/s²", "ẍ_u, positive down"),
+    ("lower_acceleration", "m/s²", "ẍ_l, positive down"),
+    ("stroke", "m", "s = x_u - x_l, positive in compression"),
+    ("stroke_rate", "m/s", "ṡ, positive in compression"),
+    ("gas_force", "N", "F_g, gas spring"),
+    (
+        "hydraulic_force",
+        "N",
+        "F_h = F_s - F_g: the valve's force, or the constraint's share when locked",
+    ),
+    (
+        "strut_force",
+        "N",
+        "F_s, positive pushing the masses apart; locked, the force that keeps them together",
+    ),
+    ("tyre_force", "N", "F_t, positive up"),
+    ("lift_force", "N", "F_L, positive up"),
+    ("yield_stress", "Pa", "applied yield stress τ_y"),
+    (
+        "mode",
+        "-",
+        "strut mode: locked-top, compressing, extending, stuck, locked-bottom",
+    ),
+    ("on_ground", "-", "true while the tyre is on the ground"),
+    (
+        "event",
+        "-",
+        "the event at this row (a kind of summary.json's events), empty for a sample and for the state just before an impact",
+    ),
 ];
+
+/// What the impulse of an impact at a stop means.
+const IMPACTS_NOTE: &str = "the stops are rigid: an impact is an impulse (N·s) that stops the \
+    relative motion in no time, not a force; its energy_lost is booked in energy.impact_loss";
+
+/// The warnings as JSON: `{kind, time, message}` each.
+pub fn warnings(run: &Simulation) -> Value {
+    Value::Array(
+        run.warnings
+            .iter()
+            .map(|w| json!({ "kind": w.kind.name(), "time": w.time, "message": w.message }))
+            .collect(),
+    )
+}
 
 /// Write the history as CSV to `out`: a header of [`HISTORY_COLUMNS`], then every sample.
 pub fn write_history(run: &Simulation, out: impl std::io::Write) -> std::io::Result<()> {
     let mut w = csv::Writer::from_writer(out);
-    w.write_record(HISTORY_COLUMNS)?;
+    w.write_record(HISTORY_COLUMNS.iter().map(|c| c.0))?;
     for s in &run.samples {
         let numbers = [
             s.time,
@@ -167,7 +239,7 @@ pub fn write_history(run: &Simulation, out: impl std::io::Write) -> std::io::Res
         }
         w.write_field(s.mode.name())?;
         w.write_field(if s.on_ground { "true" } else { "false" })?;
-        w.write_field(if s.event_point { "true" } else { "false" })?;
+        w.write_field(s.row.event_name())?;
         w.write_record(None::<&[u8]>)?;
     }
     w.flush()
@@ -225,4 +297,24 @@ pub fn table(header: &[String], rows: &[Vec<String>]) -> String {
         out.push('\n');
     }
     out
+}
+
+/// "yes" or "no", for the stop flags in tables.
+pub fn yes_no(flag: bool) -> String {
+    if flag { "YES" } else { "no" }.to_string()
+}
+
+/// The warning lines printed after a table: `warning (<label>, <kind>): <message>`.
+pub fn warning_lines(label: &str, run: &Simulation) -> String {
+    run.warnings
+        .iter()
+        .map(|w| {
+            let kind = w.kind.name();
+            if label.is_empty() {
+                format!("warning ({kind}): {}\n", w.message)
+            } else {
+                format!("warning ({label}, {kind}): {}\n", w.message)
+            }
+        })
+        .collect()
 }

@@ -790,7 +790,12 @@ fn a_closed_stdout_ends_quietly_and_a_full_one_is_an_error() {
         drop(child.stdout.take()); // the reader is gone before anything is written
         let o = child.wait_with_output().unwrap();
         assert_eq!(o.status.code(), Some(0), "{args:?}");
-        assert_eq!(String::from_utf8_lossy(&o.stderr), "", "{args:?}");
+        // Only the run's warnings, which go to stderr after the table.
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            stderr.lines().all(|l| l.starts_with("warning (")),
+            "{args:?}: {stderr}"
+        );
         let full = std::fs::File::create("/dev/full").unwrap();
         let o = Command::new(EXE).args(&args).stdout(full).output().unwrap();
         assert_eq!(o.status.code(), Some(1), "{args:?}");

@@ -57,11 +57,13 @@
 //! # Ok::<(), touchdown_core::ParamError>(())
 //! ```
 
+mod findings;
 mod gear;
 pub mod rk;
 mod settings;
 mod simulate;
 
+pub use findings::{HARD_TOP_OUT_SPEED, Impact, RESIDUAL_WARNING, Stop, Warning, WarningKind};
 pub use gear::{Aircraft, Direction, Evaluation, Forces, Gear, Mode, State};
 pub use settings::{Settings, SolveError};
 pub use simulate::simulate;
@@ -165,8 +167,30 @@ pub struct Sample {
     pub mode: Mode,
     /// Whether the tyre carries load.
     pub on_ground: bool,
-    /// Whether this point is an event (or the start) rather than a regular sample.
-    pub event_point: bool,
+    /// What the row is: a sample at the output interval, an event, or the state just
+    /// before an impact at a stop.
+    pub row: Row,
+}
+
+/// What a history row is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Row {
+    /// A sample at the output interval.
+    Sample,
+    /// The state at an event, after its transition.
+    Event(EventKind),
+    /// The state just before an impact at a stop (the next row is the impact's event).
+    BeforeImpact,
+}
+
+impl Row {
+    /// The event kind's name for an event row, else empty.
+    pub fn event_name(self) -> &'static str {
+        match self {
+            Self::Event(kind) => kind.name(),
+            _ => "",
+        }
+    }
 }
 
 /// Drop-test metrics, as docs/model.md defines them.
@@ -194,6 +218,15 @@ pub struct Metrics {
     pub first_stroke_end: Option<f64>,
     /// Largest |energy residual| seen over the run, relative to the energy scale [-].
     pub energy_residual_max: f64,
+    /// The largest strut force anywhere in the landing [N], locked phases included (on a
+    /// stop, stuck, or at the top before breakout the strut carries the force that keeps the
+    /// masses moving together). The impulse of an impact at a rigid stop is not a force and
+    /// is reported in [`Simulation::impacts`].
+    pub strut_force_peak: f64,
+    /// Whether the strut reached its bottom stop.
+    pub bottomed: bool,
+    /// Whether the strut extended onto its top stop after breaking out.
+    pub topped_out: bool,
 }
 
 impl Metrics {
@@ -269,4 +302,8 @@ pub struct Simulation {
     pub rejected_steps: usize,
     /// Right-hand-side evaluations.
     pub evaluations: usize,
+    /// Impacts at the stops, in time order.
+    pub impacts: Vec<Impact>,
+    /// What an engineer must read before signing the result, in time order.
+    pub warnings: Vec<Warning>,
 }

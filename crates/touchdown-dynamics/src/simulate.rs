@@ -5,10 +5,11 @@ use nalgebra::SVector;
 use roots::{Convergency, find_root_regula_falsi};
 use touchdown_core::{Control, Damper, GasSpring, Hold, Lift, Tyre};
 
+use crate::findings::{self, Impact, Stop};
 use crate::gear::{Direction, Evaluation, Gear, Mode, State};
 use crate::rk;
 use crate::settings::{Settings, SolveError};
-use crate::{EnergyAccount, Event, EventKind, Metrics, Sample, Simulation};
+use crate::{EnergyAccount, Event, EventKind, Metrics, Row, Sample, Simulation};
 
 /// Integrated state: `[x_u, ẋ_u, x_l, ẋ_l, valve dissipation, tyre work, work against lift]`.
 type Full = SVector<f64, 7>;
@@ -17,6 +18,17 @@ type Full = SVector<f64, 7>;
 const BURST_WINDOW: f64 = 1e-11;
 /// Events in one burst beyond which the solve reports chatter.
 const BURST_LIMIT: usize = 64;
+
+/// What a history row records.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Point {
+    /// A sample at the output interval.
+    Sample,
+    /// The state after a transition: one row per event it pushed.
+    Event,
+    /// The state before an impact at a stop.
+    BeforeImpact,
+}
 
 /// Which switch a guard watches. A guard is positive while its mode holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -87,6 +99,10 @@ struct Driver<'a, G, D, T, L, C> {
     rejected: usize,
     /// Stops at breakpoints and sample instants, bounded with the steps.
     stops: usize,
+    /// Impacts at the stops.
+    impacts: Vec<Impact>,
+    /// Events that have their history row.
+    events_recorded: usize,
     evaluations: usize,
     burst: (f64, usize),
     /// Force rates at the end of the last accepted step, reused as the next step's start.
@@ -150,6 +166,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             steps: 0,
             rejected: 0,
             stops: 0,
+            impacts: Vec::new(),
+            events_recorded: 0,
             evaluations: 0,
             burst: (0.0, 0),
             breakpoints,
@@ -282,7 +300,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         let mut control = rk::Controller::default();
         let (mut f0, mut ev) = self.rhs(self.mode, self.t, &self.y);
         self.evaluations += 1;
-        self.record(self.t, &self.y.clone(), &ev.clone(), true);
+        self.record(self.t, &self.y.clone(), &ev.clone(), Point::Event);
         self.tracker.observe_point(self.t, &self.y, &ev, self.mode);
         let mut guards = self.guards(self.mode, self.on_ground, &self.y, &ev);
         let mut offsets = self.offsets(&guards);
@@ -378,7 +396,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                     self.evaluations += 1;
                     f0 = f;
                     ev = e;
-                    self.record(self.t, &self.y.clone(), &ev.clone(), true);
+                    self.record(self.t, &self.y.clone(), &ev.clone(), Point::Event);
                     self.tracker.observe_point(self.t, &self.y, &ev, self.mode);
                     guards = self.guards(self.mode, self.on_ground, &self.y, &ev);
                     offsets = self.offsets(&guards);
@@ -513,10 +531,15 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             if t_out > step.t1() || t_out > self.settings.duration * (1.0 + 1e-12) {
                 break;
             }
-            if t_out >= step.t0 {
+            // A sample at the instant of the row before it (the start, an event) would repeat it.
+            let repeated = self
+                .samples
+                .last()
+                .is_some_and(|last| last.time.to_bits() == t_out.to_bits());
+            if t_out >= step.t0 && !repeated {
                 let y = step.at(t_out);
                 let ev = self.evaluate(self.mode, t_out, &y);
-                self.record(t_out, &y, &ev, false);
+                self.record(t_out, &y, &ev, Point::Sample);
             }
             self.next_output += 1;
         }
@@ -573,8 +596,14 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         if r0[0] > 0.0 && r1[0] <= 0.0 && ev0.forces.tyre > 0.0 {
             found[2] = Some(locate(&|th| rate_at(0, th), r0[0], r1[0], PEAK_THETA_TOL));
         }
-        if self.tracker.first_stroke_open() && r0[1] > 0.0 && r1[1] <= 0.0 {
+        let strut_peak = r0[1] > 0.0 && r1[1] <= 0.0;
+        let mut later_peak = None;
+        if self.tracker.first_stroke_open() && strut_peak {
             found[3] = Some(locate(&|th| rate_at(1, th), r0[1], r1[1], PEAK_THETA_TOL));
+        } else if strut_peak {
+            // A later peak counts for the landing's peak alone, not the first-stroke metrics.
+            let theta = locate(&|th| rate_at(1, th), r0[1], r1[1], PEAK_THETA_TOL);
+            later_peak = Some(at(theta).3.forces.strut);
         }
         // Evaluated first, observed after: the tracker cannot be borrowed while `at` is.
         let mut points: [Option<(f64, Full, Evaluation)>; 4] = [None; 4];
@@ -593,6 +622,9 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         }
         for (t, y, ev) in points.iter().flatten() {
             self.tracker.observe_point(*t, y, ev, mode);
+        }
+        if let Some(peak) = later_peak {
+            self.tracker.strut_force_peak = self.tracker.strut_force_peak.max(peak);
         }
     }
 
@@ -614,21 +646,20 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         } else {
             0.0
         };
-        // Only the first compression stroke's peak is wanted.
-        let ahead = self.tracker.first_stroke_open().then(|| {
-            let y_ahead = y + f * delta;
-            if mode.is_locked() {
-                self.evaluate(mode, t + delta, &y_ahead).forces.strut
-            } else {
-                self.gear.strut_force(
-                    mode,
-                    y_ahead[0] - y_ahead[2],
-                    y_ahead[1] - y_ahead[3],
-                    self.applied_yield_stress(t + delta, &y_ahead),
-                )
-            }
-        });
-        let strut_rate = ahead.map_or(0.0, |ahead| (ahead - ev.forces.strut) / delta);
+        // The first compression stroke's peak is a metric; later ones count for the landing's
+        // peak strut force.
+        let y_ahead = y + f * delta;
+        let ahead = if mode.is_locked() {
+            self.evaluate(mode, t + delta, &y_ahead).forces.strut
+        } else {
+            self.gear.strut_force(
+                mode,
+                y_ahead[0] - y_ahead[2],
+                y_ahead[1] - y_ahead[3],
+                self.applied_yield_stress(t + delta, &y_ahead),
+            )
+        };
+        let strut_rate = (ahead - ev.forces.strut) / delta;
         [tyre_rate, strut_rate]
     }
 
@@ -682,8 +713,21 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                     self.end_first_stroke();
                     (EventKind::Bottoming, Mode::LockedBottom)
                 };
-                // Pre-impact sample, then the plastic impact: momentum kept, relative motion lost.
-                self.record(self.t, &self.y.clone(), ev, true);
+                // The state before, then the plastic impact: momentum kept, relative motion lost.
+                self.record(self.t, &self.y.clone(), ev, Point::BeforeImpact);
+                let rate = self.y[1] - self.y[3];
+                let reduced = self.gear.aircraft().reduced_mass();
+                self.impacts.push(Impact {
+                    time: self.t,
+                    stop: if guard == Guard::TopStop {
+                        Stop::Top
+                    } else {
+                        Stop::Bottom
+                    },
+                    relative_velocity: rate,
+                    impulse: reduced * rate.abs(),
+                    energy_lost: 0.5 * reduced * rate * rate,
+                });
                 self.lock_velocities();
                 let stroke = if mode == Mode::LockedTop {
                     0.0
@@ -820,10 +864,28 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         Ok(())
     }
 
-    fn record(&mut self, t: f64, y: &Full, ev: &Evaluation, event_point: bool) {
-        if event_point {
-            self.check_energy(y);
+    /// Add rows to the history: a sample, the state before an impact, or one row for each
+    /// event pushed since the last event row (a transition may push several).
+    fn record(&mut self, t: f64, y: &Full, ev: &Evaluation, point: Point) {
+        self.tracker.strut_force_peak = self.tracker.strut_force_peak.max(ev.forces.strut);
+        match point {
+            Point::Sample => self.push_row(t, y, ev, Row::Sample),
+            Point::BeforeImpact => {
+                self.check_energy(y);
+                self.push_row(t, y, ev, Row::BeforeImpact);
+            }
+            Point::Event => {
+                self.check_energy(y);
+                for i in self.events_recorded.min(self.events.len())..self.events.len() {
+                    let kind = self.events[i].kind;
+                    self.push_row(t, y, ev, Row::Event(kind));
+                }
+                self.events_recorded = self.events.len();
+            }
         }
+    }
+
+    fn push_row(&mut self, t: f64, y: &Full, ev: &Evaluation, row: Row) {
         self.samples.push(Sample {
             time: t,
             upper_displacement: y[0],
@@ -842,7 +904,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             yield_stress: ev.yield_stress,
             mode: self.mode,
             on_ground: self.on_ground,
-            event_point,
+            row,
         });
     }
 
@@ -895,7 +957,16 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             load_factor: t.tyre_force_max / a.total_weight(),
             first_stroke_end: t.first_stroke.map(|fs| fs.time),
             energy_residual_max: t.residual_max.max(energy.residual.abs()),
+            strut_force_peak: t.strut_force_peak.max(t.strut_force_max),
+            bottomed: self.impacts.iter().any(|i| i.stop == Stop::Bottom),
+            topped_out: self.impacts.iter().any(|i| i.stop == Stop::Top),
         };
+        let warnings = findings::warnings(
+            &metrics,
+            &self.events,
+            &self.impacts,
+            self.settings.duration,
+        );
         Simulation {
             samples: self.samples,
             events: self.events,
@@ -904,6 +975,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             steps: self.steps,
             rejected_steps: self.rejected,
             evaluations: self.evaluations,
+            impacts: self.impacts,
+            warnings,
         }
     }
 }
@@ -934,6 +1007,8 @@ struct Tracker {
     /// plateau with its round-off drift.
     held_level: f64,
     residual_max: f64,
+    /// The largest strut force at any point, locked phases included [N].
+    strut_force_peak: f64,
 }
 
 /// The end of the first compression stroke: when, at what stroke, and `∫F_s ds` up to it.
@@ -1019,6 +1094,7 @@ impl Tracker {
         self.tyre_force_max = self.tyre_force_max.max(ev.forces.tyre);
         self.upper_displacement_max = self.upper_displacement_max.max(y[0]);
         self.upper_velocity_min = self.upper_velocity_min.min(y[1]);
+        self.strut_force_peak = self.strut_force_peak.max(ev.forces.strut);
         if self.first_stroke_open() {
             self.strut_force_max = self.strut_force_max.max(ev.forces.strut);
         } else if let Some((_, peak)) = &mut self.paused {
