@@ -600,9 +600,8 @@ proptest! {
     /// Over sink speeds 0.5-5 m/s, sprung masses 300-4000 kg, unsprung 5-150 kg, yield
     /// stresses 0-50 kPa and tyres 1e5-2e6 N/m (many of these bottom, many top out): the
     /// landing's peak strut force is at least every strut force of the history and the
-    /// first-stroke peak; the stop flags follow the impacts; the impacts' energy losses are the
-    /// energy account's impact loss (a stick books only round-off there), to 1e-9 of the
-    /// touch-down energy.
+    /// first-stroke peak; the stop flags follow the impacts; the impacts' energy losses add up
+    /// to the energy account's impact loss, to 1e-12 of the touch-down energy.
     #[test]
     fn the_landings_peak_load_and_impacts_account_for_everything(
         v0 in 0.5..5.0_f64, m_u in 300.0..4000.0_f64, m_l in 5.0..150.0_f64,
@@ -619,7 +618,7 @@ proptest! {
         prop_assert_eq!(m.bottomed, run.warnings.iter().any(|w| w.kind == touchdown_dynamics::WarningKind::Bottomed));
         let lost: f64 = run.impacts.iter().map(|i| i.energy_lost).sum();
         let scale = run.energy.initial_kinetic;
-        prop_assert!((lost - run.energy.impact_loss).abs() <= 1e-9 * scale,
+        prop_assert!((lost - run.energy.impact_loss).abs() <= 1e-12 * scale,
             "impacts {lost} J, account {} J", run.energy.impact_loss);
         for i in &run.impacts {
             let reduced = m_u * m_l / (m_u + m_l);

@@ -5,6 +5,7 @@
 //! solve itself fails or a result cannot be written. A closed stdout ends the command
 //! quietly; files are written whole or not at all ([`output`]).
 
+mod charts;
 mod output;
 mod plot;
 mod report;
@@ -17,8 +18,9 @@ use clap::{Parser, Subcommand};
 use touchdown::scenario::ControlSpec;
 use touchdown::{DEFAULT_SCENARIO, Scenario, Simulation};
 
+use crate::charts::plots;
 use crate::output::{Output, OutputError};
-use crate::plot::{chart, series, thin};
+use crate::plot::thin;
 
 /// The most points a plotted curve keeps; a longer history is thinned for the plot only,
 /// keeping every extremum ([`plot::thin`]).
@@ -154,7 +156,7 @@ fn run(path: Option<&Path>, out: &Path) -> Result<(), Failure> {
     let summary = report::summary(&sim, &name, &scenario);
     output.write("summary.json", pretty(&summary)?.as_bytes())?;
     write_history(&output, "history.csv", &mut sim)?;
-    let plots = plots(&[("", &sim)])?;
+    let plots = gear_plots(&scenario, &name, &[("", &sim)])?;
     for (file, svg) in &plots {
         output.write(file, svg.as_bytes())?;
     }
@@ -300,7 +302,7 @@ fn compare(path: Option<&Path>, out: &Path, controls: &[String]) -> Result<(), F
     output.write("compare.json", pretty(&document)?.as_bytes())?;
     let labelled: Vec<(&str, &Simulation)> =
         labels.iter().map(String::as_str).zip(runs.iter()).collect();
-    let plots = plots(&labelled)?;
+    let plots = gear_plots(&scenario, &name, &labelled)?;
     for (file, svg) in &plots {
         output.write(file, svg.as_bytes())?;
     }
@@ -320,106 +322,20 @@ fn compare(path: Option<&Path>, out: &Path, controls: &[String]) -> Result<(), F
     Ok(())
 }
 
+/// The plots of runs of `scenario`'s gear, with its static gas-spring curve.
+fn gear_plots(
+    scenario: &Scenario,
+    name: &str,
+    runs: &[(&str, &Simulation)],
+) -> Result<Vec<(String, String)>, Failure> {
+    use touchdown::core::GasSpring;
+    let gear = scenario.gear()?;
+    let gas = |s: f64| gear.gas().force(s);
+    plots(name, runs, &gas, gear.stroke_limit())
+}
+
 fn pretty(v: &serde_json::Value) -> Result<String, Failure> {
     serde_json::to_string_pretty(v)
         .map(|s| s + "\n")
         .map_err(|e| Failure::failed(e.to_string()))
-}
-
-/// A quantity of a sample, for plotting.
-type Quantity = fn(&touchdown::dynamics::Sample) -> f64;
-
-/// One chart: file, title, axis labels, x quantity, the curves drawn for every run and the
-/// curves drawn only when there is a single run.
-struct ChartSpec {
-    file: &'static str,
-    title: &'static str,
-    x_label: &'static str,
-    y_label: &'static str,
-    x: Quantity,
-    every_run: &'static [(&'static str, Quantity)],
-    single_run: &'static [(&'static str, Quantity)],
-}
-
-const CHARTS: [ChartSpec; 4] = [
-    ChartSpec {
-        file: "displacements.svg",
-        title: "Displacements (positive down)",
-        x_label: "time [s]",
-        y_label: "displacement [m]",
-        x: |s| s.time,
-        every_run: &[("upper x_u", |s| s.upper_displacement)],
-        single_run: &[
-            ("lower x_l", |s| s.lower_displacement),
-            ("stroke s", |s| s.stroke),
-        ],
-    },
-    ChartSpec {
-        file: "velocities.svg",
-        title: "Velocities (positive down)",
-        x_label: "time [s]",
-        y_label: "velocity [m/s]",
-        x: |s| s.time,
-        every_run: &[("upper v_u", |s| s.upper_velocity)],
-        single_run: &[
-            ("lower v_l", |s| s.lower_velocity),
-            ("stroke rate", |s| s.stroke_rate),
-        ],
-    },
-    ChartSpec {
-        file: "forces.svg",
-        title: "Forces",
-        x_label: "time [s]",
-        y_label: "force [N]",
-        x: |s| s.time,
-        every_run: &[
-            ("strut F_s", |s| s.strut_force),
-            ("tyre F_t", |s| s.tyre_force),
-        ],
-        single_run: &[
-            ("gas F_g", |s| s.gas_force),
-            ("hydraulic F_h", |s| s.hydraulic_force),
-        ],
-    },
-    ChartSpec {
-        file: "load-stroke.svg",
-        title: "Load-stroke diagram",
-        x_label: "stroke [m]",
-        y_label: "strut force [N]",
-        x: |s| s.stroke,
-        every_run: &[("strut force", |s| s.strut_force)],
-        single_run: &[],
-    },
-];
-
-/// The charts of one or several labelled runs: displacements, velocities, forces against
-/// time, and strut force against stroke (the load-stroke loop).
-fn plots(runs: &[(&str, &Simulation)]) -> Result<Vec<(String, String)>, Failure> {
-    let single = runs.len() == 1;
-    CHARTS
-        .iter()
-        .map(|spec| {
-            let mut curves = Vec::new();
-            for (name, run) in runs {
-                for (what, y) in spec.every_run {
-                    let label = if name.is_empty() {
-                        what.to_string()
-                    } else {
-                        format!("{what} ({name})")
-                    };
-                    curves.push(series(run, &label, spec.x, y));
-                }
-                if single {
-                    curves.extend(
-                        spec.single_run
-                            .iter()
-                            .map(|(what, y)| series(run, what, spec.x, y)),
-                    );
-                }
-            }
-            chart(spec.title, spec.x_label, spec.y_label, &curves)
-                .map(|svg| (spec.file.to_string(), svg))
-                .map_err(|e| Failure::failed(format!("plot {}: {e}", spec.file)))
-        })
-        .collect()
 }

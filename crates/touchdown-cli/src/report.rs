@@ -115,6 +115,7 @@ pub fn summary(run: &Simulation, name: &str, scenario: &touchdown::Scenario) -> 
             "valve_dissipation": e.valve_dissipation,
             "tyre_dissipation": e.tyre_dissipation,
             "impact_loss": e.impact_loss,
+            "stick_loss": e.stick_loss,
             "residual": e.residual,
             "residual_max": run.metrics.energy_residual_max,
         }),

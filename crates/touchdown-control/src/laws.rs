@@ -180,11 +180,32 @@ impl<D: Damper, G: GasSpring> ForceTarget<D, G> {
         })
     }
 
-    /// The strut force [N] the law aims at in this state (while sinking).
+    /// The strut force [N] the law aims at in this state (while sinking): the least
+    /// constant force `F*` that stops the sprung mass within the stroke left,
+    /// `F* (s_e - s) = ½ m_u v_u² + W_net (s_e - s)`, and that a valve can hold, which needs
+    /// `F* >= F_g(s_e)` at the stroke `s_e` where it stops (the valve can only add to the gas
+    /// force). With the whole stroke, `s_e = S_tot - margin`; where the gas spring there
+    /// exceeds that force, the plan stops earlier, at the `s_e` where `F* = F_g(s_e)`.
     pub fn target_force(&self, m: &Measurement) -> f64 {
-        let remaining = self.gas.stroke_limit() - self.margin - m.stroke;
+        let end = self.gas.stroke_limit() - self.margin;
         let kinetic = 0.5 * self.upper_mass * m.upper_velocity * m.upper_velocity;
-        kinetic / remaining + self.net_weight
+        let force_to_stop_at = |s_e: f64| kinetic / (s_e - m.stroke) + self.net_weight;
+        let full = force_to_stop_at(end);
+        if full >= self.gas.force(end) || kinetic <= 0.0 {
+            return full;
+        }
+        // `force_to_stop_at` falls and the gas force rises with s_e: one crossing in (s, end).
+        let excess = |s_e: f64| force_to_stop_at(s_e) - self.gas.force(s_e);
+        let (mut lo, mut hi) = (m.stroke, end);
+        for _ in 0..STOP_SEARCH_ITERATIONS {
+            let mid = 0.5 * (lo + hi);
+            if excess(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        self.gas.force(hi)
     }
 }
 
@@ -207,6 +228,10 @@ impl<D: Damper, G: GasSpring> Control for ForceTarget<D, G> {
         )
     }
 }
+
+/// Bisections of the stroke at which a feasible constant-force plan stops: 2^-48 of the stroke
+/// left, far below any stroke the integration resolves.
+const STOP_SEARCH_ITERATIONS: usize = 48;
 
 /// Relative tolerance of the valve-law inversion, on yield stress.
 const INVERSION_RTOL: f64 = 1e-10;
@@ -371,14 +396,28 @@ mod tests {
             upper_velocity: 2.0,
             ..Measurement::default()
         };
-        // F* = ½ 1000 · 4 / 0.2 = 10 000 N (lift = weight); F_g(0.1) = 15 000 N > F*: no field.
-        assert!((law.target_force(&meas) - 10_000.0).abs() < 1e-9);
-        assert_eq!(law.yield_stress(&meas).to_bits(), 0.0_f64.to_bits());
+        // Over the whole stroke F* would be ½ 1000 · 4 / 0.2 = 10 000 N (lift = weight), but the
+        // gas spring reaches 25 000 N at its end: the valve cannot hold a force below it. The
+        // plan stops where 2000 J / (s_e - 0.1) = F_g(s_e) = 1e4 + 5e4 s_e, the root of
+        // s_e² + 0.1 s_e - 0.06 = 0: s_e = 0.2, F* = F_g(0.2) = 20 000 N.
+        assert!((law.target_force(&meas) - 20_000.0).abs() < 1e-6);
+        // Hydraulic 20 000 - F_g(0.1) = 5 000 N = 200 · 2 + 0.1 τ -> τ = 46 000 Pa.
+        let tau = law.yield_stress(&meas);
+        assert!((tau - 46_000.0).abs() < 1e-2, "{tau}");
+        // A slow sink (0.5 m/s: the plan stops at s_e = 0.10811, F* = 15 406 N) on a stroke
+        // rate of 3 m/s, whose viscous 600 N already exceeds the 406 N wanted: no field.
+        let slow = Measurement {
+            upper_velocity: 0.5,
+            stroke_rate: 3.0,
+            ..meas
+        };
+        assert_eq!(law.yield_stress(&slow).to_bits(), 0.0_f64.to_bits());
         let fast = Measurement {
             upper_velocity: 4.0,
             ..meas
         };
-        // F* = 40 000 N; hydraulic 25 000 N = 200 · 2 + 0.1 τ -> τ = 246 000 Pa.
+        // F* = 40 000 N over the whole stroke, above F_g(0.3): hydraulic 25 000 N = 200 · 2 + 0.1 τ
+        // -> τ = 246 000 Pa.
         let tau = law.yield_stress(&fast);
         assert!((tau - 246_000.0).abs() < 1e-2, "{tau}");
         // Rising: full field to damp the rebound.

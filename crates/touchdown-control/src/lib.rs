@@ -10,12 +10,12 @@
 //!   when `v_u ṡ > 0`), groundhook (on the unsprung mass, `c v_l`, possible when `v_l ṡ < 0`) and
 //!   their hybrid blend `α sky + (1 - α) ground`, each either on/off (`τ_max` or 0) or continuous
 //!   (the yield stress whose valve force equals the wanted force, by inverting the valve law).
-//! - [`ForceTarget`]: while the aircraft sinks, the constant strut force that would absorb the
-//!   sprung mass's kinetic energy and its net weight's work over the remaining stroke,
-//!   `F* = ½ m_u v_u² / (S_tot - margin - s) + (1 - λ) W_u`, realised by inverting the valve law
-//!   for the hydraulic part `F* - F_g(s)`: the efficiency-optimal strategy of semi-active gear
-//!   (a flat load-stroke curve). Once the aircraft stops sinking it applies `τ_max` to damp the
-//!   rebound.
+//! - [`ForceTarget`]: while the aircraft sinks, the least constant strut force that absorbs the
+//!   sprung mass's kinetic energy and its net weight's work before the stroke runs out and that
+//!   the valve can hold (`F* >= F_g` where the plan stops, since a valve only adds to the gas
+//!   force), realised by inverting the valve law for the hydraulic part `F* - F_g(s)`: it aims
+//!   at the flat load-stroke curve of the ideal shock absorber, planning with the sprung mass
+//!   alone. Once the aircraft stops sinking it applies `τ_max` to damp the rebound.
 //!
 //! The actuator ([`Actuated`]): saturation at `τ_max = τ_y(H_max)` of the fluid's field curve
 //! (given as field or as coil current, `H = N I / l`), a first-order lag of the field

@@ -260,7 +260,7 @@ impl Metrics {
 /// Where the touch-down energy went, at the end of the run [J].
 ///
 /// `kinetic + potential + gas + tyre_stored + lift_work + valve_dissipation +
-/// tyre_dissipation + impact_loss = initial_kinetic`, up to `residual`.
+/// tyre_dissipation + impact_loss + stick_loss = initial_kinetic`, up to `residual`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EnergyAccount {
     /// Kinetic energy at touch-down.
@@ -279,8 +279,11 @@ pub struct EnergyAccount {
     pub valve_dissipation: f64,
     /// Energy dissipated in the tyre.
     pub tyre_dissipation: f64,
-    /// Kinetic energy lost in plastic impacts at the stops.
+    /// Kinetic energy lost in plastic impacts at the stops (the sum of the impacts').
     pub impact_loss: f64,
+    /// Kinetic energy of the relative motion left when the strut sticks: its stroke rate is
+    /// zero there to the location's tolerance, so this is a trace.
+    pub stick_loss: f64,
     /// Imbalance over the energy scale `max(½ M v0², W S_tot)` [-].
     pub residual: f64,
 }

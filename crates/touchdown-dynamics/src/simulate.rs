@@ -91,6 +91,9 @@ struct Driver<'a, G, D, T, L, C> {
     mode: Mode,
     on_ground: bool,
     impact_loss: f64,
+    /// Kinetic energy of the relative motion left when a strut sticks (its rate is zero there
+    /// to the location's tolerance) [J].
+    stick_loss: f64,
     samples: Vec<Sample>,
     events: Vec<Event>,
     next_output: usize,
@@ -149,6 +152,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             mode: Mode::LockedTop,
             on_ground: true,
             impact_loss: 0.0,
+            stick_loss: 0.0,
             // One allocation for the whole history: regrowing it costs copies and, for a
             // history this size, page mappings that serialise parallel runs.
             samples: Vec::with_capacity(
@@ -683,7 +687,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             }
             Guard::RateZero => {
                 let was = self.mode;
-                self.lock_velocities();
+                self.stick_loss += self.lock_velocities();
                 let compressing = was == Mode::Stroking(Direction::Compression);
                 let e = self.evaluate(Mode::Stuck, self.t, &self.y);
                 let load = e.forces.locking - e.forces.gas;
@@ -728,7 +732,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                     impulse: reduced * rate.abs(),
                     energy_lost: 0.5 * reduced * rate * rate,
                 });
-                self.lock_velocities();
+                self.impact_loss += self.lock_velocities();
                 let stroke = if mode == Mode::LockedTop {
                     0.0
                 } else {
@@ -763,17 +767,17 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         self.tracker.end_first_stroke(self.t, &self.y, gas);
     }
 
-    /// Give both masses their common, momentum-weighted velocity, booking the kinetic energy
-    /// of their relative motion as lost: all of it at an impact on a stop, a round-off amount
-    /// at a stick (the rate is zero there to the event tolerance).
-    fn lock_velocities(&mut self) {
+    /// Give both masses their common, momentum-weighted velocity; the kinetic energy of their
+    /// relative motion that this removes [J]: all of it at an impact on a stop, a trace at a
+    /// stick (the rate is zero there to the location's tolerance).
+    fn lock_velocities(&mut self) -> f64 {
         let a = self.gear.aircraft();
         let (m_u, m_l) = (a.upper_mass(), a.lower_mass());
         let v = (m_u * self.y[1] + m_l * self.y[3]) / a.total_mass();
         let rate = self.y[1] - self.y[3];
-        self.impact_loss += 0.5 * a.reduced_mass() * rate * rate;
         self.y[1] = v;
         self.y[3] = v;
+        0.5 * a.reduced_mass() * rate * rate
     }
 
     /// Settle the tyre contact and the mode after a transition (e.g. a top-out under a load
@@ -922,7 +926,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         let gas = self.gear.gas().energy(y[0] - y[2]);
         let tyre_stored = self.gear.tyre().stored_energy(y[2]);
         let initial = a.touchdown_energy();
-        let total = kinetic + potential + gas + y[5] + y[4] + y[6] + self.impact_loss;
+        let total =
+            kinetic + potential + gas + y[5] + y[4] + y[6] + self.impact_loss + self.stick_loss;
         let scale = initial.max(a.total_weight() * self.gear.stroke_limit());
         EnergyAccount {
             initial_kinetic: initial,
@@ -934,6 +939,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             valve_dissipation: y[4],
             tyre_dissipation: y[5] - tyre_stored,
             impact_loss: self.impact_loss,
+            stick_loss: self.stick_loss,
             residual: (total - initial) / scale,
         }
     }

@@ -1,0 +1,164 @@
+//! What the command plots: displacements, velocities and forces against time, the
+//! load-stroke diagram with the static gas-spring curve, and the applied yield stress when it
+//! is not constant. Each run has its colour, each quantity its line style.
+
+use touchdown::Simulation;
+use touchdown::dynamics::Sample;
+
+use crate::Failure;
+use crate::plot::{Chart, Curve, REFERENCE_CURVE, markers, render};
+
+/// A quantity of a sample, for plotting.
+type Quantity = fn(&Sample) -> f64;
+
+/// One chart: file, title, axis labels, x quantity, the curves drawn for every run and the
+/// curves drawn only when there is a single run.
+struct ChartSpec {
+    file: &'static str,
+    title: &'static str,
+    x_label: &'static str,
+    y_label: &'static str,
+    x: Quantity,
+    every_run: &'static [(&'static str, Quantity)],
+    single_run: &'static [(&'static str, Quantity)],
+}
+
+const CHARTS: [ChartSpec; 4] = [
+    ChartSpec {
+        file: "displacements.svg",
+        title: "displacements (positive down)",
+        x_label: "time [s]",
+        y_label: "displacement [m]",
+        x: |s| s.time,
+        every_run: &[("upper x_u", |s| s.upper_displacement)],
+        single_run: &[
+            ("lower x_l", |s| s.lower_displacement),
+            ("stroke s", |s| s.stroke),
+        ],
+    },
+    ChartSpec {
+        file: "velocities.svg",
+        title: "velocities (positive down)",
+        x_label: "time [s]",
+        y_label: "velocity [m/s]",
+        x: |s| s.time,
+        every_run: &[("upper v_u", |s| s.upper_velocity)],
+        single_run: &[
+            ("lower v_l", |s| s.lower_velocity),
+            ("stroke rate", |s| s.stroke_rate),
+        ],
+    },
+    ChartSpec {
+        file: "forces.svg",
+        title: "forces",
+        x_label: "time [s]",
+        y_label: "force [N]",
+        x: |s| s.time,
+        every_run: &[
+            ("strut F_s", |s| s.strut_force),
+            ("tyre F_t", |s| s.tyre_force),
+        ],
+        single_run: &[
+            ("gas F_g", |s| s.gas_force),
+            ("hydraulic F_h", |s| s.hydraulic_force),
+        ],
+    },
+    ChartSpec {
+        file: "load-stroke.svg",
+        title: "load-stroke diagram",
+        x_label: "stroke [m]",
+        y_label: "strut force [N]",
+        x: |s| s.stroke,
+        every_run: &[("strut F_s", |s| s.strut_force)],
+        single_run: &[],
+    },
+];
+
+/// The yield-stress chart, drawn when the applied yield stress of some run varies.
+const YIELD_STRESS: ChartSpec = ChartSpec {
+    file: "yield-stress.svg",
+    title: "applied yield stress",
+    x_label: "time [s]",
+    y_label: "yield stress [Pa]",
+    x: |s| s.time,
+    every_run: &[("τ_y", |s| s.yield_stress)],
+    single_run: &[],
+};
+
+/// Points of the static gas-spring curve across the stroke, for the load-stroke diagram.
+const GAS_POINTS: usize = 200;
+
+/// The charts of one or several labelled runs of the scenario `name` whose gas spring's force
+/// is `gas_force` [N] at a stroke [m] up to `stroke` [m].
+pub fn plots(
+    name: &str,
+    runs: &[(&str, &Simulation)],
+    gas_force: &dyn Fn(f64) -> f64,
+    stroke: f64,
+) -> Result<Vec<(String, String)>, Failure> {
+    let single = runs.len() == 1;
+    let varies = runs.iter().any(|(_, run)| {
+        let (lo, hi) = run
+            .samples
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+                (lo.min(s.yield_stress), hi.max(s.yield_stress))
+            });
+        hi > lo
+    });
+    let specs = CHARTS.iter().chain(varies.then_some(&YIELD_STRESS));
+    specs
+        .map(|spec| {
+            let time_plot = spec.file != "load-stroke.svg";
+            let mut curves = Vec::new();
+            for (run_index, (label, run)) in runs.iter().enumerate() {
+                let quantities =
+                    spec.every_run
+                        .iter()
+                        .chain(if single { spec.single_run } else { &[] });
+                for (style, (what, y)) in quantities.enumerate() {
+                    let label = if label.is_empty() {
+                        what.to_string()
+                    } else {
+                        format!("{what} ({label})")
+                    };
+                    curves.push(Curve {
+                        label,
+                        points: run.samples.iter().map(|s| ((spec.x)(s), y(s))).collect(),
+                        run: run_index,
+                        style,
+                        markers: if time_plot {
+                            markers(&run.samples, spec.x, y)
+                        } else {
+                            Vec::new()
+                        },
+                    });
+                }
+            }
+            if !time_plot {
+                curves.push(Curve {
+                    label: "static gas spring F_g(s)".to_string(),
+                    points: (0..=GAS_POINTS)
+                        .map(|i| {
+                            let s = stroke * i as f64 / GAS_POINTS as f64;
+                            (s, gas_force(s))
+                        })
+                        .collect(),
+                    run: REFERENCE_CURVE,
+                    style: 1,
+                    markers: Vec::new(),
+                });
+            }
+            let chart = Chart {
+                title: format!("{name}: {}", spec.title),
+                x_label: spec.x_label,
+                y_label: spec.y_label,
+                curves,
+                events: time_plot,
+            };
+            render(&chart)
+                .map(|svg| (spec.file.to_string(), svg))
+                .map_err(|e| Failure::failed(format!("plot {}: {e}", spec.file)))
+        })
+        .collect()
+}
