@@ -1,6 +1,7 @@
 //! What the command plots: displacements, velocities and forces against time, the
 //! load-stroke diagram with the static gas-spring curve, and the applied yield stress when it
-//! is not constant. Each run has its colour, each quantity its line style.
+//! is not constant. Each run has its colour, each quantity its line style (a single run's
+//! quantities differ by colour as well).
 
 use touchdown::Simulation;
 use touchdown::dynamics::Sample;
@@ -125,7 +126,9 @@ pub fn plots(
                     curves.push(Curve {
                         label,
                         points: run.samples.iter().map(|s| ((spec.x)(s), y(s))).collect(),
-                        run: run_index,
+                        // A single run's quantities differ by colour too; in a comparison
+                        // the colour is the run's.
+                        run: if single { style } else { run_index },
                         style,
                         markers: if time_plot {
                             markers(&run.samples, spec.x, y)
