@@ -1,8 +1,8 @@
 //! Project automation, run as `cargo xtask <task>`:
 //!
 //! - `ci`: everything CI checks (`.ci/run` calls it): the tests (the README's command), the
-//!   format, clippy with warnings as errors, the docs, `tidy`, `reproduce --check`, and the
-//!   README's first command.
+//!   format, clippy with warnings as errors, the docs, `tidy`, `reproduce --check`, the
+//!   README's first command, and its history read by pandas (`tests/python/read_history.py`).
 //! - `tidy`: the architecture invariants of ARCHITECTURE.md, checked from the manifests (also a
 //!   test of this package, so `cargo test --workspace` runs it).
 //! - `reproduce [--check]`: regenerate the README's seed comparison (tables and figures) by
@@ -98,6 +98,15 @@ fn ci(root: &Path) -> Result<()> {
             "target/ci-run",
         ],
     )?;
+    // Its history as a script reads it (pandas, which `.ci/run` installs).
+    let status = Command::new("python3")
+        .args(["tests/python/read_history.py", "target/ci-run"])
+        .current_dir(root)
+        .status()
+        .context("cannot run python3 tests/python/read_history.py")?;
+    if !status.success() {
+        bail!("tests/python/read_history.py failed ({status}); it needs pandas");
+    }
     eprintln!("xtask: ci passed");
     Ok(())
 }

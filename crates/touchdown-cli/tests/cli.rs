@@ -808,3 +808,113 @@ fn a_closed_stdout_ends_quietly_and_a_full_one_is_an_error() {
     assert!(dir.join("o/summary.json").exists());
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn a_bottoming_landing_is_the_loudest_thing_in_every_output() {
+    let dir = scratch("bottom");
+    let text = default_scenario().replacen("upper_mass = 1139.1 ", "upper_mass = 2500.0 ", 1);
+    let file = dir.join("heavy.toml");
+    std::fs::write(&file, text).unwrap();
+    let out = dir.join("run");
+    let o = touchdown(&["run", s(&file), "--out", s(&out)]);
+    assert!(o.status.success());
+    let stdout = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        stdout.contains("| bottomed                        |      YES |    - |"),
+        "{stdout}"
+    );
+    let stderr = String::from_utf8(o.stderr).unwrap();
+    assert!(
+        stderr.starts_with("warning (bottomed): the strut bottomed at t = "),
+        "{stderr}"
+    );
+    let summary = read_json(&out.join("summary.json"));
+    assert_eq!(summary["bottomed"], true);
+    let impacts = summary["impacts"].as_array().unwrap();
+    let bottom = impacts.iter().find(|i| i["stop"] == "bottom").unwrap();
+    assert!(bottom["impulse"].as_f64().unwrap() > 0.0);
+    assert!(bottom["energy_lost"].as_f64().unwrap() > 0.0);
+    let kinds: Vec<&str> = summary["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w["kind"].as_str().unwrap())
+        .collect();
+    assert!(
+        kinds.contains(&"bottomed") && kinds.contains(&"efficiency-on-stop"),
+        "{kinds:?}"
+    );
+    // The landing's peak is at least every strut force of the history, and far above the
+    // first stroke's metered peak.
+    let peak = summary["strut_force_peak"].as_f64().unwrap();
+    let mut reader = csv::Reader::from_path(out.join("history.csv")).unwrap();
+    let column = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .position(|h| h == "strut_force")
+        .unwrap();
+    let history_max = reader
+        .records()
+        .map(|r| r.unwrap()[column].parse::<f64>().unwrap())
+        .fold(f64::MIN, f64::max);
+    assert!(peak >= history_max, "{peak} < {history_max}");
+    assert!(peak > 2.0 * summary["strut_force_max"].as_f64().unwrap());
+    // The parameters it ran with are in the file.
+    assert_eq!(summary["parameters"]["aircraft"]["upper_mass"], 2500.0);
+    // compare says it per run.
+    let cmp = dir.join("cmp");
+    let o = touchdown(&["compare", s(&file), "--out", s(&cmp)]);
+    assert!(o.status.success());
+    let stdout = String::from_utf8(o.stdout).unwrap();
+    assert!(stdout.contains("| bottomed "), "{stdout}");
+    let stderr = String::from_utf8(o.stderr).unwrap();
+    assert!(
+        stderr.contains("warning (inactive, bottomed): "),
+        "{stderr}"
+    );
+    assert!(stderr.contains("warning (25 kPa, bottomed): "), "{stderr}");
+    let c = read_json(&cmp.join("compare.json"));
+    assert!(
+        c["runs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|r| r["bottomed"] == true)
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn the_history_names_each_event_once_and_repeats_no_row() {
+    let dir = scratch("events");
+    let out = dir.join("o");
+    assert!(touchdown(&["run", "--out", s(&out)]).status.success());
+    let summary = read_json(&out.join("summary.json"));
+    let kinds: Vec<String> = summary["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["kind"].as_str().unwrap().to_string())
+        .collect();
+    let mut reader = csv::Reader::from_path(out.join("history.csv")).unwrap();
+    let header = reader.headers().unwrap().clone();
+    let columns: Vec<&str> = summary["columns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(header.iter().collect::<Vec<_>>(), columns);
+    let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
+    let events: Vec<String> = rows
+        .iter()
+        .map(|r| r[17].to_string())
+        .filter(|e| !e.is_empty())
+        .collect();
+    assert_eq!(events, kinds);
+    for pair in rows.windows(2) {
+        assert_ne!(pair[0], pair[1], "a repeated row");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
