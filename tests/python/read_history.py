@@ -17,7 +17,7 @@ def main(folder: Path) -> None:
     history = pandas.read_csv(folder / "history.csv")
     names = [c["name"] for c in summary["columns"]]
     assert list(history.columns) == names, (list(history.columns), names)
-    for column in names[:15]:
+    for column in names[:16]:
         assert history[column].dtype == "float64", (column, history[column].dtype)
     events = history["event"].dropna().tolist()
     kinds = [e["kind"] for e in summary["events"]]

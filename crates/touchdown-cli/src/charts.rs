@@ -78,11 +78,14 @@ const CHARTS: [ChartSpec; 4] = [
 /// The yield-stress chart, drawn when the applied yield stress of some run varies.
 const YIELD_STRESS: ChartSpec = ChartSpec {
     file: "yield-stress.svg",
-    title: "applied yield stress",
+    title: "yield stress, applied and commanded",
     x_label: "time [s]",
     y_label: "yield stress [Pa]",
     x: |s| s.time,
-    every_run: &[("τ_y", |s| s.yield_stress)],
+    every_run: &[
+        ("applied τ_y", |s| s.yield_stress),
+        ("commanded", |s| s.commanded_yield_stress),
+    ],
     single_run: &[],
 };
 
@@ -99,12 +102,14 @@ pub fn plots(
 ) -> Result<Vec<(String, String)>, Failure> {
     let single = runs.len() == 1;
     let varies = runs.iter().any(|(_, run)| {
-        let (lo, hi) = run
-            .samples
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
-                (lo.min(s.yield_stress), hi.max(s.yield_stress))
-            });
+        let (lo, hi) =
+            run.samples
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+                    let both = s.yield_stress.min(s.commanded_yield_stress);
+                    let top = s.yield_stress.max(s.commanded_yield_stress);
+                    (lo.min(both), hi.max(top))
+                });
         hi > lo
     });
     let specs = CHARTS.iter().chain(varies.then_some(&YIELD_STRESS));

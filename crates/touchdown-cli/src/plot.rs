@@ -10,10 +10,10 @@ use touchdown::dynamics::{EventKind, Row, Sample};
 /// The factor the chart is drawn at.
 const SCALE: i32 = 10;
 /// The chart's size as shown [px].
-const WIDTH: i32 = 1000;
+const WIDTH: i32 = 1060;
 const HEIGHT: i32 = 560;
 /// The legend's width beside the plot [px].
-const LEGEND: i32 = 260;
+const LEGEND: i32 = 320;
 
 /// One curve: a label, its points, the run it belongs to (its colour), the quantity (its
 /// line style), and its event markers `(x, y, code)`.

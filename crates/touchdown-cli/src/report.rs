@@ -154,7 +154,7 @@ pub fn summary(run: &Simulation, name: &str, scenario: &touchdown::Scenario) -> 
 }
 
 /// The CSV header of `history.csv`.
-pub const HISTORY_COLUMNS: [(&str, &str, &str); 18] = [
+pub const HISTORY_COLUMNS: [(&str, &str, &str); 19] = [
     ("time", "s", "time from first contact"),
     (
         "upper_displacement",
@@ -186,6 +186,11 @@ pub const HISTORY_COLUMNS: [(&str, &str, &str); 18] = [
     ("tyre_force", "N", "F_t, positive up"),
     ("lift_force", "N", "F_L, positive up"),
     ("yield_stress", "Pa", "applied yield stress τ_y"),
+    (
+        "commanded_yield_stress",
+        "Pa",
+        "yield stress the controller commands (held between samples; the actuator's lag follows it)",
+    ),
     (
         "mode",
         "-",
@@ -234,6 +239,7 @@ pub fn write_history(run: &Simulation, out: impl std::io::Write) -> std::io::Res
             s.tyre_force,
             s.lift_force,
             s.yield_stress,
+            s.commanded_yield_stress,
         ];
         for v in numbers {
             w.write_field(format!("{v:e}"))?;

@@ -909,7 +909,7 @@ fn the_history_names_each_event_once_and_repeats_no_row() {
     let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
     let events: Vec<String> = rows
         .iter()
-        .map(|r| r[17].to_string())
+        .map(|r| r[18].to_string())
         .filter(|e| !e.is_empty())
         .collect();
     assert_eq!(events, kinds);

@@ -163,6 +163,9 @@ pub struct Sample {
     pub lift_force: f64,
     /// Applied yield stress [Pa].
     pub yield_stress: f64,
+    /// Yield stress the controller commands [Pa]: the held command of a sampled controller
+    /// (the actuator's lag brings the applied one to it), the applied one of a continuous one.
+    pub commanded_yield_stress: f64,
     /// Strut mode.
     pub mode: Mode,
     /// Whether the tyre carries load.
