@@ -1,0 +1,248 @@
+//! The guards: one function per switch, positive while its mode holds, and the location of
+//! their zeros on the dense output.
+
+use roots::{Convergency, find_root_regula_falsi};
+use touchdown_core::{Control, Damper, GasSpring, Lift, Tyre};
+
+use super::{Driver, Full};
+use crate::gear::{Direction, Evaluation, Mode};
+use crate::rk;
+
+/// Which switch a guard watches. A guard is positive while its mode holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Guard {
+    /// Locked at the top: breakout load minus the locking force.
+    Breakout,
+    /// Stroking: the stroke rate in the stroking direction.
+    RateZero,
+    /// Extending: the stroke.
+    TopStop,
+    /// Compressing: the stroke left.
+    BottomStop,
+    /// Stuck: the stick band minus the load on the fluid.
+    Slip,
+    /// On the bottom stop: the locking force minus the rebound load.
+    Release,
+    /// The tyre's contact margin, signed so that it is positive in the current contact state.
+    Contact,
+    /// An unused slot: always `+∞`.
+    Never,
+}
+
+impl Guard {
+    /// A function of the state alone (no force law): checkable inside a step on the dense
+    /// output at no cost.
+    pub(super) fn of_state_alone(self) -> bool {
+        matches!(
+            self,
+            Self::RateZero | Self::TopStop | Self::BottomStop | Self::Contact
+        )
+    }
+}
+
+/// Guard values, by slot: the mode's guard, the stop guard, the contact guard.
+pub(super) type Guards = [(Guard, f64); 3];
+
+impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, L, C> {
+    pub(super) fn guards(&self, mode: Mode, on_ground: bool, y: &Full, ev: &Evaluation) -> Guards {
+        let f = &ev.forces;
+        let never = (Guard::Never, f64::INFINITY);
+        let state = |kind| (kind, self.state_guard(kind, mode, on_ground, y));
+        let (first, second) = match mode {
+            Mode::LockedTop => ((Guard::Breakout, f.gas + f.breakaway - f.locking), never),
+            Mode::Stuck => (
+                (Guard::Slip, f.breakaway - (f.locking - f.gas).abs()),
+                never,
+            ),
+            Mode::LockedBottom => ((Guard::Release, f.locking - (f.gas - f.breakaway)), never),
+            Mode::Stroking(Direction::Compression) => {
+                (state(Guard::RateZero), state(Guard::BottomStop))
+            }
+            Mode::Stroking(Direction::Extension) => (state(Guard::RateZero), state(Guard::TopStop)),
+        };
+        [first, second, state(Guard::Contact)]
+    }
+
+    /// The value of a guard of the state alone ([`Guard::of_state_alone`]); infinite for the
+    /// others.
+    pub(super) fn state_guard(&self, kind: Guard, mode: Mode, on_ground: bool, y: &Full) -> f64 {
+        let stroke = y[0] - y[2];
+        match (kind, mode) {
+            (Guard::RateZero, Mode::Stroking(dir)) => dir.sign() * (y[1] - y[3]),
+            (Guard::BottomStop, _) => self.gear.stroke_limit() - stroke,
+            (Guard::TopStop, _) => stroke,
+            (Guard::Contact, _) => {
+                let margin = self.gear.tyre().contact_margin(y[2], y[3]);
+                if on_ground { margin } else { -margin }
+            }
+            _ => f64::INFINITY,
+        }
+    }
+
+    /// How far below its starting value an unarmed guard (one that starts a phase at or below
+    /// zero) may go before it counts as crossed: guards that start at zero must first rise.
+    pub(super) fn slack(&self, guard: Guard) -> f64 {
+        match guard {
+            Guard::Breakout | Guard::Slip | Guard::Release => self.force_tol,
+            Guard::RateZero | Guard::TopStop | Guard::BottomStop | Guard::Contact => {
+                self.settings.atol
+            }
+            Guard::Never => 0.0,
+        }
+    }
+
+    /// The offsets that arm a phase's guards: zero for a guard that starts positive; for one
+    /// that starts at or below zero, its slack below the starting value. A switch point comes
+    /// from the step redone up to it, which differs from the dense output the zero was found on
+    /// by the local error: a guard may start the next phase below zero by about `atol`, and if
+    /// it then rose and fell back within one step, a fixed slack would miss the crossing.
+    pub(super) fn offsets(&self, g: &Guards) -> [f64; 3] {
+        g.map(|(kind, value)| {
+            if value > 0.0 {
+                0.0
+            } else {
+                self.slack(kind) - value
+            }
+        })
+    }
+
+    /// The first guard that crosses within the step, and when. A guard of the state alone that
+    /// is positive at both ends is also checked inside the step, so that a dip below zero and
+    /// back (a wheel that touches and leaves within one step) is not missed.
+    pub(super) fn earliest_crossing(
+        &self,
+        step: &rk::Step<7>,
+        before: &Guards,
+        after: &Guards,
+        offsets: &[f64; 3],
+    ) -> Option<(usize, f64)> {
+        const INSIDE: [f64; 3] = [0.25, 0.5, 0.75];
+        let mut inside: [Option<Full>; 3] = [None; 3];
+        let mut best: Option<(usize, f64)> = None;
+        for slot in 0..3 {
+            let (kind, offset) = (before[slot].0, offsets[slot]);
+            let (g0, g1) = (before[slot].1 + offset, after[slot].1 + offset);
+            let positive = g0 > 0.0; // false for NaN
+            if !positive {
+                continue;
+            }
+            let state_only = kind.of_state_alone();
+            let end = if g1 <= 0.0 {
+                Some((1.0, g1))
+            } else if state_only {
+                INSIDE.iter().enumerate().find_map(|(i, &theta)| {
+                    let y = *inside[i].get_or_insert_with(|| step.interpolate(theta));
+                    let g = self.state_guard(kind, self.mode, self.on_ground, &y) + offset;
+                    (g <= 0.0).then_some((theta, g))
+                })
+            } else {
+                None
+            };
+            let Some((theta_end, g_end)) = end else {
+                continue;
+            };
+            let value = |u: f64| {
+                let theta = u * theta_end;
+                let y = step.interpolate(theta);
+                if state_only {
+                    return self.state_guard(kind, self.mode, self.on_ground, &y) + offset;
+                }
+                let ev = self.evaluate(self.mode, step.t0 + theta * step.h, &y);
+                self.guards(self.mode, self.on_ground, &y, &ev)[slot].1 + offset
+            };
+            let theta = theta_end * locate(&value, g0, g_end, EVENT_THETA_TOL);
+            let t = step.t0 + theta * step.h;
+            if best.is_none_or(|(_, tb)| t < tb) {
+                best = Some((slot, t));
+            }
+        }
+        best
+    }
+}
+
+/// Tolerance on the located fraction of a step for a switch: its time is reported and the
+/// next mode starts there.
+pub(super) const EVENT_THETA_TOL: f64 = 1e-13;
+
+/// Tolerance on the located fraction of a step for an extremum, whose value alone is reported.
+/// At a smooth extremum the value errs by `½ |g''| (δθ h)²`: for a step that resolves the
+/// curvature, a relative 1e-15 or less at `δθ = 1e-7`.
+pub(super) const PEAK_THETA_TOL: f64 = 1e-7;
+
+struct ThetaConvergence(f64);
+
+impl Convergency<f64> for ThetaConvergence {
+    fn is_root_found(&mut self, value: f64) -> bool {
+        value == 0.0
+    }
+    fn is_converged(&mut self, a: f64, b: f64) -> bool {
+        (a - b).abs() <= self.0
+    }
+    fn is_iteration_limit_reached(&mut self, iter: usize) -> bool {
+        iter >= 100
+    }
+}
+
+/// The zero in `[0, 1]`, to within `tol`, of a function with `g_start > 0` at 0 and
+/// `g_end <= 0` at 1, by the Illinois method (`roots`' regula falsi), falling back to
+/// bisection. Illinois takes one evaluation per iteration and closes the bracket from both
+/// sides; `roots`' Brent evaluates twice per iteration and, on a rate known only to a forward
+/// difference's round-off, can stall near the root for dozens of them.
+pub(super) fn locate(g: &dyn Fn(f64) -> f64, g_start: f64, g_end: f64, tol: f64) -> f64 {
+    if g_end == 0.0 {
+        return 1.0;
+    }
+    // The ends are known: the method's first two evaluations are free.
+    let known = |theta: f64| {
+        if theta <= 0.0 {
+            g_start
+        } else if theta >= 1.0 {
+            g_end
+        } else {
+            g(theta)
+        }
+    };
+    let root =
+        find_root_regula_falsi(0.0, 1.0, known, &mut ThetaConvergence(tol)).unwrap_or_else(|_| {
+            let (mut a, mut b) = (0.0, 1.0);
+            while b - a > tol {
+                let m = 0.5 * (a + b);
+                if g(m) > 0.0 { a = m } else { b = m }
+            }
+            b
+        });
+    root.clamp(0.0, 1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::cell::Cell;
+
+    #[test]
+    fn locate_finds_a_smooth_zero_to_its_tolerance() {
+        let root = 0.3141592653589793;
+        let g = |x: f64| (root - x) * (1.0 + x * x);
+        let found = locate(&g, g(0.0), g(1.0), EVENT_THETA_TOL);
+        assert!((found - root).abs() <= 2.0 * EVENT_THETA_TOL, "{found}");
+    }
+
+    #[test]
+    fn locate_takes_few_evaluations_on_a_rate_known_to_round_off() {
+        // A forward-difference rate: its zero is fuzzy at the level of round-off over δ.
+        let calls = Cell::new(0);
+        let delta = 1e-7;
+        let force = |x: f64| 26_000.0 * (1.0 - (x - 0.6).powi(2));
+        let rate = |x: f64| {
+            calls.set(calls.get() + 1);
+            (force(x + delta) - force(x)) / delta
+        };
+        let found = locate(&rate, 1.0, -1.0, PEAK_THETA_TOL);
+        assert!((found - 0.6).abs() < 1e-6, "{found}");
+        assert!(calls.get() <= 12, "{} evaluations", calls.get());
+        // The known ends are not evaluated again.
+        calls.set(0);
+        locate(&rate, 1.0, -1.0, EVENT_THETA_TOL);
+        assert!(calls.get() <= 60, "{} evaluations", calls.get());
+    }
+}

@@ -1,0 +1,272 @@
+//! The drop-test metrics as the run goes: extrema located inside steps, the first compression
+//! stroke, and the running maxima.
+
+use touchdown_core::{Control, Damper, GasSpring, Lift, Tyre};
+
+use super::guards::{PEAK_THETA_TOL, locate};
+use super::{Driver, Full};
+use crate::gear::{Direction, Evaluation, Mode};
+use crate::rk;
+
+impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, L, C> {
+    /// Locate and record the interior maxima and minima the metrics need: max x_u (ẋ_u = 0),
+    /// min ẋ_u (ẍ_u = 0), peak tyre force and, during the first compression stroke, peak strut
+    /// force (zero of their rate along the flow).
+    pub(super) fn observe_extrema(
+        &mut self,
+        step: &rk::Step<7>,
+        f0: &Full,
+        ev0: &Evaluation,
+        ev1: &Evaluation,
+    ) {
+        let mode = self.mode;
+        let y0 = step.interpolate(0.0);
+        let at = |theta: f64| {
+            let y = step.interpolate(theta);
+            let t = step.t0 + theta * step.h;
+            let (f, ev) = self.rhs(mode, t, &y);
+            (t, y, f, ev)
+        };
+        let mut found: [Option<f64>; 4] = [None; 4];
+        // Max x_u: ẋ_u from + to -.
+        let (v0, v1) = (y0[1], step.y1[1]);
+        if v0 > 0.0 && v1 <= 0.0 {
+            found[0] = Some(locate(
+                &|th| step.interpolate(th)[1],
+                v0,
+                v1,
+                PEAK_THETA_TOL,
+            ));
+        }
+        // Min ẋ_u: ẍ_u from - to +.
+        let (a0, a1) = (f0[1], step.f1[1]);
+        if a0 < 0.0 && a1 >= 0.0 {
+            found[1] = Some(locate(&|th| -at(th).2[1], -a0, -a1, PEAK_THETA_TOL));
+        }
+        // Peaks of tyre and strut force: their rates along the flow from + to -.
+        let r0 = match self.rate_cache {
+            Some((t, r)) if t.to_bits() == step.t0.to_bits() => r,
+            _ => self.force_rates(mode, step.t0, &y0, f0, ev0),
+        };
+        let r1 = self.force_rates(mode, step.t1(), &step.y1, &step.f1, ev1);
+        let rate_at = |slot: usize, th: f64| {
+            let (t, y, f, ev) = at(th);
+            self.force_rates(mode, t, &y, &f, &ev)[slot]
+        };
+        if r0[0] > 0.0 && r1[0] <= 0.0 && ev0.forces.tyre > 0.0 {
+            found[2] = Some(locate(&|th| rate_at(0, th), r0[0], r1[0], PEAK_THETA_TOL));
+        }
+        let strut_peak = r0[1] > 0.0 && r1[1] <= 0.0;
+        let mut later_peak = None;
+        if self.tracker.first_stroke_open() && strut_peak {
+            found[3] = Some(locate(&|th| rate_at(1, th), r0[1], r1[1], PEAK_THETA_TOL));
+        } else if strut_peak {
+            // A later peak counts for the landing's peak alone, not the first-stroke metrics.
+            let theta = locate(&|th| rate_at(1, th), r0[1], r1[1], PEAK_THETA_TOL);
+            later_peak = Some(at(theta).3.forces.strut);
+        }
+        // Evaluated first, observed after: the tracker cannot be borrowed while `at` is.
+        let mut points: [Option<(f64, Full, Evaluation)>; 4] = [None; 4];
+        for (point, theta) in points.iter_mut().zip(found) {
+            if let Some(theta) = theta {
+                let (t, y, _, ev) = at(theta);
+                *point = Some((t, y, ev));
+            }
+        }
+        self.rate_cache = Some((step.t1(), r1));
+        // In time order: the max stroke's time follows the latest point of a compression.
+        if points.iter().flatten().count() > 1 {
+            let time =
+                |p: &Option<(f64, Full, Evaluation)>| p.as_ref().map_or(f64::INFINITY, |p| p.0);
+            points.sort_by(|a, b| time(a).total_cmp(&time(b)));
+        }
+        for (t, y, ev) in points.iter().flatten() {
+            self.tracker.observe_point(*t, y, ev, mode);
+        }
+        if let Some(peak) = later_peak {
+            self.tracker.strut_force_peak = self.tracker.strut_force_peak.max(peak);
+        }
+    }
+
+    /// Rates of change [N/s] of the tyre force and the strut force along the flow at `(t, y)`
+    /// with derivative `f` and evaluation `ev` there. The tyre's by central differences along
+    /// the motion; the strut's, which costs a valve solve per point, by a forward difference
+    /// from `ev`'s strut force: its error of order `δ F̈` moves the located peak by about `δ/2`
+    /// (`δ` = 1e-7 s), which changes the peak force by a relative 1e-15. Only the force laws
+    /// are evaluated, at the yield stress applied at `t + δ` (a lagging actuator's or a
+    /// continuous law's moves along the flow too), except for the locked strut, whose
+    /// constraint force needs the whole right-hand side.
+    pub(super) fn force_rates(
+        &self,
+        mode: Mode,
+        t: f64,
+        y: &Full,
+        f: &Full,
+        ev: &Evaluation,
+    ) -> [f64; 2] {
+        let delta = 1e-7 * self.settings.duration.min(1.0);
+        let tyre = self.gear.tyre();
+        let tyre_rate = if self.on_ground {
+            (tyre.contact_force(y[2] + delta * f[2], y[3] + delta * f[3])
+                - tyre.contact_force(y[2] - delta * f[2], y[3] - delta * f[3]))
+                / (2.0 * delta)
+        } else {
+            0.0
+        };
+        // The first compression stroke's peak is a metric; later ones count for the landing's
+        // peak strut force.
+        let y_ahead = y + f * delta;
+        let ahead = if mode.is_locked() {
+            self.evaluate(mode, t + delta, &y_ahead).forces.strut
+        } else {
+            self.gear.strut_force(
+                mode,
+                y_ahead[0] - y_ahead[2],
+                y_ahead[1] - y_ahead[3],
+                self.applied_yield_stress(t + delta, &y_ahead),
+            )
+        };
+        let strut_rate = (ahead - ev.forces.strut) / delta;
+        [tyre_rate, strut_rate]
+    }
+}
+
+/// Running drop-test metrics.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Tracker {
+    pub(super) stroke_max: f64,
+    pub(super) time_of_stroke_max: f64,
+    pub(super) strut_force_max: f64,
+    pub(super) tyre_force_max: f64,
+    pub(super) upper_displacement_max: f64,
+    pub(super) upper_velocity_min: f64,
+    pub(super) first_stroke: Option<FirstStroke>,
+    /// A stick that may end the first stroke, and the peak strut force while stuck.
+    pub(super) paused: Option<(FirstStroke, f64)>,
+    pub(super) broke_out: bool,
+    /// The last point observed was in a locked mode.
+    pub(super) was_locked: bool,
+    /// The gear's stroke limit [m].
+    pub(super) stroke_limit: f64,
+    /// The integration's tolerances, for the noise on a stroke.
+    pub(super) rtol: f64,
+    pub(super) atol: f64,
+    /// The max stroke was set in the compression phase still running.
+    pub(super) max_in_phase: bool,
+    /// The largest stroke seen in a locked mode without passing the max [m]: the max's
+    /// plateau with its round-off drift.
+    pub(super) held_level: f64,
+    pub(super) residual_max: f64,
+    /// The largest strut force at any point, locked phases included [N].
+    pub(super) strut_force_peak: f64,
+}
+
+/// The end of the first compression stroke: when, at what stroke, and `∫F_s ds` up to it.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct FirstStroke {
+    pub(super) time: f64,
+    pub(super) stroke: f64,
+    pub(super) work: f64,
+}
+
+impl Tracker {
+    /// Still in the first compression stroke (not ended, not paused in a stick).
+    pub(super) fn first_stroke_open(&self) -> bool {
+        self.first_stroke.is_none() && self.paused.is_none()
+    }
+
+    /// A stick ends the first compression stroke unless the strut slips on in compression
+    /// (a law can lock it for a moment early in the stroke): keep the end pending until then.
+    pub(super) fn pause_first_stroke(&mut self, t: f64, y: &Full, gas: f64) {
+        if self.first_stroke_open() && self.broke_out {
+            self.paused = Some((
+                FirstStroke {
+                    time: t,
+                    stroke: y[0] - y[2],
+                    work: gas + y[4],
+                },
+                0.0,
+            ));
+        }
+    }
+
+    /// Leaving a stick: compression resumes the first stroke (its stuck phase counts);
+    /// extension confirms the end at the stick.
+    pub(super) fn slip(&mut self, direction: Direction) {
+        if let Some((end, peak)) = self.paused.take() {
+            match direction {
+                Direction::Compression => self.strut_force_max = self.strut_force_max.max(peak),
+                Direction::Extension => self.first_stroke = Some(end),
+            }
+        }
+    }
+
+    pub(super) fn observe_point(&mut self, t: f64, y: &Full, ev: &Evaluation, mode: Mode) {
+        // On the bottom stop the stroke is the limit, but `(x_l + S) - x_l` may miss `S` by an
+        // ulp either way: snapped, a later bottoming cannot displace the first.
+        let stroke = y[0] - y[2];
+        let round_off = 4.0 * f64::EPSILON * (y[0].abs() + y[2].abs());
+        let stroke = if stroke >= self.stroke_limit - round_off {
+            self.stroke_limit
+        } else {
+            stroke
+        };
+        // Strictly greater keeps the first time of a plateau. A locked strut holds its stroke,
+        // which drifts by round-off only, up to the point where it is released: the margin
+        // ignores that drift. Stroking, a margin would bias the time early (by
+        // sqrt(2 margin / s̈) at a stick), so there is none.
+        let held = mode.is_locked() || self.was_locked;
+        self.was_locked = mode.is_locked();
+        // The level a point must pass: the max so far, or the drifted stroke of a hold on it,
+        // so that the drift does not count once the strut strokes again.
+        let level = self.stroke_max.max(self.held_level);
+        let margin = if held { 1e-12 } else { 0.0 };
+        // Extending, the stroke falls: a point there above the max (just after a slip or a
+        // rebound from a plateau) is above it by the local error only.
+        let extending = mode == Mode::Stroking(Direction::Extension);
+        // Compressing, the stroke rises: once the max is set in a compression phase, every
+        // later point of that phase is truly above it, even one the local error puts a little
+        // below. Without this, a flat approach to a stick (ṡ → 0 at a small s̈) leaves the time
+        // early by up to sqrt(2 error / s̈).
+        let compressing = mode == Mode::Stroking(Direction::Compression);
+        let noise = self.atol + self.rtol * stroke.abs();
+        if compressing && self.max_in_phase && stroke > level - noise {
+            self.stroke_max = self.stroke_max.max(stroke);
+            self.time_of_stroke_max = t;
+        } else if stroke > level + margin && !extending {
+            self.stroke_max = stroke;
+            self.time_of_stroke_max = t;
+            self.max_in_phase = compressing;
+        } else if held {
+            self.held_level = self.held_level.max(stroke);
+        }
+        self.max_in_phase &= compressing;
+        self.tyre_force_max = self.tyre_force_max.max(ev.forces.tyre);
+        self.upper_displacement_max = self.upper_displacement_max.max(y[0]);
+        self.upper_velocity_min = self.upper_velocity_min.min(y[1]);
+        self.strut_force_peak = self.strut_force_peak.max(ev.forces.strut);
+        if self.first_stroke_open() {
+            self.strut_force_max = self.strut_force_max.max(ev.forces.strut);
+        } else if let Some((_, peak)) = &mut self.paused {
+            *peak = peak.max(ev.forces.strut);
+        }
+        if mode != Mode::LockedTop {
+            self.broke_out = true;
+        }
+    }
+
+    /// `gas` is the gas spring's energy at the current stroke [J].
+    pub(super) fn end_first_stroke(&mut self, t: f64, y: &Full, gas: f64) {
+        if let Some((end, _)) = self.paused.take() {
+            self.first_stroke = self.first_stroke.or(Some(end));
+        }
+        if self.first_stroke.is_none() && self.broke_out {
+            // ∫F_s ds = ∫(F_g + F_h) ṡ dt = gas energy + valve dissipation.
+            self.first_stroke = Some(FirstStroke {
+                time: t,
+                stroke: y[0] - y[2],
+                work: gas + y[4],
+            });
+        }
+    }
+}

@@ -1,0 +1,386 @@
+//! The hybrid driver: integrates one mode at a time, locates every switch on the dense output,
+//! redoes the step up to it, applies the transition, and records history, events and metrics.
+//!
+//! This file holds the loop and the driver's state; its stages live beside it:
+//! [`guards`] (the switch functions and their location), [`schedule`] (breakpoints, sample
+//! instants, holds), [`transitions`] (what a switch does), [`record`] (history and energy
+//! account) and [`metrics`] (extrema and the first compression stroke). A new force element
+//! belongs in the gear's right-hand side (and its stick band), not here.
+
+mod guards;
+mod metrics;
+mod record;
+mod schedule;
+mod transitions;
+
+use nalgebra::SVector;
+use touchdown_core::{Control, Damper, GasSpring, Hold, Lift, Tyre};
+
+use crate::findings::{self, Impact, Stop};
+use crate::gear::{Direction, Evaluation, Gear, Mode, State};
+use crate::rk;
+use crate::settings::{Settings, SolveError};
+use crate::{Event, EventKind, Metrics, Sample, Simulation};
+use guards::Guard;
+use metrics::Tracker;
+
+/// Integrated state: `[x_u, ẋ_u, x_l, ẋ_l, valve dissipation, tyre work, work against lift]`.
+type Full = SVector<f64, 7>;
+
+/// Events closer in time than this fraction of the duration count as one burst.
+const BURST_WINDOW: f64 = 1e-11;
+/// Events in one burst beyond which the solve reports chatter.
+const BURST_LIMIT: usize = 64;
+
+/// What a history row records.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Point {
+    /// A sample at the output interval.
+    Sample,
+    /// The state after a transition: one row per event it pushed.
+    Event,
+    /// The state before an impact at a stop.
+    BeforeImpact,
+}
+
+/// Simulate one landing from first contact.
+pub fn simulate<G, D, T, L, C>(
+    gear: &Gear<G, D, T, L, C>,
+    settings: &Settings,
+) -> Result<Simulation, SolveError>
+where
+    G: GasSpring,
+    D: Damper,
+    T: Tyre,
+    L: Lift,
+    C: Control,
+{
+    settings.validate()?;
+    Driver::new(gear, settings).run()
+}
+
+struct Driver<'a, G, D, T, L, C> {
+    gear: &'a Gear<G, D, T, L, C>,
+    settings: &'a Settings,
+    atol: Full,
+    force_tol: f64,
+    t: f64,
+    y: Full,
+    mode: Mode,
+    on_ground: bool,
+    impact_loss: f64,
+    /// Kinetic energy of the relative motion left when a strut sticks (its rate is zero there
+    /// to the location's tolerance) [J].
+    stick_loss: f64,
+    samples: Vec<Sample>,
+    events: Vec<Event>,
+    next_output: usize,
+    tracker: Tracker,
+    steps: usize,
+    rejected: usize,
+    /// Stops at breakpoints and sample instants, bounded with the steps.
+    stops: usize,
+    /// Impacts at the stops.
+    impacts: Vec<Impact>,
+    /// Events that have their history row.
+    events_recorded: usize,
+    evaluations: usize,
+    burst: (f64, usize),
+    /// Force rates at the end of the last accepted step, reused as the next step's start.
+    rate_cache: Option<(f64, [f64; 2])>,
+    /// Lift and control breakpoints still ahead, latest first.
+    breakpoints: Vec<f64>,
+    /// A sampled controller's period [s] and its current hold.
+    period: Option<f64>,
+    hold: Option<Hold>,
+    /// Index of the next sample instant `k · period`.
+    next_sample: u64,
+}
+
+impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D, T, L, C> {
+    fn new(gear: &'a Gear<G, D, T, L, C>, settings: &'a Settings) -> Self {
+        let a = gear.aircraft();
+        let energy_scale = a
+            .touchdown_energy()
+            .max(a.total_weight() * gear.stroke_limit());
+        let mut atol = Full::repeat(settings.atol);
+        for i in 4..7 {
+            atol[i] = settings.atol * energy_scale;
+        }
+        let y0 = gear.initial_state();
+        let mut y = Full::zeros();
+        y.fixed_rows_mut::<4>(0).copy_from(&y0);
+        let mut breakpoints: Vec<f64> = (gear.lift().breakpoints().iter())
+            .chain(gear.control().breakpoints())
+            .copied()
+            .filter(|&b| b > 0.0 && b < settings.duration)
+            .collect();
+        breakpoints.sort_by(|a, b| b.total_cmp(a));
+        let period = gear
+            .control()
+            .sample_period()
+            .filter(|p| p.is_finite() && *p > 0.0);
+        Self {
+            gear,
+            settings,
+            atol,
+            force_tol: 1e-10 * (a.total_weight() + gear.gas().force(0.0)),
+            t: 0.0,
+            y,
+            mode: Mode::LockedTop,
+            on_ground: true,
+            impact_loss: 0.0,
+            stick_loss: 0.0,
+            // One allocation for the whole history: regrowing it costs copies and, for a
+            // history this size, page mappings that serialise parallel runs.
+            samples: Vec::with_capacity(
+                (settings.duration / settings.output_interval) as usize + 64,
+            ),
+            events: Vec::new(),
+            next_output: 0,
+            tracker: Tracker {
+                upper_velocity_min: f64::INFINITY,
+                stroke_limit: gear.stroke_limit(),
+                rtol: settings.rtol,
+                atol: settings.atol,
+                ..Tracker::default()
+            },
+            steps: 0,
+            rejected: 0,
+            stops: 0,
+            impacts: Vec::new(),
+            events_recorded: 0,
+            evaluations: 0,
+            burst: (0.0, 0),
+            breakpoints,
+            period,
+            rate_cache: None,
+            hold: None,
+            next_sample: 1,
+        }
+    }
+
+    fn mech(y: &Full) -> State {
+        y.fixed_rows::<4>(0).into_owned()
+    }
+
+    /// The gear's evaluation in `mode` at `(t, y)`: forces and the mechanical derivative.
+    fn evaluate(&self, mode: Mode, t: f64, y: &Full) -> Evaluation {
+        let tau = self.applied_yield_stress(t, y);
+        self.gear
+            .evaluate_on_ground(mode, self.on_ground, t, &Self::mech(y), tau)
+    }
+
+    /// The full right-hand side in `mode`.
+    fn rhs(&self, mode: Mode, t: f64, y: &Full) -> (Full, Evaluation) {
+        let ev = self.evaluate(mode, t, y);
+        let d = ev.derivative;
+        let rate = y[1] - y[3];
+        let valve_power = if mode.is_locked() {
+            0.0
+        } else {
+            ev.forces.hydraulic * rate
+        };
+        let full = Full::from([
+            d[0],
+            d[1],
+            d[2],
+            d[3],
+            valve_power,
+            ev.forces.tyre * y[3],
+            ev.forces.lift * y[1],
+        ]);
+        (full, ev)
+    }
+
+    fn run(mut self) -> Result<Simulation, SolveError> {
+        if self.period.is_some() {
+            // The coil is off before first contact; the first command is issued at t = 0.
+            let m = self.gear.measurement(0.0, &Self::mech(&self.y));
+            self.hold = Some(Hold {
+                time: 0.0,
+                command: self.gear.control().yield_stress(&m),
+                initial: 0.0,
+            });
+        }
+        let ev0 = self.evaluate(self.mode, 0.0, &self.y);
+        self.push_event(EventKind::Touchdown, &ev0)?;
+        self.settle()?;
+        let duration = self.settings.duration;
+        let mut h = (1.0e-4_f64).min(duration).min(self.settings.max_step);
+        let mut control = rk::Controller::default();
+        let (mut f0, mut ev) = self.rhs(self.mode, self.t, &self.y);
+        self.evaluations += 1;
+        self.record(self.t, &self.y.clone(), &ev.clone(), Point::Event);
+        self.tracker.observe_point(self.t, &self.y, &ev, self.mode);
+        let mut guards = self.guards(self.mode, self.on_ground, &self.y, &ev);
+        let mut offsets = self.offsets(&guards);
+        while self.t < duration {
+            // Stops at sample instants count too: samples closer than the time resolves
+            // would otherwise loop without stepping.
+            if self.steps + self.rejected + self.stops >= self.settings.max_steps {
+                return Err(SolveError::TooManySteps {
+                    time: self.t,
+                    steps: self.steps + self.rejected + self.stops,
+                });
+            }
+            let limit = self.next_stop();
+            if limit < duration && limit - self.t <= 1e-12 * limit.max(1.0) {
+                // At a breakpoint or sample instant (reached by a step or by an event there):
+                // the applied yield stress may jump.
+                self.t = limit;
+                self.stops += 1;
+                self.arrive_at_stop()?;
+                let (f, e) = self.rhs(self.mode, self.t, &self.y);
+                self.evaluations += 1;
+                f0 = f;
+                ev = e;
+                // The forces just after a jump of the applied yield stress (an on-off law) can
+                // be the peak: no later point of the step sees them.
+                self.tracker.observe_point(self.t, &self.y, &ev, self.mode);
+                guards = self.guards(self.mode, self.on_ground, &self.y, &ev);
+                offsets = self.offsets(&guards);
+                continue;
+            }
+            let h_try = h.min(limit - self.t).min(self.settings.max_step);
+            let min_step = 1e-13 * self.t.abs().max(duration);
+            if h_try < min_step && limit - self.t > min_step {
+                return Err(SolveError::StepSizeTooSmall {
+                    time: self.t,
+                    step: h_try,
+                });
+            }
+            let (t0, y0) = (self.t, self.y);
+            let (trial, ev1) = self.step(t0, &y0, &f0, h_try.max(min_step.min(limit - t0)));
+            let accepted = trial.error <= 1.0; // false for NaN too
+            if !accepted {
+                self.rejected += 1;
+                h = control.reject(h_try, trial.error);
+                if !trial.y1.iter().all(|v| v.is_finite()) && h < min_step {
+                    return Err(SolveError::NonFinite { time: self.t });
+                }
+                continue;
+            }
+            self.steps += 1;
+            h = control.accept(h_try, trial.error);
+            let new_guards = self.guards(self.mode, self.on_ground, &trial.y1, &ev1);
+            match self.earliest_crossing(&trial, &guards, &new_guards, &offsets) {
+                None => {
+                    self.finish_step(&trial, &f0, &ev, &ev1);
+                    f0 = trial.f1;
+                    ev = ev1;
+                    guards = new_guards;
+                    // A guard that has risen clear of its slack now counts from zero.
+                    for (offset, (kind, value)) in offsets.iter_mut().zip(guards) {
+                        if value > self.slack(kind) {
+                            *offset = 0.0;
+                        }
+                    }
+                }
+                Some((slot, t_event)) => {
+                    // Redo the step to the event so that no stage sees the next mode's field.
+                    let t0 = self.t;
+                    let (y0, f_start, ev_start) = (self.y, f0, ev);
+                    let mut cut = if t_event > t0 {
+                        self.step(t0, &y0, &f_start, t_event - t0).0
+                    } else {
+                        trial.clone()
+                    };
+                    // A stop is a known surface: put the stroke on it (the step's end differs
+                    // from the located point by the local error).
+                    match guards[slot].0 {
+                        Guard::TopStop => cut.y1[0] = cut.y1[2],
+                        Guard::BottomStop => cut.y1[0] = cut.y1[2] + self.gear.stroke_limit(),
+                        _ => {}
+                    }
+                    let (y_event, ev_event) = if t_event > t0 {
+                        let e = self.evaluate(self.mode, cut.t1(), &cut.y1);
+                        self.finish_step(&cut, &f_start, &ev_start, &e);
+                        (cut.y1, e)
+                    } else {
+                        (y0, ev_start)
+                    };
+                    self.t = t_event;
+                    self.y = y_event;
+                    self.transition(guards[slot].0, &ev_event)?;
+                    let (f, e) = self.rhs(self.mode, self.t, &self.y);
+                    self.evaluations += 1;
+                    f0 = f;
+                    ev = e;
+                    self.record(self.t, &self.y.clone(), &ev.clone(), Point::Event);
+                    self.tracker.observe_point(self.t, &self.y, &ev, self.mode);
+                    guards = self.guards(self.mode, self.on_ground, &self.y, &ev);
+                    offsets = self.offsets(&guards);
+                    // Restart prudently: the new field may be far stiffer than the old one.
+                    h = h.min((t_event - t0).max(1e-6 * duration));
+                    control.restart();
+                }
+            }
+        }
+        // A stroke still growing (or stuck) at the end of the run ends there.
+        if self.mode == Mode::Stroking(Direction::Compression) || self.tracker.paused.is_some() {
+            self.end_first_stroke();
+        }
+        Ok(self.finish())
+    }
+
+    /// One trial step in the current mode, with the evaluation at its end (the last stage is
+    /// evaluated there, so its forces come for free).
+    fn step(&mut self, t0: f64, y0: &Full, f0: &Full, h: f64) -> (rk::Step<7>, Evaluation) {
+        let mode = self.mode;
+        let mut count = 0;
+        let mut last = None;
+        let mut f = |t: f64, y: &Full| {
+            count += 1;
+            let (d, e) = self.rhs(mode, t, y);
+            last = Some(e);
+            d
+        };
+        let s = rk::step(&mut f, t0, y0, f0, h, self.settings.rtol, &self.atol);
+        self.evaluations += count;
+        let end = last.unwrap_or_else(|| self.evaluate(mode, s.t1(), &s.y1));
+        (s, end)
+    }
+
+    fn finish(self) -> Simulation {
+        let energy = self.account(&self.y);
+        let a = self.gear.aircraft();
+        let t = &self.tracker;
+        let efficiency = t.first_stroke.and_then(|fs| {
+            let denom = t.strut_force_max * fs.stroke;
+            (denom > 0.0).then(|| fs.work / denom)
+        });
+        let metrics = Metrics {
+            stroke_max: t.stroke_max,
+            time_of_stroke_max: t.time_of_stroke_max,
+            strut_force_max: t.strut_force_max,
+            tyre_force_max: t.tyre_force_max,
+            upper_displacement_max: t.upper_displacement_max,
+            upper_velocity_min: t.upper_velocity_min,
+            efficiency,
+            load_factor: t.tyre_force_max / a.total_weight(),
+            first_stroke_end: t.first_stroke.map(|fs| fs.time),
+            energy_residual_max: t.residual_max.max(energy.residual.abs()),
+            strut_force_peak: t.strut_force_peak.max(t.strut_force_max),
+            bottomed: self.impacts.iter().any(|i| i.stop == Stop::Bottom),
+            topped_out: self.impacts.iter().any(|i| i.stop == Stop::Top),
+        };
+        let warnings = findings::warnings(
+            &metrics,
+            &self.events,
+            &self.impacts,
+            self.settings.duration,
+        );
+        Simulation {
+            samples: self.samples,
+            events: self.events,
+            metrics,
+            energy,
+            steps: self.steps,
+            rejected_steps: self.rejected,
+            evaluations: self.evaluations,
+            impacts: self.impacts,
+            warnings,
+        }
+    }
+}

@@ -1,0 +1,121 @@
+//! Recording: the sampled history and its event rows, and the energy account.
+
+use touchdown_core::{Control, Damper, GasSpring, Lift, Tyre};
+
+use super::{Driver, Full, Point};
+use crate::gear::Evaluation;
+use crate::rk;
+use crate::{EnergyAccount, Row, Sample};
+
+impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, L, C> {
+    /// Bookkeeping for an accepted step that ends without a switch: extrema inside it, the
+    /// sampled history, and the step's end point.
+    pub(super) fn finish_step(
+        &mut self,
+        step: &rk::Step<7>,
+        f0: &Full,
+        ev0: &Evaluation,
+        ev1: &Evaluation,
+    ) {
+        self.observe_extrema(step, f0, ev0, ev1);
+        let dt = self.settings.output_interval;
+        loop {
+            let t_out = self.next_output as f64 * dt;
+            if t_out > step.t1() || t_out > self.settings.duration * (1.0 + 1e-12) {
+                break;
+            }
+            // A sample at the instant of the row before it (the start, an event) would repeat it.
+            let repeated = self
+                .samples
+                .last()
+                .is_some_and(|last| last.time.to_bits() == t_out.to_bits());
+            if t_out >= step.t0 && !repeated {
+                let y = step.at(t_out);
+                let ev = self.evaluate(self.mode, t_out, &y);
+                self.record(t_out, &y, &ev, Point::Sample);
+            }
+            self.next_output += 1;
+        }
+        self.t = step.t1();
+        self.y = step.y1;
+        self.check_energy(&step.y1);
+        self.tracker.observe_point(self.t, &self.y, ev1, self.mode);
+    }
+
+    /// Add rows to the history: a sample, the state before an impact, or one row for each
+    /// event pushed since the last event row (a transition may push several).
+    pub(super) fn record(&mut self, t: f64, y: &Full, ev: &Evaluation, point: Point) {
+        self.tracker.strut_force_peak = self.tracker.strut_force_peak.max(ev.forces.strut);
+        match point {
+            Point::Sample => self.push_row(t, y, ev, Row::Sample),
+            Point::BeforeImpact => {
+                self.check_energy(y);
+                self.push_row(t, y, ev, Row::BeforeImpact);
+            }
+            Point::Event => {
+                self.check_energy(y);
+                for i in self.events_recorded.min(self.events.len())..self.events.len() {
+                    let kind = self.events[i].kind;
+                    self.push_row(t, y, ev, Row::Event(kind));
+                }
+                self.events_recorded = self.events.len();
+            }
+        }
+    }
+
+    pub(super) fn push_row(&mut self, t: f64, y: &Full, ev: &Evaluation, row: Row) {
+        self.samples.push(Sample {
+            time: t,
+            upper_displacement: y[0],
+            upper_velocity: y[1],
+            lower_displacement: y[2],
+            lower_velocity: y[3],
+            upper_acceleration: ev.derivative[1],
+            lower_acceleration: ev.derivative[3],
+            stroke: y[0] - y[2],
+            stroke_rate: y[1] - y[3],
+            gas_force: ev.forces.gas,
+            hydraulic_force: ev.forces.hydraulic,
+            strut_force: ev.forces.strut,
+            tyre_force: ev.forces.tyre,
+            lift_force: ev.forces.lift,
+            yield_stress: ev.yield_stress,
+            commanded_yield_stress: self.hold.map_or(ev.yield_stress, |h| h.command),
+            mode: self.mode,
+            on_ground: self.on_ground,
+            row,
+        });
+    }
+
+    /// Track the largest energy residual, at step ends and event points.
+    pub(super) fn check_energy(&mut self, y: &Full) {
+        let residual = self.account(y).residual;
+        self.tracker.residual_max = self.tracker.residual_max.max(residual.abs());
+    }
+
+    pub(super) fn account(&self, y: &Full) -> EnergyAccount {
+        let a = self.gear.aircraft();
+        let (m_u, m_l, g) = (a.upper_mass(), a.lower_mass(), a.gravity());
+        let kinetic = 0.5 * (m_u * y[1] * y[1] + m_l * y[3] * y[3]);
+        let potential = -g * (m_u * y[0] + m_l * y[2]);
+        let gas = self.gear.gas().energy(y[0] - y[2]);
+        let tyre_stored = self.gear.tyre().stored_energy(y[2]);
+        let initial = a.touchdown_energy();
+        let total =
+            kinetic + potential + gas + y[5] + y[4] + y[6] + self.impact_loss + self.stick_loss;
+        let scale = initial.max(a.total_weight() * self.gear.stroke_limit());
+        EnergyAccount {
+            initial_kinetic: initial,
+            kinetic,
+            potential,
+            gas,
+            tyre_stored,
+            lift_work: y[6],
+            valve_dissipation: y[4],
+            tyre_dissipation: y[5] - tyre_stored,
+            impact_loss: self.impact_loss,
+            stick_loss: self.stick_loss,
+            residual: (total - initial) / scale,
+        }
+    }
+}

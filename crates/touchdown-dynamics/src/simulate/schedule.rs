@@ -1,0 +1,55 @@
+//! The schedule: breakpoints of the lift and control, and the sample instants of a digital
+//! controller, where the integration stops and the held command changes.
+
+use touchdown_core::{Control, Damper, GasSpring, Hold, Lift, Tyre};
+
+use super::{Driver, Full};
+use crate::settings::SolveError;
+
+impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, L, C> {
+    /// The yield stress applied at `(t, y)` [Pa]: the sampled command's held response, or the
+    /// continuous law's.
+    pub(super) fn applied_yield_stress(&self, t: f64, y: &Full) -> f64 {
+        match &self.hold {
+            Some(hold) => self.gear.control().applied(hold, t),
+            None => self.gear.yield_stress(t, &Self::mech(y)),
+        }
+    }
+
+    /// The next time the integration must stop at: a breakpoint, a sample instant, the end.
+    pub(super) fn next_stop(&self) -> f64 {
+        let mut stop = self.settings.duration;
+        if let Some(&b) = self.breakpoints.last() {
+            stop = stop.min(b);
+        }
+        if let Some(p) = self.period {
+            stop = stop.min(self.next_sample as f64 * p);
+        }
+        stop
+    }
+
+    /// At a breakpoint or sample instant: drop passed breakpoints, take a new sample (the
+    /// command of the law, held from here, starting from the yield stress applied now), and
+    /// settle the mode under the new yield stress.
+    pub(super) fn arrive_at_stop(&mut self) -> Result<(), SolveError> {
+        self.rate_cache = None;
+        while self.breakpoints.last().is_some_and(|&b| b <= self.t) {
+            self.breakpoints.pop();
+        }
+        if let (Some(p), Some(old)) = (self.period, self.hold) {
+            let due = self.next_sample as f64 * p;
+            if (self.t - due).abs() <= 1e-12 * due.max(1.0) {
+                let control = self.gear.control();
+                let m = self.gear.measurement(self.t, &Self::mech(&self.y));
+                let initial = control.applied(&old, self.t);
+                self.hold = Some(Hold {
+                    time: self.t,
+                    command: control.yield_stress(&m),
+                    initial,
+                });
+                self.next_sample += 1;
+            }
+        }
+        self.settle()
+    }
+}

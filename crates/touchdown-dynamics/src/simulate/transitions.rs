@@ -1,0 +1,218 @@
+//! The transitions: what each guard's zero does to the mode, the velocities (a stop is a
+//! plastic impact) and the tyre contact, and the events they push.
+
+use touchdown_core::{Control, Damper, GasSpring, Lift, Tyre};
+
+use super::guards::Guard;
+use super::{BURST_LIMIT, BURST_WINDOW, Driver, Point};
+use crate::findings::{Impact, Stop};
+use crate::gear::{Direction, Evaluation, Mode};
+use crate::settings::SolveError;
+use crate::{Event, EventKind};
+
+impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, L, C> {
+    /// Apply the switch a guard reported, then settle into a consistent mode.
+    pub(super) fn transition(&mut self, guard: Guard, ev: &Evaluation) -> Result<(), SolveError> {
+        self.rate_cache = None;
+        match guard {
+            Guard::Breakout => {
+                self.mode = Mode::Stroking(Direction::Compression);
+                self.push_event(EventKind::Breakout, ev)?;
+            }
+            Guard::Release => {
+                self.mode = Mode::Stroking(Direction::Extension);
+                self.push_event(EventKind::Rebound, ev)?;
+            }
+            Guard::Slip => {
+                let dir = Direction::of(ev.forces.locking - ev.forces.gas);
+                self.mode = Mode::Stroking(dir);
+                self.tracker.slip(dir);
+                self.push_event(EventKind::Slip(dir), ev)?;
+            }
+            Guard::RateZero => {
+                let was = self.mode;
+                self.stick_loss += self.lock_velocities();
+                let compressing = was == Mode::Stroking(Direction::Compression);
+                let e = self.evaluate(Mode::Stuck, self.t, &self.y);
+                let load = e.forces.locking - e.forces.gas;
+                if load.abs() <= e.forces.breakaway + self.force_tol && e.forces.breakaway > 0.0 {
+                    if compressing {
+                        let gas = self.gear.gas().energy(self.y[0] - self.y[2]);
+                        self.tracker.pause_first_stroke(self.t, &self.y, gas);
+                    }
+                    self.mode = Mode::Stuck;
+                    self.push_event(EventKind::Stick, &e)?;
+                } else {
+                    let dir = Direction::of(load);
+                    // A rate that only touches zero and compresses on does not end the stroke.
+                    if compressing && dir == Direction::Extension {
+                        self.end_first_stroke();
+                    }
+                    self.mode = Mode::Stroking(dir);
+                    if Mode::Stroking(dir) != was {
+                        self.push_event(EventKind::Reversal(dir), &e)?;
+                    }
+                }
+            }
+            Guard::TopStop | Guard::BottomStop => {
+                let (kind, mode) = if guard == Guard::TopStop {
+                    (EventKind::TopOut, Mode::LockedTop)
+                } else {
+                    self.end_first_stroke();
+                    (EventKind::Bottoming, Mode::LockedBottom)
+                };
+                // The state before, then the plastic impact: momentum kept, relative motion lost.
+                self.record(self.t, &self.y.clone(), ev, Point::BeforeImpact);
+                let rate = self.y[1] - self.y[3];
+                let reduced = self.gear.aircraft().reduced_mass();
+                self.impacts.push(Impact {
+                    time: self.t,
+                    stop: if guard == Guard::TopStop {
+                        Stop::Top
+                    } else {
+                        Stop::Bottom
+                    },
+                    relative_velocity: rate,
+                    impulse: reduced * rate.abs(),
+                    energy_lost: 0.5 * reduced * rate * rate,
+                });
+                self.impact_loss += self.lock_velocities();
+                let stroke = if mode == Mode::LockedTop {
+                    0.0
+                } else {
+                    self.gear.stroke_limit()
+                };
+                self.y[0] = self.y[2] + stroke;
+                self.mode = mode;
+                let e = self.evaluate(self.mode, self.t, &self.y);
+                self.push_event(kind, &e)?;
+            }
+            // Its value is +∞: it never crosses.
+            Guard::Never => {}
+            Guard::Contact => {
+                self.on_ground = !self.on_ground;
+                let kind = if self.on_ground {
+                    EventKind::Contact
+                } else {
+                    EventKind::LiftOff
+                };
+                self.push_event(kind, ev)?;
+            }
+        }
+        if guard == Guard::Contact {
+            self.settle_mode()
+        } else {
+            self.settle()
+        }
+    }
+
+    pub(super) fn end_first_stroke(&mut self) {
+        let gas = self.gear.gas().energy(self.y[0] - self.y[2]);
+        self.tracker.end_first_stroke(self.t, &self.y, gas);
+    }
+
+    /// Give both masses their common, momentum-weighted velocity; the kinetic energy of their
+    /// relative motion that this removes [J]: all of it at an impact on a stop, a trace at a
+    /// stick (the rate is zero there to the location's tolerance).
+    pub(super) fn lock_velocities(&mut self) -> f64 {
+        let a = self.gear.aircraft();
+        let (m_u, m_l) = (a.upper_mass(), a.lower_mass());
+        let v = (m_u * self.y[1] + m_l * self.y[3]) / a.total_mass();
+        let rate = self.y[1] - self.y[3];
+        self.y[1] = v;
+        self.y[3] = v;
+        0.5 * a.reduced_mass() * rate * rate
+    }
+
+    /// Settle the tyre contact and the mode after a transition (e.g. a top-out under a load
+    /// beyond breakout leaves the top stop at once).
+    pub(super) fn settle(&mut self) -> Result<(), SolveError> {
+        self.settle_contact()?;
+        self.settle_mode()
+    }
+
+    /// A state reset (a plastic impact) can unload or load the tyre at once. Not after a
+    /// located contact switch: the state there is the redone step's end, off the located zero
+    /// by the step's local error, which can exceed the slack and would switch straight back.
+    pub(super) fn settle_contact(&mut self) -> Result<(), SolveError> {
+        let margin = self.gear.tyre().contact_margin(self.y[2], self.y[3]);
+        let slack = self.slack(Guard::Contact);
+        if (self.on_ground && margin < -slack) || (!self.on_ground && margin > slack) {
+            self.on_ground = !self.on_ground;
+            let e = self.evaluate(self.mode, self.t, &self.y);
+            let kind = if self.on_ground {
+                EventKind::Contact
+            } else {
+                EventKind::LiftOff
+            };
+            self.push_event(kind, &e)?;
+        }
+        Ok(())
+    }
+
+    /// Leave a locked mode at once when the load already exceeds its band; repeated for chains
+    /// of such switches.
+    pub(super) fn settle_mode(&mut self) -> Result<(), SolveError> {
+        for _ in 0..4 {
+            let e = self.evaluate(self.mode, self.t, &self.y);
+            let f = e.forces;
+            let tol = self.force_tol;
+            let next = match self.mode {
+                Mode::LockedTop if f.locking > f.gas + f.breakaway + tol => {
+                    Some((Mode::Stroking(Direction::Compression), EventKind::Breakout))
+                }
+                Mode::LockedBottom if f.locking < f.gas - f.breakaway - tol => {
+                    Some((Mode::Stroking(Direction::Extension), EventKind::Rebound))
+                }
+                Mode::Stuck if (f.locking - f.gas).abs() > f.breakaway + tol => {
+                    let dir = Direction::of(f.locking - f.gas);
+                    self.tracker.slip(dir);
+                    Some((Mode::Stroking(dir), EventKind::Slip(dir)))
+                }
+                _ => None,
+            };
+            match next {
+                Some((mode, kind)) => {
+                    self.mode = mode;
+                    self.push_event(kind, &e)?;
+                }
+                None => return Ok(()),
+            }
+        }
+        Ok(())
+    }
+
+    pub(super) fn push_event(
+        &mut self,
+        kind: EventKind,
+        ev: &Evaluation,
+    ) -> Result<(), SolveError> {
+        let window = BURST_WINDOW * self.settings.duration;
+        if self.t - self.burst.0 <= window && !self.events.is_empty() {
+            self.burst.1 += 1;
+            if self.burst.1 > BURST_LIMIT {
+                return Err(SolveError::EventChatter {
+                    time: self.t,
+                    events: self.burst.1,
+                });
+            }
+        } else {
+            self.burst = (self.t, 1);
+        }
+        if self.events.len() >= self.settings.max_events {
+            return Err(SolveError::TooManyEvents {
+                time: self.t,
+                events: self.events.len(),
+            });
+        }
+        self.events.push(Event {
+            time: self.t,
+            kind,
+            stroke: self.y[0] - self.y[2],
+            stroke_rate: self.y[1] - self.y[3],
+            strut_force: ev.forces.strut,
+            tyre_force: ev.forces.tyre,
+        });
+        Ok(())
+    }
+}
