@@ -4,7 +4,7 @@
 use roots::{Convergency, find_root_regula_falsi};
 use touchdown_core::{Control, Damper, GasSpring, Lift, Tyre};
 
-use super::{Driver, Full};
+use super::{Driver, Full, Strut, V_L, X_L};
 use crate::gear::{Direction, Evaluation, Mode};
 use crate::rk;
 
@@ -66,13 +66,13 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
     /// The value of a guard of the state alone ([`Guard::of_state_alone`]); infinite for the
     /// others.
     pub(super) fn state_guard(&self, kind: Guard, mode: Mode, on_ground: bool, y: &Full) -> f64 {
-        let stroke = y[0] - y[2];
+        let stroke = y.stroke();
         match (kind, mode) {
-            (Guard::RateZero, Mode::Stroking(dir)) => dir.sign() * (y[1] - y[3]),
+            (Guard::RateZero, Mode::Stroking(dir)) => dir.sign() * (y.stroke_rate()),
             (Guard::BottomStop, _) => self.gear.stroke_limit() - stroke,
             (Guard::TopStop, _) => stroke,
             (Guard::Contact, _) => {
-                let margin = self.gear.tyre().contact_margin(y[2], y[3]);
+                let margin = self.gear.tyre().contact_margin(y[X_L], y[V_L]);
                 if on_ground { margin } else { -margin }
             }
             _ => f64::INFINITY,

@@ -4,7 +4,7 @@
 use touchdown_core::{Control, Damper, GasSpring, Lift, Tyre};
 
 use super::guards::{PEAK_THETA_TOL, locate};
-use super::{Driver, Full};
+use super::{Driver, Full, Strut, V_L, V_U, VALVE_WORK, X_L, X_U};
 use crate::gear::{Direction, Evaluation, Mode};
 use crate::rk;
 
@@ -29,19 +29,19 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
         };
         let mut found: [Option<f64>; 4] = [None; 4];
         // Max x_u: ẋ_u from + to -.
-        let (v0, v1) = (y0[1], step.y1[1]);
+        let (v0, v1) = (y0[V_U], step.y1[V_U]);
         if v0 > 0.0 && v1 <= 0.0 {
             found[0] = Some(locate(
-                &|th| step.interpolate(th)[1],
+                &|th| step.interpolate(th)[V_U],
                 v0,
                 v1,
                 PEAK_THETA_TOL,
             ));
         }
         // Min ẋ_u: ẍ_u from - to +.
-        let (a0, a1) = (f0[1], step.f1[1]);
+        let (a0, a1) = (f0[V_U], step.f1[V_U]);
         if a0 < 0.0 && a1 >= 0.0 {
-            found[1] = Some(locate(&|th| -at(th).2[1], -a0, -a1, PEAK_THETA_TOL));
+            found[1] = Some(locate(&|th| -at(th).2[V_U], -a0, -a1, PEAK_THETA_TOL));
         }
         // Peaks of tyre and strut force: their rates along the flow from + to -.
         let r0 = match self.rate_cache {
@@ -107,8 +107,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
         let delta = 1e-7 * self.settings.duration.min(1.0);
         let tyre = self.gear.tyre();
         let tyre_rate = if self.on_ground {
-            (tyre.contact_force(y[2] + delta * f[2], y[3] + delta * f[3])
-                - tyre.contact_force(y[2] - delta * f[2], y[3] - delta * f[3]))
+            (tyre.contact_force(y[X_L] + delta * f[X_L], y[V_L] + delta * f[V_L])
+                - tyre.contact_force(y[X_L] - delta * f[X_L], y[V_L] - delta * f[V_L]))
                 / (2.0 * delta)
         } else {
             0.0
@@ -121,8 +121,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
         } else {
             self.gear.strut_force(
                 mode,
-                y_ahead[0] - y_ahead[2],
-                y_ahead[1] - y_ahead[3],
+                y_ahead.stroke(),
+                y_ahead.stroke_rate(),
                 self.applied_yield_stress(t + delta, &y_ahead),
             )
         };
@@ -182,8 +182,8 @@ impl Tracker {
             self.paused = Some((
                 FirstStroke {
                     time: t,
-                    stroke: y[0] - y[2],
-                    work: gas + y[4],
+                    stroke: y.stroke(),
+                    work: gas + y[VALVE_WORK],
                 },
                 0.0,
             ));
@@ -204,8 +204,8 @@ impl Tracker {
     pub(super) fn observe_point(&mut self, t: f64, y: &Full, ev: &Evaluation, mode: Mode) {
         // On the bottom stop the stroke is the limit, but `(x_l + S) - x_l` may miss `S` by an
         // ulp either way: snapped, a later bottoming cannot displace the first.
-        let stroke = y[0] - y[2];
-        let round_off = 4.0 * f64::EPSILON * (y[0].abs() + y[2].abs());
+        let stroke = y.stroke();
+        let round_off = 4.0 * f64::EPSILON * (y[X_U].abs() + y[X_L].abs());
         let stroke = if stroke >= self.stroke_limit - round_off {
             self.stroke_limit
         } else {
@@ -242,8 +242,8 @@ impl Tracker {
         }
         self.max_in_phase &= compressing;
         self.tyre_force_max = self.tyre_force_max.max(ev.forces.tyre);
-        self.upper_displacement_max = self.upper_displacement_max.max(y[0]);
-        self.upper_velocity_min = self.upper_velocity_min.min(y[1]);
+        self.upper_displacement_max = self.upper_displacement_max.max(y[X_U]);
+        self.upper_velocity_min = self.upper_velocity_min.min(y[V_U]);
         self.strut_force_peak = self.strut_force_peak.max(ev.forces.strut);
         if self.first_stroke_open() {
             self.strut_force_max = self.strut_force_max.max(ev.forces.strut);
@@ -264,8 +264,8 @@ impl Tracker {
             // ∫F_s ds = ∫(F_g + F_h) ṡ dt = gas energy + valve dissipation.
             self.first_stroke = Some(FirstStroke {
                 time: t,
-                stroke: y[0] - y[2],
-                work: gas + y[4],
+                stroke: y.stroke(),
+                work: gas + y[VALVE_WORK],
             });
         }
     }

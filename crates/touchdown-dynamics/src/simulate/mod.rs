@@ -24,8 +24,42 @@ use crate::{Event, EventKind, Metrics, Sample, Simulation};
 use guards::Guard;
 use metrics::Tracker;
 
-/// Integrated state: `[x_u, ẋ_u, x_l, ẋ_l, valve dissipation, tyre work, work against lift]`.
+/// Integrated state: the motion `[x_u, ẋ_u, x_l, ẋ_l]` and the energy integrals (valve
+/// dissipation, tyre work, work against lift), read by the names below.
 type Full = SVector<f64, 7>;
+
+/// x_u, the sprung mass's displacement [m].
+const X_U: usize = 0;
+/// ẋ_u [m/s].
+const V_U: usize = 1;
+/// x_l, the wheel's displacement [m].
+const X_L: usize = 2;
+/// ẋ_l [m/s].
+const V_L: usize = 3;
+/// `∫F_h ṡ dt`, the valve's dissipation [J].
+const VALVE_WORK: usize = 4;
+/// `∫F_t ẋ_l dt`, the work done on the tyre [J].
+const TYRE_WORK: usize = 5;
+/// `∫F_L ẋ_u dt`, the work done against lift [J].
+const LIFT_WORK: usize = 6;
+
+/// The strut's stroke and rate from the integrated vector.
+trait Strut {
+    /// `s = x_u - x_l` [m].
+    fn stroke(&self) -> f64;
+    /// `ṡ = ẋ_u - ẋ_l` [m/s].
+    fn stroke_rate(&self) -> f64;
+}
+
+impl Strut for Full {
+    fn stroke(&self) -> f64 {
+        self[X_U] - self[X_L]
+    }
+
+    fn stroke_rate(&self) -> f64 {
+        self[V_U] - self[V_L]
+    }
+}
 
 /// Events closer in time than this fraction of the duration count as one burst.
 const BURST_WINDOW: f64 = 1e-11;
@@ -41,6 +75,15 @@ enum Point {
     Event,
     /// The state before an impact at a stop.
     BeforeImpact,
+}
+
+/// The start of the step to come: the derivative and evaluation there, the guards and the
+/// offsets that arm them.
+struct Phase {
+    f0: Full,
+    ev: Evaluation,
+    guards: guards::Guards,
+    offsets: [f64; 3],
 }
 
 /// Simulate one landing from first contact.
@@ -175,20 +218,20 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
     fn rhs(&self, mode: Mode, t: f64, y: &Full) -> (Full, Evaluation) {
         let ev = self.evaluate(mode, t, y);
         let d = ev.derivative;
-        let rate = y[1] - y[3];
+        let rate = y.stroke_rate();
         let valve_power = if mode.is_locked() {
             0.0
         } else {
             ev.forces.hydraulic * rate
         };
         let full = Full::from([
-            d[0],
-            d[1],
-            d[2],
-            d[3],
+            d[X_U],
+            d[V_U],
+            d[X_L],
+            d[V_L],
             valve_power,
-            ev.forces.tyre * y[3],
-            ev.forces.lift * y[1],
+            ev.forces.tyre * y[V_L],
+            ev.forces.lift * y[V_U],
         ]);
         (full, ev)
     }
@@ -209,12 +252,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         let duration = self.settings.duration;
         let mut h = (1.0e-4_f64).min(duration).min(self.settings.max_step);
         let mut control = rk::Controller::default();
-        let (mut f0, mut ev) = self.rhs(self.mode, self.t, &self.y);
-        self.evaluations += 1;
-        self.record(self.t, &self.y.clone(), &ev.clone(), Point::Event);
-        self.tracker.observe_point(self.t, &self.y, &ev, self.mode);
-        let mut guards = self.guards(self.mode, self.on_ground, &self.y, &ev);
-        let mut offsets = self.offsets(&guards);
+        let mut phase = self.begin_phase(true);
         while self.t < duration {
             // Stops at sample instants count too: samples closer than the time resolves
             // would otherwise loop without stepping.
@@ -231,15 +269,9 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 self.t = limit;
                 self.stops += 1;
                 self.arrive_at_stop()?;
-                let (f, e) = self.rhs(self.mode, self.t, &self.y);
-                self.evaluations += 1;
-                f0 = f;
-                ev = e;
                 // The forces just after a jump of the applied yield stress (an on-off law) can
                 // be the peak: no later point of the step sees them.
-                self.tracker.observe_point(self.t, &self.y, &ev, self.mode);
-                guards = self.guards(self.mode, self.on_ground, &self.y, &ev);
-                offsets = self.offsets(&guards);
+                phase = self.begin_phase(false);
                 continue;
             }
             let h_try = h.min(limit - self.t).min(self.settings.max_step);
@@ -251,7 +283,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 });
             }
             let (t0, y0) = (self.t, self.y);
-            let (trial, ev1) = self.step(t0, &y0, &f0, h_try.max(min_step.min(limit - t0)));
+            let (trial, ev1) = self.step(t0, &y0, &phase.f0, h_try.max(min_step.min(limit - t0)));
             let accepted = trial.error <= 1.0; // false for NaN too
             if !accepted {
                 self.rejected += 1;
@@ -264,14 +296,14 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             self.steps += 1;
             h = control.accept(h_try, trial.error);
             let new_guards = self.guards(self.mode, self.on_ground, &trial.y1, &ev1);
-            match self.earliest_crossing(&trial, &guards, &new_guards, &offsets) {
+            match self.earliest_crossing(&trial, &phase.guards, &new_guards, &phase.offsets) {
                 None => {
-                    self.finish_step(&trial, &f0, &ev, &ev1);
-                    f0 = trial.f1;
-                    ev = ev1;
-                    guards = new_guards;
+                    self.finish_step(&trial, &phase.f0, &phase.ev, &ev1);
+                    phase.f0 = trial.f1;
+                    phase.ev = ev1;
+                    phase.guards = new_guards;
                     // A guard that has risen clear of its slack now counts from zero.
-                    for (offset, (kind, value)) in offsets.iter_mut().zip(guards) {
+                    for (offset, (kind, value)) in phase.offsets.iter_mut().zip(phase.guards) {
                         if value > self.slack(kind) {
                             *offset = 0.0;
                         }
@@ -280,7 +312,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                 Some((slot, t_event)) => {
                     // Redo the step to the event so that no stage sees the next mode's field.
                     let t0 = self.t;
-                    let (y0, f_start, ev_start) = (self.y, f0, ev);
+                    let (y0, f_start, ev_start) = (self.y, phase.f0, phase.ev);
                     let mut cut = if t_event > t0 {
                         self.step(t0, &y0, &f_start, t_event - t0).0
                     } else {
@@ -288,9 +320,10 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                     };
                     // A stop is a known surface: put the stroke on it (the step's end differs
                     // from the located point by the local error).
-                    match guards[slot].0 {
-                        Guard::TopStop => cut.y1[0] = cut.y1[2],
-                        Guard::BottomStop => cut.y1[0] = cut.y1[2] + self.gear.stroke_limit(),
+                    let guard = phase.guards[slot].0;
+                    match guard {
+                        Guard::TopStop => cut.y1[X_U] = cut.y1[X_L],
+                        Guard::BottomStop => cut.y1[X_U] = cut.y1[X_L] + self.gear.stroke_limit(),
                         _ => {}
                     }
                     let (y_event, ev_event) = if t_event > t0 {
@@ -302,15 +335,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
                     };
                     self.t = t_event;
                     self.y = y_event;
-                    self.transition(guards[slot].0, &ev_event)?;
-                    let (f, e) = self.rhs(self.mode, self.t, &self.y);
-                    self.evaluations += 1;
-                    f0 = f;
-                    ev = e;
-                    self.record(self.t, &self.y.clone(), &ev.clone(), Point::Event);
-                    self.tracker.observe_point(self.t, &self.y, &ev, self.mode);
-                    guards = self.guards(self.mode, self.on_ground, &self.y, &ev);
-                    offsets = self.offsets(&guards);
+                    self.transition(guard, &ev_event)?;
+                    phase = self.begin_phase(true);
                     // Restart prudently: the new field may be far stiffer than the old one.
                     h = h.min((t_event - t0).max(1e-6 * duration));
                     control.restart();
@@ -322,6 +348,25 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             self.end_first_stroke();
         }
         Ok(self.finish())
+    }
+
+    /// Start a phase at the current point: its right-hand side, the point observed for the
+    /// metrics (and recorded, after a transition, as the events' rows), the guards armed.
+    fn begin_phase(&mut self, after_transition: bool) -> Phase {
+        let (f0, ev) = self.rhs(self.mode, self.t, &self.y);
+        self.evaluations += 1;
+        if after_transition {
+            self.record(self.t, &self.y.clone(), &ev.clone(), Point::Event);
+        }
+        self.tracker.observe_point(self.t, &self.y, &ev, self.mode);
+        let guards = self.guards(self.mode, self.on_ground, &self.y, &ev);
+        let offsets = self.offsets(&guards);
+        Phase {
+            f0,
+            ev,
+            guards,
+            offsets,
+        }
     }
 
     /// One trial step in the current mode, with the evaluation at its end (the last stage is

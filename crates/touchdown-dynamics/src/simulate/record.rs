@@ -2,7 +2,7 @@
 
 use touchdown_core::{Control, Damper, GasSpring, Lift, Tyre};
 
-use super::{Driver, Full, Point};
+use super::{Driver, Full, LIFT_WORK, Point, Strut, TYRE_WORK, V_L, V_U, VALVE_WORK, X_L, X_U};
 use crate::gear::Evaluation;
 use crate::rk;
 use crate::{EnergyAccount, Row, Sample};
@@ -66,14 +66,14 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
     pub(super) fn push_row(&mut self, t: f64, y: &Full, ev: &Evaluation, row: Row) {
         self.samples.push(Sample {
             time: t,
-            upper_displacement: y[0],
-            upper_velocity: y[1],
-            lower_displacement: y[2],
-            lower_velocity: y[3],
-            upper_acceleration: ev.derivative[1],
-            lower_acceleration: ev.derivative[3],
-            stroke: y[0] - y[2],
-            stroke_rate: y[1] - y[3],
+            upper_displacement: y[X_U],
+            upper_velocity: y[V_U],
+            lower_displacement: y[X_L],
+            lower_velocity: y[V_L],
+            upper_acceleration: ev.derivative[V_U],
+            lower_acceleration: ev.derivative[V_L],
+            stroke: y.stroke(),
+            stroke_rate: y.stroke_rate(),
             gas_force: ev.forces.gas,
             hydraulic_force: ev.forces.hydraulic,
             strut_force: ev.forces.strut,
@@ -96,13 +96,19 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
     pub(super) fn account(&self, y: &Full) -> EnergyAccount {
         let a = self.gear.aircraft();
         let (m_u, m_l, g) = (a.upper_mass(), a.lower_mass(), a.gravity());
-        let kinetic = 0.5 * (m_u * y[1] * y[1] + m_l * y[3] * y[3]);
-        let potential = -g * (m_u * y[0] + m_l * y[2]);
-        let gas = self.gear.gas().energy(y[0] - y[2]);
-        let tyre_stored = self.gear.tyre().stored_energy(y[2]);
+        let kinetic = 0.5 * (m_u * y[V_U] * y[V_U] + m_l * y[V_L] * y[V_L]);
+        let potential = -g * (m_u * y[X_U] + m_l * y[X_L]);
+        let gas = self.gear.gas().energy(y.stroke());
+        let tyre_stored = self.gear.tyre().stored_energy(y[X_L]);
         let initial = a.touchdown_energy();
-        let total =
-            kinetic + potential + gas + y[5] + y[4] + y[6] + self.impact_loss + self.stick_loss;
+        let total = kinetic
+            + potential
+            + gas
+            + y[TYRE_WORK]
+            + y[VALVE_WORK]
+            + y[LIFT_WORK]
+            + self.impact_loss
+            + self.stick_loss;
         let scale = initial.max(a.total_weight() * self.gear.stroke_limit());
         EnergyAccount {
             initial_kinetic: initial,
@@ -110,9 +116,9 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
             potential,
             gas,
             tyre_stored,
-            lift_work: y[6],
-            valve_dissipation: y[4],
-            tyre_dissipation: y[5] - tyre_stored,
+            lift_work: y[LIFT_WORK],
+            valve_dissipation: y[VALVE_WORK],
+            tyre_dissipation: y[TYRE_WORK] - tyre_stored,
             impact_loss: self.impact_loss,
             stick_loss: self.stick_loss,
             residual: (total - initial) / scale,

@@ -4,7 +4,7 @@
 use touchdown_core::{Control, Damper, GasSpring, Lift, Tyre};
 
 use super::guards::Guard;
-use super::{BURST_LIMIT, BURST_WINDOW, Driver, Point};
+use super::{BURST_LIMIT, BURST_WINDOW, Driver, Point, Strut, V_L, V_U, X_L, X_U};
 use crate::findings::{Impact, Stop};
 use crate::gear::{Direction, Evaluation, Mode};
 use crate::settings::SolveError;
@@ -37,7 +37,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
                 let load = e.forces.locking - e.forces.gas;
                 if load.abs() <= e.forces.breakaway + self.force_tol && e.forces.breakaway > 0.0 {
                     if compressing {
-                        let gas = self.gear.gas().energy(self.y[0] - self.y[2]);
+                        let gas = self.gear.gas().energy(self.y.stroke());
                         self.tracker.pause_first_stroke(self.t, &self.y, gas);
                     }
                     self.mode = Mode::Stuck;
@@ -63,7 +63,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
                 };
                 // The state before, then the plastic impact: momentum kept, relative motion lost.
                 self.record(self.t, &self.y.clone(), ev, Point::BeforeImpact);
-                let rate = self.y[1] - self.y[3];
+                let rate = self.y.stroke_rate();
                 let reduced = self.gear.aircraft().reduced_mass();
                 self.impacts.push(Impact {
                     time: self.t,
@@ -82,7 +82,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
                 } else {
                     self.gear.stroke_limit()
                 };
-                self.y[0] = self.y[2] + stroke;
+                self.y[X_U] = self.y[X_L] + stroke;
                 self.mode = mode;
                 let e = self.evaluate(self.mode, self.t, &self.y);
                 self.push_event(kind, &e)?;
@@ -107,7 +107,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
     }
 
     pub(super) fn end_first_stroke(&mut self) {
-        let gas = self.gear.gas().energy(self.y[0] - self.y[2]);
+        let gas = self.gear.gas().energy(self.y.stroke());
         self.tracker.end_first_stroke(self.t, &self.y, gas);
     }
 
@@ -117,10 +117,10 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
     pub(super) fn lock_velocities(&mut self) -> f64 {
         let a = self.gear.aircraft();
         let (m_u, m_l) = (a.upper_mass(), a.lower_mass());
-        let v = (m_u * self.y[1] + m_l * self.y[3]) / a.total_mass();
-        let rate = self.y[1] - self.y[3];
-        self.y[1] = v;
-        self.y[3] = v;
+        let v = (m_u * self.y[V_U] + m_l * self.y[V_L]) / a.total_mass();
+        let rate = self.y.stroke_rate();
+        self.y[V_U] = v;
+        self.y[V_L] = v;
         0.5 * a.reduced_mass() * rate * rate
     }
 
@@ -135,7 +135,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
     /// located contact switch: the state there is the redone step's end, off the located zero
     /// by the step's local error, which can exceed the slack and would switch straight back.
     pub(super) fn settle_contact(&mut self) -> Result<(), SolveError> {
-        let margin = self.gear.tyre().contact_margin(self.y[2], self.y[3]);
+        let margin = self.gear.tyre().contact_margin(self.y[X_L], self.y[V_L]);
         let slack = self.slack(Guard::Contact);
         if (self.on_ground && margin < -slack) || (!self.on_ground && margin > slack) {
             self.on_ground = !self.on_ground;
@@ -208,8 +208,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
         self.events.push(Event {
             time: self.t,
             kind,
-            stroke: self.y[0] - self.y[2],
-            stroke_rate: self.y[1] - self.y[3],
+            stroke: self.y.stroke(),
+            stroke_rate: self.y.stroke_rate(),
             strut_force: ev.forces.strut,
             tyre_force: ev.forces.tyre,
         });
