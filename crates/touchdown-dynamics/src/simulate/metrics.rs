@@ -4,6 +4,7 @@
 use touchdown_core::{Control, Damper, GasSpring, Lift, Tyre};
 
 use super::guards::{PEAK_THETA_TOL, locate};
+use super::max_stroke::MaxStroke;
 use super::{Driver, Full, Strut, V_L, V_U, VALVE_WORK, X_L, X_U};
 use crate::gear::{Direction, Evaluation, Mode};
 use crate::rk;
@@ -134,8 +135,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
 /// Running drop-test metrics.
 #[derive(Debug, Clone, Copy, Default)]
 pub(super) struct Tracker {
-    pub(super) stroke_max: f64,
-    pub(super) time_of_stroke_max: f64,
+    pub(super) max_stroke: MaxStroke,
     pub(super) strut_force_max: f64,
     pub(super) tyre_force_max: f64,
     pub(super) upper_displacement_max: f64,
@@ -144,18 +144,6 @@ pub(super) struct Tracker {
     /// A stick that may end the first stroke, and the peak strut force while stuck.
     pub(super) paused: Option<(FirstStroke, f64)>,
     pub(super) broke_out: bool,
-    /// The last point observed was in a locked mode.
-    pub(super) was_locked: bool,
-    /// The gear's stroke limit [m].
-    pub(super) stroke_limit: f64,
-    /// The integration's tolerances, for the noise on a stroke.
-    pub(super) rtol: f64,
-    pub(super) atol: f64,
-    /// The max stroke was set in the compression phase still running.
-    pub(super) max_in_phase: bool,
-    /// The largest stroke seen in a locked mode without passing the max [m]: the max's
-    /// plateau with its round-off drift.
-    pub(super) held_level: f64,
     pub(super) residual_max: f64,
     /// The largest strut force at any point, locked phases included [N].
     pub(super) strut_force_peak: f64,
@@ -202,45 +190,7 @@ impl Tracker {
     }
 
     pub(super) fn observe_point(&mut self, t: f64, y: &Full, ev: &Evaluation, mode: Mode) {
-        // On the bottom stop the stroke is the limit, but `(x_l + S) - x_l` may miss `S` by an
-        // ulp either way: snapped, a later bottoming cannot displace the first.
-        let stroke = y.stroke();
-        let round_off = 4.0 * f64::EPSILON * (y[X_U].abs() + y[X_L].abs());
-        let stroke = if stroke >= self.stroke_limit - round_off {
-            self.stroke_limit
-        } else {
-            stroke
-        };
-        // Strictly greater keeps the first time of a plateau. A locked strut holds its stroke,
-        // which drifts by round-off only, up to the point where it is released: the margin
-        // ignores that drift. Stroking, a margin would bias the time early (by
-        // sqrt(2 margin / s̈) at a stick), so there is none.
-        let held = mode.is_locked() || self.was_locked;
-        self.was_locked = mode.is_locked();
-        // The level a point must pass: the max so far, or the drifted stroke of a hold on it,
-        // so that the drift does not count once the strut strokes again.
-        let level = self.stroke_max.max(self.held_level);
-        let margin = if held { 1e-12 } else { 0.0 };
-        // Extending, the stroke falls: a point there above the max (just after a slip or a
-        // rebound from a plateau) is above it by the local error only.
-        let extending = mode == Mode::Stroking(Direction::Extension);
-        // Compressing, the stroke rises: once the max is set in a compression phase, every
-        // later point of that phase is truly above it, even one the local error puts a little
-        // below. Without this, a flat approach to a stick (ṡ → 0 at a small s̈) leaves the time
-        // early by up to sqrt(2 error / s̈).
-        let compressing = mode == Mode::Stroking(Direction::Compression);
-        let noise = self.atol + self.rtol * stroke.abs();
-        if compressing && self.max_in_phase && stroke > level - noise {
-            self.stroke_max = self.stroke_max.max(stroke);
-            self.time_of_stroke_max = t;
-        } else if stroke > level + margin && !extending {
-            self.stroke_max = stroke;
-            self.time_of_stroke_max = t;
-            self.max_in_phase = compressing;
-        } else if held {
-            self.held_level = self.held_level.max(stroke);
-        }
-        self.max_in_phase &= compressing;
+        self.max_stroke.observe(t, y[X_U], y[X_L], mode);
         self.tyre_force_max = self.tyre_force_max.max(ev.forces.tyre);
         self.upper_displacement_max = self.upper_displacement_max.max(y[X_U]);
         self.upper_velocity_min = self.upper_velocity_min.min(y[V_U]);

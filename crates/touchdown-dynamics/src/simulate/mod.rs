@@ -8,6 +8,7 @@
 //! belongs in the gear's right-hand side (and its stick band), not here.
 
 mod guards;
+mod max_stroke;
 mod metrics;
 mod record;
 mod schedule;
@@ -183,9 +184,11 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             next_output: 0,
             tracker: Tracker {
                 upper_velocity_min: f64::INFINITY,
-                stroke_limit: gear.stroke_limit(),
-                rtol: settings.rtol,
-                atol: settings.atol,
+                max_stroke: max_stroke::MaxStroke::new(
+                    gear.stroke_limit(),
+                    settings.rtol,
+                    settings.atol,
+                ),
                 ..Tracker::default()
             },
             steps: 0,
@@ -396,8 +399,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             (denom > 0.0).then(|| fs.work / denom)
         });
         let metrics = Metrics {
-            stroke_max: t.stroke_max,
-            time_of_stroke_max: t.time_of_stroke_max,
+            stroke_max: t.max_stroke.value,
+            time_of_stroke_max: t.max_stroke.time,
             strut_force_max: t.strut_force_max,
             tyre_force_max: t.tyre_force_max,
             upper_displacement_max: t.upper_displacement_max,
