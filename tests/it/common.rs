@@ -97,7 +97,10 @@ pub fn tyre() -> LinearTyre {
         stiffness,
         damping,
         tension,
-    } = DEFAULT.tyre;
+    } = DEFAULT.tyre
+    else {
+        unreachable!("the default tyre is linear")
+    };
     LinearTyre::new(stiffness, damping, tension).unwrap()
 }
 

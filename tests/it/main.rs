@@ -7,5 +7,6 @@ mod common;
 mod components;
 mod control;
 mod dynamics;
+mod parts;
 mod reference;
 mod scenario;

@@ -40,12 +40,14 @@
 
 mod error;
 mod slit;
+mod table;
 mod traits;
 
 pub use error::{
     ParamError, Value, check_at_least, check_finite, check_non_negative, check_positive,
 };
 pub use slit::Slit;
+pub use table::{Beyond, PiecewiseLinear};
 pub use traits::{
     Control, Damper, FieldResponse, GasSpring, Hold, Lift, Measurement, Rheology, Tyre,
 };

@@ -38,6 +38,27 @@ pub trait Damper {
     /// The force [N] the fluid holds without flowing at `yield_stress` [Pa] (0 without yield):
     /// the half-width of the stick band of a strut at rest.
     fn breakaway_force(&self, yield_stress: f64) -> f64;
+
+    /// The hydraulic force [N] at `stroke` [m], for a valve whose law changes along the stroke
+    /// (a metering pin); by default the force does not depend on it.
+    fn force_at(&self, stroke: f64, rate: f64, yield_stress: f64) -> f64 {
+        let _ = stroke;
+        self.force(rate, yield_stress)
+    }
+
+    /// The segment of the stroke [m] a valve law that is piecewise smooth in stroke is on, for
+    /// a motion at `rate` [m/s] (the one it enters at a kink); 0 for a smooth law.
+    fn stroke_segment(&self, stroke: f64, rate: f64) -> usize {
+        let _ = (stroke, rate);
+        0
+    }
+
+    /// How far `stroke` [m] is inside `segment` from the kinks of the law [m]: positive inside,
+    /// negative past a kink; infinite for a smooth law. An integrator locates its zeros.
+    fn kink_margin(&self, segment: usize, stroke: f64) -> f64 {
+        let _ = (segment, stroke);
+        f64::INFINITY
+    }
 }
 
 /// The pneumatic part of a strut: a gas spring over a finite stroke.
@@ -74,6 +95,21 @@ pub trait Tyre {
     /// Elastic energy [J] stored in the tyre's spring at `deflection` [m] (0 off the ground).
     /// `∫ force · rate dt` minus its change is the tyre's dissipation, never negative.
     fn stored_energy(&self, deflection: f64) -> f64;
+
+    /// The segment of the deflection [m] a piecewise-smooth force law (a measured curve) is
+    /// on, for a motion at `rate` [m/s] (the one it enters at a kink); 0 for a smooth law.
+    fn deflection_segment(&self, deflection: f64, rate: f64) -> usize {
+        let _ = (deflection, rate);
+        0
+    }
+
+    /// How far `deflection` [m] is inside `segment` from the kinks of the law [m]: positive
+    /// inside, negative past a kink; infinite for a smooth law. An integrator locates its
+    /// zeros.
+    fn kink_margin(&self, segment: usize, deflection: f64) -> f64 {
+        let _ = (segment, deflection);
+        f64::INFINITY
+    }
 }
 
 /// The aerodynamic lift on the aircraft as a function of time since touch-down.
@@ -174,6 +210,9 @@ forward!(Rheology {
 forward!(Damper {
     fn force(&self, rate: f64, yield_stress: f64) -> f64;
     fn breakaway_force(&self, yield_stress: f64) -> f64;
+    fn force_at(&self, stroke: f64, rate: f64, yield_stress: f64) -> f64;
+    fn stroke_segment(&self, stroke: f64, rate: f64) -> usize;
+    fn kink_margin(&self, segment: usize, stroke: f64) -> f64;
 });
 forward!(GasSpring {
     fn force(&self, stroke: f64) -> f64;
@@ -186,6 +225,8 @@ forward!(Tyre {
     fn contact_force(&self, deflection: f64, rate: f64) -> f64;
     fn contact_margin(&self, deflection: f64, rate: f64) -> f64;
     fn stored_energy(&self, deflection: f64) -> f64;
+    fn deflection_segment(&self, deflection: f64, rate: f64) -> usize;
+    fn kink_margin(&self, segment: usize, deflection: f64) -> f64;
 });
 forward!(Lift {
     fn force(&self, time: f64) -> f64;

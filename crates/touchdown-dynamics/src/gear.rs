@@ -260,11 +260,18 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
 
     /// The valve force while stroking in `direction` at `rate` [m/s]: the valve law, continued
     /// at its breakaway value `breakaway` [N] past `ṡ = 0`.
-    fn hydraulic_force(&self, direction: Direction, rate: f64, tau: f64, breakaway: f64) -> f64 {
+    fn hydraulic_force(
+        &self,
+        direction: Direction,
+        stroke: f64,
+        rate: f64,
+        tau: f64,
+        breakaway: f64,
+    ) -> f64 {
         let sign = direction.sign();
         let speed = (sign * rate).max(0.0);
         if speed > 0.0 {
-            self.damper.force(sign * speed, tau)
+            self.damper.force_at(stroke, sign * speed, tau)
         } else {
             sign * breakaway
         }
@@ -277,7 +284,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
         match mode {
             Mode::Stroking(direction) => {
                 let tau = sanitize(tau);
-                gas + self.hydraulic_force(direction, rate, tau, self.damper.breakaway_force(tau))
+                let breakaway = self.damper.breakaway_force(tau);
+                gas + self.hydraulic_force(direction, stroke, rate, tau, breakaway)
             }
             _ => gas,
         }
@@ -332,7 +340,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
         let locking = (m_u * tyre - m_l * lift) * inv_total;
         let (strut, acc_u, acc_l) = match mode {
             Mode::Stroking(direction) => {
-                let strut = gas + self.hydraulic_force(direction, rate, tau, breakaway);
+                let strut = gas + self.hydraulic_force(direction, stroke, rate, tau, breakaway);
                 (
                     strut,
                     g - (lift + strut) * inv_u,

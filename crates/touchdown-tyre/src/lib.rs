@@ -1,5 +1,8 @@
 //! Tyre contact, as a [`touchdown_core::Tyre`].
 //!
+//! [`TableTyre`] follows a measured static force-deflection curve (NACA Report 1154's
+//! approach), with linear damping; its kinks are switches an integrator locates.
+//!
 //! [`LinearTyre`] is the seed's eq. 9: `F_t = k_t x_l + c_t ẋ_l` while the wheel is on the
 //! ground (`x_l >= 0`), zero off it. By default the force is also clamped at zero, since the
 //! ground cannot pull the wheel down; the paper's unclamped form (the sum may go negative) is
@@ -17,6 +20,9 @@
 //! # Ok::<(), touchdown_core::ParamError>(())
 //! ```
 
+mod table;
+
+pub use table::TableTyre;
 use touchdown_core::{ParamError, Tyre, check_non_negative, check_positive};
 
 /// A linear spring-damper tyre with lift-off.

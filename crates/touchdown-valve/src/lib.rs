@@ -9,6 +9,8 @@
 //!   otherwise a bracketed Brent inversion of its forward flow law (`roots`).
 //!   With Bingham and `F_τ = l_mr A_h τ_y / h`, `F_μ = 12 μ_p l_mr A_h² |ṡ| / (b h³)` the active
 //!   force is the largest root of `F³ - (3F_τ + F_μ) F² + 4F_τ³ = 0`.
+//! - [`MeteringPin`]: an orifice whose compression area a pin sets along the stroke (a table,
+//!   linear between its points, its kinks located as switches), with a recoil area.
 //! - [`Orifice`]: the classic oleo, `F_h = ρ A_h³ / (2 (C_d A_o)²) ṡ|ṡ|`, with a separate recoil
 //!   area for extension.
 //!
@@ -42,8 +44,10 @@
 //! # Ok::<(), touchdown_core::ParamError>(())
 //! ```
 
+mod metering_pin;
 mod mr;
 mod orifice;
 
+pub use metering_pin::MeteringPin;
 pub use mr::MrValve;
 pub use orifice::Orifice;

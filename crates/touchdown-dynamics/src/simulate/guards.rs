@@ -25,6 +25,9 @@ pub(super) enum Guard {
     Release,
     /// The tyre's contact margin, signed so that it is positive in the current contact state.
     Contact,
+    /// The distance to the nearest kink of a piecewise-smooth force law (a measured tyre curve
+    /// on the ground, a metering pin while stroking) from inside the segment held.
+    Kink,
     /// An unused slot: always `+∞`.
     Never,
 }
@@ -35,13 +38,16 @@ impl Guard {
     pub(super) fn of_state_alone(self) -> bool {
         matches!(
             self,
-            Self::RateZero | Self::TopStop | Self::BottomStop | Self::Contact
+            Self::RateZero | Self::TopStop | Self::BottomStop | Self::Contact | Self::Kink
         )
     }
 }
 
-/// Guard values, by slot: the mode's guard, the stop guard, the contact guard.
-pub(super) type Guards = [(Guard, f64); 3];
+/// The number of guard slots.
+pub(super) const SLOTS: usize = 4;
+
+/// Guard values, by slot: the mode's guard, the stop guard, the contact guard, the kink guard.
+pub(super) type Guards = [(Guard, f64); SLOTS];
 
 impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, L, C> {
     pub(super) fn guards(&self, mode: Mode, on_ground: bool, y: &Full, ev: &Evaluation) -> Guards {
@@ -60,7 +66,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
             }
             Mode::Stroking(Direction::Extension) => (state(Guard::RateZero), state(Guard::TopStop)),
         };
-        [first, second, state(Guard::Contact)]
+        [first, second, state(Guard::Contact), state(Guard::Kink)]
     }
 
     /// The value of a guard of the state alone ([`Guard::of_state_alone`]); infinite for the
@@ -75,6 +81,19 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
                 let margin = self.gear.tyre().contact_margin(y[X_L], y[V_L]);
                 if on_ground { margin } else { -margin }
             }
+            (Guard::Kink, _) => {
+                let tyre = if on_ground {
+                    self.gear.tyre().kink_margin(self.tyre_segment, y[X_L])
+                } else {
+                    f64::INFINITY
+                };
+                let valve = if mode.is_locked() {
+                    f64::INFINITY
+                } else {
+                    self.gear.damper().kink_margin(self.valve_segment, stroke)
+                };
+                tyre.min(valve)
+            }
             _ => f64::INFINITY,
         }
     }
@@ -84,7 +103,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
     pub(super) fn slack(&self, guard: Guard) -> f64 {
         match guard {
             Guard::Breakout | Guard::Slip | Guard::Release => self.force_tol,
-            Guard::RateZero | Guard::TopStop | Guard::BottomStop | Guard::Contact => {
+            Guard::RateZero | Guard::TopStop | Guard::BottomStop | Guard::Contact | Guard::Kink => {
                 self.settings.atol
             }
             Guard::Never => 0.0,
@@ -96,7 +115,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
     /// from the step redone up to it, which differs from the dense output the zero was found on
     /// by the local error: a guard may start the next phase below zero by about `atol`, and if
     /// it then rose and fell back within one step, a fixed slack would miss the crossing.
-    pub(super) fn offsets(&self, g: &Guards) -> [f64; 3] {
+    pub(super) fn offsets(&self, g: &Guards) -> [f64; SLOTS] {
         g.map(|(kind, value)| {
             if value > 0.0 {
                 0.0
@@ -114,12 +133,12 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
         step: &rk::Step<7>,
         before: &Guards,
         after: &Guards,
-        offsets: &[f64; 3],
+        offsets: &[f64; SLOTS],
     ) -> Option<(usize, f64)> {
         const INSIDE: [f64; 3] = [0.25, 0.5, 0.75];
         let mut inside: [Option<Full>; 3] = [None; 3];
         let mut best: Option<(usize, f64)> = None;
-        for slot in 0..3 {
+        for slot in 0..SLOTS {
             let (kind, offset) = (before[slot].0, offsets[slot]);
             let (g0, g1) = (before[slot].1 + offset, after[slot].1 + offset);
             let positive = g0 > 0.0; // false for NaN

@@ -84,7 +84,7 @@ struct Phase {
     f0: Full,
     ev: Evaluation,
     guards: guards::Guards,
-    offsets: [f64; 3],
+    offsets: [f64; guards::SLOTS],
 }
 
 /// Simulate one landing from first contact.
@@ -139,6 +139,9 @@ struct Driver<'a, G, D, T, L, C> {
     hold: Option<Hold>,
     /// Index of the next sample instant `k · period`.
     next_sample: u64,
+    /// The segments of the tyre's and the valve's piecewise-smooth laws the motion is on.
+    tyre_segment: usize,
+    valve_segment: usize,
 }
 
 impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D, T, L, C> {
@@ -203,6 +206,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             rate_cache: None,
             hold: None,
             next_sample: 1,
+            tyre_segment: gear.tyre().deflection_segment(0.0, y0[V_L]),
+            valve_segment: gear.damper().stroke_segment(0.0, 0.0),
         }
     }
 

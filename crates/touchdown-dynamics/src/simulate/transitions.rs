@@ -89,6 +89,11 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
             }
             // Its value is +∞: it never crosses.
             Guard::Never => {}
+            // A kink of a force law: the field is smooth on the segment entered.
+            Guard::Kink => {
+                self.refresh_segments();
+                return Ok(());
+            }
             Guard::Contact => {
                 self.on_ground = !self.on_ground;
                 let kind = if self.on_ground {
@@ -99,11 +104,25 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
                 self.push_event(kind, ev)?;
             }
         }
-        if guard == Guard::Contact {
+        let settled = if guard == Guard::Contact {
             self.settle_mode()
         } else {
             self.settle()
-        }
+        };
+        self.refresh_segments();
+        settled
+    }
+
+    /// The segments of the piecewise-smooth laws at the current point, for the motion there.
+    pub(super) fn refresh_segments(&mut self) {
+        self.tyre_segment = self
+            .gear
+            .tyre()
+            .deflection_segment(self.y[X_L], self.y[V_L]);
+        self.valve_segment = self
+            .gear
+            .damper()
+            .stroke_segment(self.y.stroke(), self.y.stroke_rate());
     }
 
     pub(super) fn end_first_stroke(&mut self) {

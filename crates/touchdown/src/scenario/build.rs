@@ -3,13 +3,13 @@
 //! that still refuses one is reported under the section it builds.
 
 use touchdown_control::{Actuated, Actuator, Constant, ForceTarget, Hook, Off};
-use touchdown_core::{Control, Damper, Lift, ParamError, Rheology};
+use touchdown_core::{Control, Damper, Lift, ParamError, Rheology, Tyre};
 use touchdown_dynamics::{Aircraft, Gear, Settings};
 use touchdown_gas::Polytropic;
 use touchdown_lift::{ConstantLift, TableLift, TanhLift};
 use touchdown_rheology::{Bingham, FieldCurve, HerschelBulkley, Newtonian};
-use touchdown_tyre::LinearTyre;
-use touchdown_valve::{MrValve, Orifice};
+use touchdown_tyre::{LinearTyre, TableTyre};
+use touchdown_valve::{MeteringPin, MrValve, Orifice};
 
 use super::check::{Problem, Problems};
 use super::sections::{
@@ -68,12 +68,23 @@ pub(super) fn gear(s: &Scenario) -> Result<DynGear, Error> {
     let gas = gas_spring(s)?;
     let damper = damper(s)?;
     let control = control(s, &aircraft)?;
-    let tyre = match s.tyre {
+    let tyre = match &s.tyre {
         TyreSpec::Linear {
             stiffness,
             damping,
             tension,
-        } => LinearTyre::new(stiffness, damping, tension).map_err(refused("tyre"))?,
+        } => ScenarioTyre::Linear(
+            LinearTyre::new(*stiffness, *damping, *tension).map_err(refused("tyre"))?,
+        ),
+        TyreSpec::Table {
+            deflections,
+            forces,
+            damping,
+            tension,
+        } => ScenarioTyre::Table(
+            TableTyre::new(deflections.clone(), forces.clone(), *damping, *tension)
+                .map_err(refused("tyre"))?,
+        ),
     };
     Ok(Gear::new(aircraft, gas, damper, tyre, lift, control))
 }
@@ -86,7 +97,25 @@ fn gas_spring(s: &Scenario) -> Result<Polytropic, Error> {
 
 /// The valve (a fresh one each call: the laws that invert the valve need their own).
 fn damper(s: &Scenario) -> Result<Box<dyn Damper + Send + Sync>, Error> {
-    Ok(match s.valve {
+    Ok(match s.valve.clone() {
+        ValveSpec::MeteringPin {
+            hydraulic_area,
+            strokes,
+            areas,
+            recoil_area,
+            discharge_coefficient,
+            density,
+        } => Box::new(
+            MeteringPin::new(
+                hydraulic_area,
+                strokes,
+                areas,
+                recoil_area,
+                discharge_coefficient,
+                density,
+            )
+            .map_err(refused("valve"))?,
+        ),
         ValveSpec::Mr {
             hydraulic_area,
             inactive_length,
@@ -219,4 +248,49 @@ fn actuator(a: &ActuatorSpec, control: &ControlSpec) -> Result<Actuator<FieldCur
         a.fail_time,
     )
     .map_err(&refused)
+}
+
+/// The tyre a scenario chose: a closed set dispatched by a match, so the tyre stays inlined in
+/// the right-hand side.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ScenarioTyre {
+    /// `model = "linear"`.
+    Linear(LinearTyre),
+    /// `model = "table"`.
+    Table(TableTyre),
+}
+
+macro_rules! each_tyre {
+    ($self:ident, $t:ident => $e:expr) => {
+        match $self {
+            ScenarioTyre::Linear($t) => $e,
+            ScenarioTyre::Table($t) => $e,
+        }
+    };
+}
+
+impl Tyre for ScenarioTyre {
+    fn force(&self, deflection: f64, rate: f64) -> f64 {
+        each_tyre!(self, t => t.force(deflection, rate))
+    }
+
+    fn contact_force(&self, deflection: f64, rate: f64) -> f64 {
+        each_tyre!(self, t => t.contact_force(deflection, rate))
+    }
+
+    fn contact_margin(&self, deflection: f64, rate: f64) -> f64 {
+        each_tyre!(self, t => t.contact_margin(deflection, rate))
+    }
+
+    fn stored_energy(&self, deflection: f64) -> f64 {
+        each_tyre!(self, t => t.stored_energy(deflection))
+    }
+
+    fn deflection_segment(&self, deflection: f64, rate: f64) -> usize {
+        each_tyre!(self, t => t.deflection_segment(deflection, rate))
+    }
+
+    fn kink_margin(&self, segment: usize, deflection: f64) -> f64 {
+        each_tyre!(self, t => t.kink_margin(segment, deflection))
+    }
 }

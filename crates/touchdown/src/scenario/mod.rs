@@ -19,8 +19,8 @@ use serde::{Deserialize, Serialize};
 use touchdown_core::{Control, Damper, Lift};
 use touchdown_dynamics::{Gear, Settings};
 use touchdown_gas::Polytropic;
-use touchdown_tyre::LinearTyre;
 
+pub use build::ScenarioTyre;
 pub use check::{Problem, Problems, Value};
 pub use parse::{MAX_FILE_BYTES, from_toml, read};
 pub use sections::*;
@@ -31,14 +31,14 @@ use crate::Error;
 /// The embedded default scenario: the reference gear with a constant 25 kPa yield stress.
 pub const DEFAULT_SCENARIO: &str = include_str!("../default.toml");
 
-/// A gear whose parts were chosen at run time. The gas spring and the tyre have one model
-/// each, so they stay concrete (and inline into the right-hand side); the valve, lift and
-/// control law are chosen at run time. A built gear is `Send + Sync`: design studies may
-/// share or move gears across threads.
+/// A gear whose parts were chosen at run time. The gas spring has one model, so it stays
+/// concrete, and the tyre is a closed enum (both inline into the right-hand side); the valve,
+/// lift and control law are chosen at run time. A built gear is `Send + Sync`: design studies
+/// may share or move gears across threads.
 pub type DynGear = Gear<
     Polytropic,
     Box<dyn Damper + Send + Sync>,
-    LinearTyre,
+    ScenarioTyre,
     Box<dyn Lift + Send + Sync>,
     Box<dyn Control + Send + Sync>,
 >;

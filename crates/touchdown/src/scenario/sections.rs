@@ -62,7 +62,7 @@ pub struct GasSpec {
 }
 
 /// `[valve]`: the orifice between the strut's chambers.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "model", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum ValveSpec {
     /// The MR valve: an annular slit of width π d, partly inside the field.
@@ -91,6 +91,21 @@ pub enum ValveSpec {
         /// Fluid density [kg/m³].
         density: f64,
     },
+    /// A square-law orifice whose compression area a metering pin sets along the stroke.
+    MeteringPin {
+        /// Hydraulic area A_h [m²].
+        hydraulic_area: f64,
+        /// Strokes of the pin's profile [m], increasing.
+        strokes: Vec<f64>,
+        /// Net orifice area in compression at each stroke [m²].
+        areas: Vec<f64>,
+        /// Orifice area in extension [m²].
+        recoil_area: f64,
+        /// Discharge coefficient C_d [-].
+        discharge_coefficient: f64,
+        /// Fluid density [kg/m³].
+        density: f64,
+    },
 }
 
 impl ValveSpec {
@@ -99,7 +114,13 @@ impl ValveSpec {
         match self {
             Self::Mr { .. } => "mr",
             Self::Orifice { .. } => "orifice",
+            Self::MeteringPin { .. } => "metering-pin",
         }
+    }
+
+    /// Whether the valve is an orifice of the fluid's own density, with no field.
+    pub fn is_orifice(&self) -> bool {
+        !matches!(self, Self::Mr { .. })
     }
 }
 
@@ -341,7 +362,7 @@ impl ActuatorSpec {
 }
 
 /// `[tyre]`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "model", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum TyreSpec {
     /// Linear spring-damper with lift-off.
@@ -351,6 +372,18 @@ pub enum TyreSpec {
         /// Damping c_t [N·s/m].
         damping: f64,
         /// Whether the force may go negative on the ground (the seed's form).
+        #[serde(default)]
+        tension: bool,
+    },
+    /// A measured static force-deflection curve with linear damping.
+    Table {
+        /// Deflections [m], from 0, increasing.
+        deflections: Vec<f64>,
+        /// Static force at each deflection [N], from 0, increasing.
+        forces: Vec<f64>,
+        /// Damping c_t [N·s/m].
+        damping: f64,
+        /// Whether the force may go negative on the ground.
         #[serde(default)]
         tension: bool,
     },

@@ -117,7 +117,7 @@ fn gas(c: &mut Checker, s: &Scenario) {
 }
 
 fn valve(c: &mut Checker, v: &ValveSpec) {
-    match *v {
+    match v {
         ValveSpec::Mr {
             hydraulic_area,
             inactive_length,
@@ -125,9 +125,14 @@ fn valve(c: &mut Checker, v: &ValveSpec) {
             gap,
             diameter,
         } => {
-            c.range("valve.hydraulic_area", hydraulic_area, between(1e-6, 10.0));
-            c.range("valve.inactive_length", inactive_length, non_negative(10.0));
-            c.range("valve.active_length", active_length, between(1e-6, 10.0));
+            let (gap, diameter) = (*gap, *diameter);
+            c.range("valve.hydraulic_area", *hydraulic_area, between(1e-6, 10.0));
+            c.range(
+                "valve.inactive_length",
+                *inactive_length,
+                non_negative(10.0),
+            );
+            c.range("valve.active_length", *active_length, between(1e-6, 10.0));
             let gap_ok = c.range("valve.gap", gap, between(1e-6, 0.1));
             let diameter_ok = c.range("valve.diameter", diameter, between(1e-4, 10.0));
             if gap_ok && diameter_ok {
@@ -147,8 +152,9 @@ fn valve(c: &mut Checker, v: &ValveSpec) {
             discharge_coefficient,
             density,
         } => {
+            let hydraulic_area = *hydraulic_area;
             let a_h = c.range("valve.hydraulic_area", hydraulic_area, between(1e-6, 10.0));
-            for (key, value) in [("valve.area", area), ("valve.recoil_area", recoil_area)] {
+            for (key, value) in [("valve.area", *area), ("valve.recoil_area", *recoil_area)] {
                 if c.range(key, value, between(1e-9, 10.0)) && a_h {
                     c.relate(
                         key,
@@ -166,10 +172,97 @@ fn valve(c: &mut Checker, v: &ValveSpec) {
             }
             c.range(
                 "valve.discharge_coefficient",
-                discharge_coefficient,
+                *discharge_coefficient,
                 positive(1.0),
             );
-            c.range("valve.density", density, between(1.0, 1e5));
+            c.range("valve.density", *density, between(1.0, 1e5));
+        }
+        ValveSpec::MeteringPin {
+            hydraulic_area,
+            strokes,
+            areas,
+            recoil_area,
+            discharge_coefficient,
+            density,
+        } => {
+            let a_h = c.range("valve.hydraulic_area", *hydraulic_area, between(1e-6, 10.0));
+            table(
+                c,
+                "valve.strokes",
+                strokes,
+                "valve.areas",
+                areas.len(),
+                10.0,
+            );
+            for (i, &a) in areas.iter().enumerate() {
+                let key = format!("valve.areas[{i}]");
+                if c.range(&key, a, between(1e-9, 10.0)) && a_h {
+                    c.relate(&key, &["valve.hydraulic_area"], a < *hydraulic_area, || {
+                        format!(
+                            "{} must be below valve.hydraulic_area = {}",
+                            Value(a),
+                            Value(*hydraulic_area)
+                        )
+                    });
+                }
+            }
+            if c.range("valve.recoil_area", *recoil_area, between(1e-9, 10.0)) && a_h {
+                c.relate(
+                    "valve.recoil_area",
+                    &["valve.hydraulic_area"],
+                    recoil_area < hydraulic_area,
+                    || {
+                        format!(
+                            "{} must be below valve.hydraulic_area = {}",
+                            Value(*recoil_area),
+                            Value(*hydraulic_area)
+                        )
+                    },
+                );
+            }
+            c.range(
+                "valve.discharge_coefficient",
+                *discharge_coefficient,
+                positive(1.0),
+            );
+            c.range("valve.density", *density, between(1.0, 1e5));
+        }
+    }
+}
+
+/// A table's abscissae under `key` (finite, from 0, strictly increasing, at most `most`),
+/// with `values` entries under `values_key`, 2 to [`MAX_TABLE_LEN`] of them.
+fn table(c: &mut Checker, key: &str, xs: &[f64], values_key: &str, values: usize, most: f64) {
+    c.require(key, (2..=MAX_TABLE_LEN).contains(&xs.len()), || {
+        format!(
+            "a table needs 2 to {MAX_TABLE_LEN} entries, got {}",
+            xs.len()
+        )
+    });
+    c.require(values_key, values == xs.len(), || {
+        format!(
+            "{values} entries for {} in {key}: give one per entry",
+            xs.len()
+        )
+    });
+    for (i, &x) in xs.iter().enumerate() {
+        let entry = format!("{key}[{i}]");
+        if !c.range(&entry, x, between(0.0, most)) {
+            continue;
+        }
+        if i == 0 {
+            c.require(&entry, x == 0.0, || {
+                format!("{} must be 0: a table starts there", Value(x))
+            });
+        } else if x <= xs[i - 1] {
+            c.fail(
+                entry,
+                format!(
+                    "{} does not exceed the entry before it, {}: entries must increase",
+                    Value(x),
+                    Value(xs[i - 1])
+                ),
+            );
         }
     }
 }
@@ -180,10 +273,13 @@ fn fluid(c: &mut Checker, s: &Scenario) {
             "fluid",
             "the MR valve (valve.model = \"mr\") needs a [fluid] section",
         ),
-        (ValveSpec::Orifice { .. }, Some(_)) => c.fail(
+        (v, Some(_)) if v.is_orifice() => c.fail(
             "fluid",
-            "an orifice takes no [fluid]: its law carries the density and it has no field; \
-             remove the section",
+            format!(
+                "{} takes no [fluid]: its law carries the density and it has no field; \
+                 remove the section",
+                article(v)
+            ),
         ),
         (_, Some(FluidSpec::Newtonian { viscosity } | FluidSpec::Bingham { viscosity })) => {
             c.range("fluid.viscosity", *viscosity, between(1e-6, 1e4));
@@ -198,7 +294,15 @@ fn fluid(c: &mut Checker, s: &Scenario) {
             c.range("fluid.consistency", *consistency, between(1e-6, 1e4));
             c.range("fluid.flow_index", *flow_index, between(0.1, 3.0));
         }
-        (ValveSpec::Orifice { .. }, None) => {}
+        (_, None) => {}
+    }
+}
+
+/// "an orifice" or "a metering pin".
+fn article(v: &ValveSpec) -> &'static str {
+    match v {
+        ValveSpec::MeteringPin { .. } => "a metering pin",
+        _ => "an orifice",
     }
 }
 
@@ -206,6 +310,7 @@ fn fluid(c: &mut Checker, s: &Scenario) {
 fn no_field(s: &Scenario) -> Option<&'static str> {
     match (&s.valve, &s.fluid) {
         (ValveSpec::Orifice { .. }, _) => Some("an orifice has no field"),
+        (ValveSpec::MeteringPin { .. }, _) => Some("a metering pin has no field"),
         (_, Some(FluidSpec::Newtonian { .. })) => Some("a Newtonian fluid has no yield stress"),
         _ => None,
     }
@@ -363,12 +468,62 @@ fn actuator(c: &mut Checker, a: &ActuatorSpec, duration: f64) {
 }
 
 fn tyre(c: &mut Checker, t: &TyreSpec) {
-    match *t {
+    match t {
         TyreSpec::Linear {
             stiffness, damping, ..
         } => {
-            c.range("tyre.stiffness", stiffness, between(1.0, 1e10));
-            c.range("tyre.damping", damping, non_negative(1e8));
+            c.range("tyre.stiffness", *stiffness, between(1.0, 1e10));
+            c.range("tyre.damping", *damping, non_negative(1e8));
+        }
+        TyreSpec::Table {
+            deflections,
+            forces,
+            damping,
+            ..
+        } => {
+            table(
+                c,
+                "tyre.deflections",
+                deflections,
+                "tyre.forces",
+                forces.len(),
+                10.0,
+            );
+            for (i, &f) in forces.iter().enumerate() {
+                let key = format!("tyre.forces[{i}]");
+                if !c.range(&key, f, between(0.0, 1e9)) {
+                    continue;
+                }
+                if i == 0 {
+                    c.require(&key, f == 0.0, || {
+                        format!(
+                            "{} must be 0: the tyre carries nothing undeflected",
+                            Value(f)
+                        )
+                    });
+                } else if f <= forces[i - 1] {
+                    c.fail(
+                        key,
+                        format!(
+                            "{} does not exceed the force before it, {}: forces must increase \
+                             with deflection",
+                            Value(f),
+                            Value(forces[i - 1])
+                        ),
+                    );
+                }
+            }
+            // The first slope sets the contact's stiffness scale, as tyre.stiffness does.
+            if let ([0.0, x1, ..], [_, f1, ..]) = (deflections.as_slice(), forces.as_slice()) {
+                let slope = f1 / x1;
+                c.require("tyre.forces[1]", !(slope > 1e10), || {
+                    format!(
+                        "the first segment's stiffness {} N/m is above the largest value 1e10",
+                        Value(slope)
+                    )
+                });
+            }
+            c.range("tyre.damping", *damping, non_negative(1e8));
         }
     }
 }
