@@ -131,13 +131,13 @@ mod tests {
     #[test]
     fn values_follow_the_segments_and_the_ends() {
         let t = table(Beyond::Extended);
-        assert_eq!(t.value(0.5), 1.0);
-        assert_eq!(t.value(2.0), 2.5);
-        assert_eq!(t.value(5.0), 4.0); // last slope 0.5, extended
-        assert_eq!(t.value(-1.0), -2.0); // first slope 2, extended
+        assert_eq!((t.value(0.5)).to_bits(), (1.0_f64).to_bits());
+        assert_eq!((t.value(2.0)).to_bits(), (2.5_f64).to_bits());
+        assert_eq!((t.value(5.0)).to_bits(), (4.0_f64).to_bits()); // last slope 0.5, extended
+        assert_eq!((t.value(-1.0)).to_bits(), (-2.0_f64).to_bits()); // first slope 2, extended
         let h = table(Beyond::Held);
-        assert_eq!(h.value(5.0), 3.0);
-        assert_eq!(h.value(-1.0), 0.0);
+        assert_eq!((h.value(5.0)).to_bits(), (3.0_f64).to_bits());
+        assert_eq!((h.value(-1.0)).to_bits(), (0.0_f64).to_bits());
     }
 
     #[test]
@@ -148,11 +148,11 @@ mod tests {
         assert_eq!(t.segment(0.5), 1);
         assert_eq!(t.segment(1.0), 2);
         assert_eq!(t.segment(7.0), 2);
-        assert_eq!(t.kink_margin(1, 0.25), 0.75);
-        assert_eq!(t.kink_margin(1, -5.0), 6.0);
-        assert_eq!(t.kink_margin(1, 1.5), -0.5);
-        assert_eq!(t.kink_margin(2, 2.0), 1.0);
-        assert_eq!(t.kink_margin(2, 0.5), -0.5);
+        assert_eq!((t.kink_margin(1, 0.25)).to_bits(), (0.75_f64).to_bits());
+        assert_eq!((t.kink_margin(1, -5.0)).to_bits(), (6.0_f64).to_bits());
+        assert_eq!((t.kink_margin(1, 1.5)).to_bits(), (-0.5_f64).to_bits());
+        assert_eq!((t.kink_margin(2, 2.0)).to_bits(), (1.0_f64).to_bits());
+        assert_eq!((t.kink_margin(2, 0.5)).to_bits(), (-0.5_f64).to_bits());
         // Entering at the kink, the motion's side decides.
         assert_eq!(t.segment_entered(1.0, 1.0), 2);
         assert_eq!(t.segment_entered(1.0, -1.0), 1);
@@ -160,9 +160,9 @@ mod tests {
         let h = table(Beyond::Held);
         assert_eq!(h.segment(-1.0), 0);
         assert_eq!(h.segment(5.0), 3);
-        assert_eq!(h.kink_margin(0, -1.0), 1.0);
-        assert_eq!(h.kink_margin(3, 5.0), 2.0);
-        assert_eq!(h.kink_margin(3, 2.5), -0.5);
+        assert_eq!((h.kink_margin(0, -1.0)).to_bits(), (1.0_f64).to_bits());
+        assert_eq!((h.kink_margin(3, 5.0)).to_bits(), (2.0_f64).to_bits());
+        assert_eq!((h.kink_margin(3, 2.5)).to_bits(), (-0.5_f64).to_bits());
     }
 
     #[test]

@@ -129,17 +129,18 @@ mod tests {
             assert!((table.contact_margin(x, v) - linear.contact_margin(x, v)).abs() < 1e-15);
             assert!((table.stored_energy(x) - linear.stored_energy(x)).abs() < 1e-9);
         }
-        assert_eq!(
-            table.kink_margin(table.deflection_segment(0.05, 1.0), 0.05),
-            f64::INFINITY
+        assert!(
+            table
+                .kink_margin(table.deflection_segment(0.05, 1.0), 0.05)
+                .is_infinite()
         );
     }
 
     #[test]
     fn the_curve_is_followed_and_extended() {
         let t = measured();
-        assert_eq!(t.force(0.02, 0.0), 9.0e3);
-        assert_eq!(t.force(0.075, 0.0), 4.3e4);
+        assert_eq!((t.force(0.02, 0.0)).to_bits(), (9.0e3_f64).to_bits());
+        assert_eq!((t.force(0.075, 0.0)).to_bits(), (4.3e4_f64).to_bits());
         // Beyond the last point, the last slope (6.8e5 N/m).
         assert!((t.force(0.12, 0.0) - 7.36e4).abs() < 1e-6);
         // Energy: trapezoids, 90 + 525 + 2150 J up to 0.1 m.

@@ -516,7 +516,7 @@ fn tyre(c: &mut Checker, t: &TyreSpec) {
             // The first slope sets the contact's stiffness scale, as tyre.stiffness does.
             if let ([0.0, x1, ..], [_, f1, ..]) = (deflections.as_slice(), forces.as_slice()) {
                 let slope = f1 / x1;
-                c.require("tyre.forces[1]", !(slope > 1e10), || {
+                c.require("tyre.forces[1]", slope.is_nan() || slope <= 1e10, || {
                     format!(
                         "the first segment's stiffness {} N/m is above the largest value 1e10",
                         Value(slope)
