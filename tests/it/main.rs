@@ -7,6 +7,7 @@ mod common;
 mod components;
 mod control;
 mod dynamics;
+mod friction;
 mod parts;
 mod reference;
 mod scenario;

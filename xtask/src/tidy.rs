@@ -8,11 +8,12 @@ use anyhow::{Context, Result, bail};
 use toml::{Table, Value};
 
 /// The component crates: each depends on `touchdown-core` alone among the siblings.
-pub const COMPONENTS: [&str; 7] = [
+pub const COMPONENTS: [&str; 8] = [
     "touchdown-rheology",
     "touchdown-valve",
     "touchdown-gas",
     "touchdown-tyre",
+    "touchdown-friction",
     "touchdown-lift",
     "touchdown-control",
     "touchdown-dynamics",

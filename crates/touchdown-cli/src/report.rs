@@ -116,6 +116,7 @@ pub fn summary(run: &Simulation, name: &str, scenario: &touchdown::Scenario) -> 
             "tyre_dissipation": e.tyre_dissipation,
             "impact_loss": e.impact_loss,
             "stick_loss": e.stick_loss,
+            "friction_work": e.friction_work,
             "residual": e.residual,
             "residual_max": run.metrics.energy_residual_max,
         }),

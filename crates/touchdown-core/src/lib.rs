@@ -49,5 +49,6 @@ pub use error::{
 pub use slit::Slit;
 pub use table::{Beyond, PiecewiseLinear};
 pub use traits::{
-    Control, Damper, FieldResponse, GasSpring, Hold, Lift, Measurement, Rheology, Tyre,
+    Control, Damper, FieldResponse, Friction, GasSpring, Hold, Lift, Measurement, NoFriction,
+    Rheology, Tyre,
 };

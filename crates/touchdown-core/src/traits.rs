@@ -76,6 +76,33 @@ pub trait GasSpring {
     fn stroke_limit(&self) -> f64;
 }
 
+/// Friction in the strut's bearings and seals: a force that opposes the stroke while it moves
+/// and holds up to its magnitude while it is at rest, so it widens the stick band.
+pub trait Friction {
+    /// The friction force's magnitude [N] when the gas spring pushes with `gas_force` [N]
+    /// (seal friction grows with the gas pressure).
+    fn force(&self, gas_force: f64) -> f64;
+
+    /// The work [J] friction takes over a monotone `travel` [m] of the stroke during which the
+    /// gas spring's energy changed by `gas_work` [J] (both as magnitudes): exact, since the
+    /// force depends on the stroke through the gas force alone.
+    fn work(&self, travel: f64, gas_work: f64) -> f64;
+}
+
+/// A strut without friction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct NoFriction;
+
+impl Friction for NoFriction {
+    fn force(&self, _gas_force: f64) -> f64 {
+        0.0
+    }
+
+    fn work(&self, _travel: f64, _gas_work: f64) -> f64 {
+        0.0
+    }
+}
+
 /// The tyre: the force between the ground and the wheel.
 pub trait Tyre {
     /// Ground force on the wheel [N], positive upward, at `deflection` [m] (the wheel's
@@ -237,6 +264,10 @@ forward!(Control {
     fn sample_period(&self) -> Option<f64>;
     fn applied(&self, hold: &Hold, time: f64) -> f64;
     fn breakpoints(&self) -> &[f64];
+});
+forward!(Friction {
+    fn force(&self, gas_force: f64) -> f64;
+    fn work(&self, travel: f64, gas_work: f64) -> f64;
 });
 forward!(FieldResponse {
     fn yield_stress(&self, field: f64) -> f64;

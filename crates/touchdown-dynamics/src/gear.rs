@@ -3,8 +3,8 @@
 
 use nalgebra::SVector;
 use touchdown_core::{
-    Control, Damper, GasSpring, Lift, Measurement, ParamError, Tyre, check_non_negative,
-    check_positive,
+    Control, Damper, Friction, GasSpring, Lift, Measurement, NoFriction, ParamError, Tyre,
+    check_non_negative, check_positive,
 };
 
 /// Mechanical state `[x_u, ẋ_u, x_l, ẋ_l]` [m, m/s], positive downward from first contact.
@@ -151,8 +151,12 @@ pub struct Forces {
     pub lift: f64,
     /// The strut force that would keep the stroke from changing (`s̈ = 0`), in every mode.
     pub locking: f64,
-    /// The breakaway (yield) force of the valve at the applied yield stress.
+    /// The force the strut holds at rest beyond the gas force: the valve's breakaway (yield)
+    /// force at the applied yield stress plus the friction's magnitude.
     pub breakaway: f64,
+    /// The friction force in the strut: opposing the stroke while it moves (its sign is the
+    /// stroke rate's, like the strut force's), 0 while locked. Part of `hydraulic`.
+    pub friction: f64,
 }
 
 /// The right-hand side at one instant.
@@ -169,20 +173,21 @@ pub struct Evaluation {
 /// A main landing gear: aircraft masses, a strut (gas spring and damper), a tyre, a lift
 /// schedule and a control law for the valve's yield stress.
 #[derive(Debug, Clone)]
-pub struct Gear<G, D, T, L, C> {
+pub struct Gear<G, D, T, L, C, F = NoFriction> {
     aircraft: Aircraft,
     gas: G,
     damper: D,
     tyre: T,
     lift: L,
     control: C,
+    friction: F,
     /// `1/m_u`, `1/m_l`, `1/(m_u + m_l)`: the right-hand side multiplies (a division's
     /// latency, several per evaluation, is most of what the arithmetic costs).
     inverse_masses: [f64; 3],
 }
 
 impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> {
-    /// Assemble a gear from validated parts.
+    /// Assemble a gear from validated parts, without strut friction.
     pub fn new(aircraft: Aircraft, gas: G, damper: D, tyre: T, lift: L, control: C) -> Self {
         let inverse_masses = [
             1.0 / aircraft.upper_mass,
@@ -196,8 +201,30 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
             tyre,
             lift,
             control,
+            friction: NoFriction,
             inverse_masses,
         }
+    }
+}
+
+impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G, D, T, L, C, F> {
+    /// The same gear with strut `friction`.
+    pub fn with_friction<F2: Friction>(self, friction: F2) -> Gear<G, D, T, L, C, F2> {
+        Gear {
+            aircraft: self.aircraft,
+            gas: self.gas,
+            damper: self.damper,
+            tyre: self.tyre,
+            lift: self.lift,
+            control: self.control,
+            friction,
+            inverse_masses: self.inverse_masses,
+        }
+    }
+
+    /// The strut friction.
+    pub fn friction(&self) -> &F {
+        &self.friction
     }
 
     /// The aircraft.
@@ -285,7 +312,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
             Mode::Stroking(direction) => {
                 let tau = sanitize(tau);
                 let breakaway = self.damper.breakaway_force(tau);
-                gas + self.hydraulic_force(direction, stroke, rate, tau, breakaway)
+                let friction = direction.sign() * self.friction.force(gas);
+                gas + self.hydraulic_force(direction, stroke, rate, tau, breakaway) + friction
             }
             _ => gas,
         }
@@ -333,23 +361,28 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
         let stroke = y[0] - y[2];
         let rate = y[1] - y[3];
         let tau = sanitize(yield_stress);
-        let breakaway = self.damper.breakaway_force(tau);
+        let valve_breakaway = self.damper.breakaway_force(tau);
         let lift = self.lift.force(t);
         let gas = self.gas.force(stroke);
+        let friction_magnitude = self.friction.force(gas);
+        let breakaway = valve_breakaway + friction_magnitude;
         // m_r ((W_u - F_L)/m_u - (W_l - F_t)/m_l), with the weights cancelled.
         let locking = (m_u * tyre - m_l * lift) * inv_total;
-        let (strut, acc_u, acc_l) = match mode {
+        let (strut, friction, acc_u, acc_l) = match mode {
             Mode::Stroking(direction) => {
-                let strut = gas + self.hydraulic_force(direction, stroke, rate, tau, breakaway);
+                let friction = direction.sign() * friction_magnitude;
+                let valve = self.hydraulic_force(direction, stroke, rate, tau, valve_breakaway);
+                let strut = gas + valve + friction;
                 (
                     strut,
+                    friction,
                     g - (lift + strut) * inv_u,
                     g + (strut - tyre) * inv_l,
                 )
             }
             _ => {
                 let acc = g - (lift + tyre) * inv_total;
-                (locking, acc, acc)
+                (locking, 0.0, acc, acc)
             }
         };
         Evaluation {
@@ -362,6 +395,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
                 lift,
                 locking,
                 breakaway,
+                friction,
             },
             yield_stress: tau,
         }

@@ -263,7 +263,8 @@ impl Metrics {
 /// Where the touch-down energy went, at the end of the run [J].
 ///
 /// `kinetic + potential + gas + tyre_stored + lift_work + valve_dissipation +
-/// tyre_dissipation + impact_loss + stick_loss = initial_kinetic`, up to `residual`.
+/// tyre_dissipation + impact_loss + stick_loss + friction_work = initial_kinetic`, up to
+/// `residual`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EnergyAccount {
     /// Kinetic energy at touch-down.
@@ -287,6 +288,8 @@ pub struct EnergyAccount {
     /// Kinetic energy of the relative motion left when the strut sticks: its stroke rate is
     /// zero there to the location's tolerance, so this is a trace.
     pub stick_loss: f64,
+    /// Work done against the strut's friction, `∫F_f |ṡ| dt`.
+    pub friction_work: f64,
     /// Imbalance over the energy scale `max(½ M v0², W S_tot)` [-].
     pub residual: f64,
 }

@@ -25,6 +25,7 @@
 pub use touchdown_control as control;
 pub use touchdown_core as core;
 pub use touchdown_dynamics as dynamics;
+pub use touchdown_friction as friction;
 pub use touchdown_gas as gas;
 pub use touchdown_lift as lift;
 pub use touchdown_rheology as rheology;

@@ -2,7 +2,7 @@
 //! their zeros on the dense output.
 
 use roots::{Convergency, find_root_regula_falsi};
-use touchdown_core::{Control, Damper, GasSpring, Lift, Tyre};
+use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
 use super::{Driver, Full, Strut, V_L, X_L};
 use crate::gear::{Direction, Evaluation, Mode};
@@ -49,7 +49,9 @@ pub(super) const SLOTS: usize = 4;
 /// Guard values, by slot: the mode's guard, the stop guard, the contact guard, the kink guard.
 pub(super) type Guards = [(Guard, f64); SLOTS];
 
-impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, L, C> {
+impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
+    Driver<'_, G, D, T, L, C, F>
+{
     pub(super) fn guards(&self, mode: Mode, on_ground: bool, y: &Full, ev: &Evaluation) -> Guards {
         let f = &ev.forces;
         let never = (Guard::Never, f64::INFINITY);

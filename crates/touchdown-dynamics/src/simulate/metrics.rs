@@ -1,7 +1,7 @@
 //! The drop-test metrics as the run goes: extrema located inside steps, the first compression
 //! stroke, and the running maxima.
 
-use touchdown_core::{Control, Damper, GasSpring, Lift, Tyre};
+use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
 use super::guards::{PEAK_THETA_TOL, locate};
 use super::max_stroke::MaxStroke;
@@ -9,7 +9,9 @@ use super::{Driver, Full, Strut, V_L, V_U, VALVE_WORK, X_L, X_U};
 use crate::gear::{Direction, Evaluation, Mode};
 use crate::rk;
 
-impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, L, C> {
+impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
+    Driver<'_, G, D, T, L, C, F>
+{
     /// Locate and record the interior maxima and minima the metrics need: max x_u (ẋ_u = 0),
     /// min ẋ_u (ẍ_u = 0), peak tyre force and, during the first compression stroke, peak strut
     /// force (zero of their rate along the flow).

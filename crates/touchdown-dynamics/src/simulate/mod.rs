@@ -15,7 +15,7 @@ mod schedule;
 mod transitions;
 
 use nalgebra::SVector;
-use touchdown_core::{Control, Damper, GasSpring, Hold, Lift, Tyre};
+use touchdown_core::{Control, Damper, Friction, GasSpring, Hold, Lift, Tyre};
 
 use crate::findings::{self, Impact, Stop};
 use crate::gear::{Direction, Evaluation, Gear, Mode, State};
@@ -88,8 +88,8 @@ struct Phase {
 }
 
 /// Simulate one landing from first contact.
-pub fn simulate<G, D, T, L, C>(
-    gear: &Gear<G, D, T, L, C>,
+pub fn simulate<G, D, T, L, C, F>(
+    gear: &Gear<G, D, T, L, C, F>,
     settings: &Settings,
 ) -> Result<Simulation, SolveError>
 where
@@ -98,13 +98,14 @@ where
     T: Tyre,
     L: Lift,
     C: Control,
+    F: Friction,
 {
     settings.validate()?;
     Driver::new(gear, settings).run()
 }
 
-struct Driver<'a, G, D, T, L, C> {
-    gear: &'a Gear<G, D, T, L, C>,
+struct Driver<'a, G, D, T, L, C, F> {
+    gear: &'a Gear<G, D, T, L, C, F>,
     settings: &'a Settings,
     atol: Full,
     force_tol: f64,
@@ -142,10 +143,16 @@ struct Driver<'a, G, D, T, L, C> {
     /// The segments of the tyre's and the valve's piecewise-smooth laws the motion is on.
     tyre_segment: usize,
     valve_segment: usize,
+    /// The friction's work in the stroking phases closed so far [J].
+    friction_work: f64,
+    /// Where the stroking phase under way began: stroke [m] and gas energy [J].
+    friction_phase: Option<(f64, f64)>,
 }
 
-impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D, T, L, C> {
-    fn new(gear: &'a Gear<G, D, T, L, C>, settings: &'a Settings) -> Self {
+impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
+    Driver<'a, G, D, T, L, C, F>
+{
+    fn new(gear: &'a Gear<G, D, T, L, C, F>, settings: &'a Settings) -> Self {
         let a = gear.aircraft();
         let energy_scale = a
             .touchdown_energy()
@@ -208,6 +215,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
             next_sample: 1,
             tyre_segment: gear.tyre().deflection_segment(0.0, y0[V_L]),
             valve_segment: gear.damper().stroke_segment(0.0, 0.0),
+            friction_work: 0.0,
+            friction_phase: None,
         }
     }
 
@@ -230,7 +239,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'a, G, D,
         let valve_power = if mode.is_locked() {
             0.0
         } else {
-            ev.forces.hydraulic * rate
+            (ev.forces.hydraulic - ev.forces.friction) * rate
         };
         let full = Full::from([
             d[X_U],

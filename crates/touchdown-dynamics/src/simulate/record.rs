@@ -1,13 +1,15 @@
 //! Recording: the sampled history and its event rows, and the energy account.
 
-use touchdown_core::{Control, Damper, GasSpring, Lift, Tyre};
+use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
 use super::{Driver, Full, LIFT_WORK, Point, Strut, TYRE_WORK, V_L, V_U, VALVE_WORK, X_L, X_U};
 use crate::gear::Evaluation;
 use crate::rk;
 use crate::{EnergyAccount, Row, Sample};
 
-impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, L, C> {
+impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
+    Driver<'_, G, D, T, L, C, F>
+{
     /// Bookkeeping for an accepted step that ends without a switch: extrema inside it, the
     /// sampled history, and the step's end point.
     pub(super) fn finish_step(
@@ -101,6 +103,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
         let gas = self.gear.gas().energy(y.stroke());
         let tyre_stored = self.gear.tyre().stored_energy(y[X_L]);
         let initial = a.touchdown_energy();
+        let friction_work = self.friction_work_at(y);
         let total = kinetic
             + potential
             + gas
@@ -108,7 +111,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
             + y[VALVE_WORK]
             + y[LIFT_WORK]
             + self.impact_loss
-            + self.stick_loss;
+            + self.stick_loss
+            + friction_work;
         let scale = initial.max(a.total_weight() * self.gear.stroke_limit());
         EnergyAccount {
             initial_kinetic: initial,
@@ -121,6 +125,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
             tyre_dissipation: y[TYRE_WORK] - tyre_stored,
             impact_loss: self.impact_loss,
             stick_loss: self.stick_loss,
+            friction_work,
             residual: (total - initial) / scale,
         }
     }

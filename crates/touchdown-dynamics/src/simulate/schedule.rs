@@ -1,12 +1,14 @@
 //! The schedule: breakpoints of the lift and control, and the sample instants of a digital
 //! controller, where the integration stops and the held command changes.
 
-use touchdown_core::{Control, Damper, GasSpring, Hold, Lift, Tyre};
+use touchdown_core::{Control, Damper, Friction, GasSpring, Hold, Lift, Tyre};
 
 use super::{Driver, Full};
 use crate::settings::SolveError;
 
-impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, L, C> {
+impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
+    Driver<'_, G, D, T, L, C, F>
+{
     /// The yield stress applied at `(t, y)` [Pa]: the sampled command's held response, or the
     /// continuous law's.
     pub(super) fn applied_yield_stress(&self, t: f64, y: &Full) -> f64 {

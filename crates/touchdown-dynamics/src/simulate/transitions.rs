@@ -1,31 +1,33 @@
 //! The transitions: what each guard's zero does to the mode, the velocities (a stop is a
 //! plastic impact) and the tyre contact, and the events they push.
 
-use touchdown_core::{Control, Damper, GasSpring, Lift, Tyre};
+use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
 use super::guards::Guard;
-use super::{BURST_LIMIT, BURST_WINDOW, Driver, Point, Strut, V_L, V_U, X_L, X_U};
+use super::{BURST_LIMIT, BURST_WINDOW, Driver, Full, Point, Strut, V_L, V_U, X_L, X_U};
 use crate::findings::{Impact, Stop};
 use crate::gear::{Direction, Evaluation, Mode};
 use crate::settings::SolveError;
 use crate::{Event, EventKind};
 
-impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, L, C> {
+impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
+    Driver<'_, G, D, T, L, C, F>
+{
     /// Apply the switch a guard reported, then settle into a consistent mode.
     pub(super) fn transition(&mut self, guard: Guard, ev: &Evaluation) -> Result<(), SolveError> {
         self.rate_cache = None;
         match guard {
             Guard::Breakout => {
-                self.mode = Mode::Stroking(Direction::Compression);
+                self.set_mode(Mode::Stroking(Direction::Compression));
                 self.push_event(EventKind::Breakout, ev)?;
             }
             Guard::Release => {
-                self.mode = Mode::Stroking(Direction::Extension);
+                self.set_mode(Mode::Stroking(Direction::Extension));
                 self.push_event(EventKind::Rebound, ev)?;
             }
             Guard::Slip => {
                 let dir = Direction::of(ev.forces.locking - ev.forces.gas);
-                self.mode = Mode::Stroking(dir);
+                self.set_mode(Mode::Stroking(dir));
                 self.tracker.slip(dir);
                 self.push_event(EventKind::Slip(dir), ev)?;
             }
@@ -40,7 +42,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
                         let gas = self.gear.gas().energy(self.y.stroke());
                         self.tracker.pause_first_stroke(self.t, &self.y, gas);
                     }
-                    self.mode = Mode::Stuck;
+                    self.set_mode(Mode::Stuck);
                     self.push_event(EventKind::Stick, &e)?;
                 } else {
                     let dir = Direction::of(load);
@@ -48,7 +50,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
                     if compressing && dir == Direction::Extension {
                         self.end_first_stroke();
                     }
-                    self.mode = Mode::Stroking(dir);
+                    self.set_mode(Mode::Stroking(dir));
                     if Mode::Stroking(dir) != was {
                         self.push_event(EventKind::Reversal(dir), &e)?;
                     }
@@ -83,7 +85,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
                     self.gear.stroke_limit()
                 };
                 self.y[X_U] = self.y[X_L] + stroke;
-                self.mode = mode;
+                self.set_mode(mode);
                 let e = self.evaluate(self.mode, self.t, &self.y);
                 self.push_event(kind, &e)?;
             }
@@ -111,6 +113,31 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
         };
         self.refresh_segments();
         settled
+    }
+
+    /// Enter `mode`, closing the friction's account of the stroking phase it ends (its work
+    /// over a monotone stroke is exact from the travel and the gas energy there).
+    pub(super) fn set_mode(&mut self, mode: Mode) {
+        self.friction_work = self.friction_work_at(&self.y);
+        self.friction_phase = (!mode.is_locked()).then(|| {
+            let s = self.y.stroke();
+            (s, self.gear.gas().energy(s))
+        });
+        self.mode = mode;
+    }
+
+    /// The friction's work [J] up to the state `y` of the phase under way: the closed phases
+    /// and this one.
+    pub(super) fn friction_work_at(&self, y: &Full) -> f64 {
+        match self.friction_phase {
+            Some((s0, e0)) => {
+                let s = y.stroke();
+                let travel = s - s0;
+                let gas_work = self.gear.gas().energy(s) - e0;
+                self.friction_work + self.gear.friction().work(travel, gas_work)
+            }
+            None => self.friction_work,
+        }
     }
 
     /// The segments of the piecewise-smooth laws at the current point, for the motion there.
@@ -192,7 +219,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Driver<'_, G, D, T, 
             };
             match next {
                 Some((mode, kind)) => {
-                    self.mode = mode;
+                    self.set_mode(mode);
                     self.push_event(kind, &e)?;
                 }
                 None => return Ok(()),

@@ -5,6 +5,7 @@
 use touchdown_control::{Actuated, Actuator, Constant, ForceTarget, Hook, Off};
 use touchdown_core::{Control, Damper, Lift, ParamError, Rheology, Tyre};
 use touchdown_dynamics::{Aircraft, Gear, Settings};
+use touchdown_friction::Coulomb;
 use touchdown_gas::Polytropic;
 use touchdown_lift::{ConstantLift, TableLift, TanhLift};
 use touchdown_rheology::{Bingham, FieldCurve, HerschelBulkley, Newtonian};
@@ -13,8 +14,8 @@ use touchdown_valve::{MeteringPin, MrValve, Orifice};
 
 use super::check::{Problem, Problems};
 use super::sections::{
-    ActuatorSpec, ControlSpec, DEFAULT_MAX_FIELD, FluidSpec, LiftSpec, Switching, TyreSpec,
-    ValveSpec,
+    ActuatorSpec, ControlSpec, DEFAULT_MAX_FIELD, FluidSpec, FrictionSpec, LiftSpec, Switching,
+    TyreSpec, ValveSpec,
 };
 use super::{DynGear, Scenario};
 use crate::Error;
@@ -86,7 +87,14 @@ pub(super) fn gear(s: &Scenario) -> Result<DynGear, Error> {
                 .map_err(refused("tyre"))?,
         ),
     };
-    Ok(Gear::new(aircraft, gas, damper, tyre, lift, control))
+    let friction = match s.friction {
+        None => Coulomb::none(),
+        Some(FrictionSpec::Coulomb {
+            force,
+            gas_coefficient,
+        }) => Coulomb::new(force, gas_coefficient).map_err(refused("friction"))?,
+    };
+    Ok(Gear::new(aircraft, gas, damper, tyre, lift, control).with_friction(friction))
 }
 
 fn gas_spring(s: &Scenario) -> Result<Polytropic, Error> {

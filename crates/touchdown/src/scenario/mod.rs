@@ -18,6 +18,7 @@ use std::sync::LazyLock;
 use serde::{Deserialize, Serialize};
 use touchdown_core::{Control, Damper, Lift};
 use touchdown_dynamics::{Gear, Settings};
+use touchdown_friction::Coulomb;
 use touchdown_gas::Polytropic;
 
 pub use build::ScenarioTyre;
@@ -31,8 +32,8 @@ use crate::Error;
 /// The embedded default scenario: the reference gear with a constant 25 kPa yield stress.
 pub const DEFAULT_SCENARIO: &str = include_str!("../default.toml");
 
-/// A gear whose parts were chosen at run time. The gas spring has one model, so it stays
-/// concrete, and the tyre is a closed enum (both inline into the right-hand side); the valve,
+/// A gear whose parts were chosen at run time. The gas spring and the friction have one model
+/// each, so they stay concrete, and the tyre is a closed enum (both inline into the right-hand side); the valve,
 /// lift and control law are chosen at run time. A built gear is `Send + Sync`: design studies
 /// may share or move gears across threads.
 pub type DynGear = Gear<
@@ -41,6 +42,7 @@ pub type DynGear = Gear<
     ScenarioTyre,
     Box<dyn Lift + Send + Sync>,
     Box<dyn Control + Send + Sync>,
+    Coulomb,
 >;
 
 /// A landing scenario, as read from TOML.
@@ -65,6 +67,9 @@ pub struct Scenario {
     /// actuator for the other laws.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub actuator: Option<ActuatorSpec>,
+    /// `[friction]`; absent: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction: Option<FrictionSpec>,
     /// `[tyre]`.
     pub tyre: TyreSpec,
     /// `[simulation]`.

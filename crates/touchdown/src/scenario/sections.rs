@@ -361,6 +361,21 @@ impl ActuatorSpec {
     }
 }
 
+/// `[friction]`: friction in the strut's bearings and seals.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "model", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum FrictionSpec {
+    /// `F_f = force + gas_coefficient · F_g(s)`, opposing the stroke rate, holding up to
+    /// `F_f` at rest.
+    Coulomb {
+        /// Bearing friction [N].
+        force: f64,
+        /// Seal friction as a fraction of the gas force [-].
+        #[serde(default)]
+        gas_coefficient: f64,
+    },
+}
+
 /// `[tyre]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "model", rename_all = "kebab-case", deny_unknown_fields)]

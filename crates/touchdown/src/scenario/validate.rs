@@ -6,7 +6,9 @@ use super::Scenario;
 use super::check::{
     Checker, Problems, Value, between, finite_non_negative, non_negative, positive,
 };
-use super::sections::{ActuatorSpec, ControlSpec, FluidSpec, LiftSpec, TyreSpec, ValveSpec};
+use super::sections::{
+    ActuatorSpec, ControlSpec, FluidSpec, FrictionSpec, LiftSpec, TyreSpec, ValveSpec,
+};
 
 /// The most history samples, or controller samples, one run may ask for.
 pub const MAX_SAMPLES: f64 = 1.0e6;
@@ -30,6 +32,18 @@ pub fn validate(s: &Scenario) -> Result<(), Problems> {
     control(&mut c, s);
     if let Some(a) = &s.actuator {
         actuator(&mut c, a, s.simulation.duration);
+    }
+    if let Some(FrictionSpec::Coulomb {
+        force,
+        gas_coefficient,
+    }) = s.friction
+    {
+        c.range("friction.force", force, non_negative(1e7));
+        c.range(
+            "friction.gas_coefficient",
+            gas_coefficient,
+            non_negative(1.0),
+        );
     }
     tyre(&mut c, &s.tyre);
     simulation(&mut c, s);
