@@ -162,3 +162,18 @@ fn zero_friction_changes_nothing() {
     assert_eq!(plain.metrics, zero.metrics);
     assert_eq!(plain.events, zero.events);
 }
+
+/// Friction and soft elastic stops together, on a landing that bottoms: the account closes.
+#[test]
+fn the_energy_account_closes_with_friction_and_elastic_stops() {
+    let mut s = with_friction(Scenario::default(), 800.0, 0.02);
+    s.aircraft.upper_mass = 2500.0;
+    s.stops = touchdown::scenario::StopsSpec::Elastic {
+        stiffness: 5.0e6,
+        damping: 2.0e4,
+    };
+    let run = touchdown::simulate(&s).unwrap();
+    assert!(run.metrics.bottomed);
+    assert!(run.energy.friction_work > 0.0 && run.energy.stop_dissipation > 0.0);
+    assert!(run.metrics.energy_residual_max < 1e-6, "{:?}", run.energy);
+}

@@ -125,3 +125,84 @@ fn bad_tables_are_reported_under_their_keys() {
     let e = s.validate().unwrap_err();
     assert!(e.keys().contains(&"valve.areas[1]".to_string()), "{e}");
 }
+
+/// A heavy aircraft that bottoms the reference strut, on rigid or on elastic stops.
+fn bottoming(stops: touchdown::scenario::StopsSpec) -> Scenario {
+    let mut s = Scenario::default();
+    s.aircraft.upper_mass = 2500.0;
+    s.stops = stops;
+    s
+}
+
+/// Very stiff, overdamped elastic stops (restitution near zero) land as the rigid, plastic
+/// ones: every metric within 1 % (the stop takes about 0.1 ms to stop the relative motion,
+/// against the rigid stop's instant), and the landing's peak strut force is finite and of the
+/// order of the locked strut's load.
+#[test]
+fn very_stiff_elastic_stops_land_as_rigid_ones() {
+    use touchdown::scenario::StopsSpec;
+    let rigid = touchdown::simulate(&bottoming(StopsSpec::Rigid {})).unwrap();
+    let elastic = touchdown::simulate(&bottoming(StopsSpec::Elastic {
+        stiffness: 1.0e10,
+        damping: 2.0e6,
+    }))
+    .unwrap();
+    assert!(rigid.metrics.bottomed && elastic.metrics.bottomed);
+    let (r, e) = (rigid.metrics, elastic.metrics);
+    for (name, a, b) in [
+        ("stroke_max", e.stroke_max, r.stroke_max),
+        ("tyre_force_max", e.tyre_force_max, r.tyre_force_max),
+        (
+            "upper_displacement_max",
+            e.upper_displacement_max,
+            r.upper_displacement_max,
+        ),
+        (
+            "upper_velocity_min",
+            e.upper_velocity_min,
+            r.upper_velocity_min,
+        ),
+        ("strut_force_max", e.strut_force_max, r.strut_force_max),
+    ] {
+        assert!((a - b).abs() <= 0.01 * b.abs(), "{name}: {a} vs {b}");
+    }
+    assert!(e.strut_force_peak.is_finite());
+    assert!(
+        e.strut_force_peak >= 0.9 * r.strut_force_peak,
+        "{e:?}\nvs {r:?}"
+    );
+    assert!(elastic.impacts.is_empty());
+    assert!(
+        elastic.metrics.energy_residual_max < 1e-6,
+        "{:?}",
+        elastic.energy
+    );
+}
+
+/// A soft elastic bottom stop: the strut passes its end by the stop's deflection, the entry and
+/// the release are events, the peak load is the stop's (finite), and the energy account closes.
+#[test]
+fn a_soft_elastic_stop_deflects_and_keeps_the_energy_account() {
+    use touchdown::scenario::StopsSpec;
+    let run = touchdown::simulate(&bottoming(StopsSpec::Elastic {
+        stiffness: 5.0e6,
+        damping: 2.0e4,
+    }))
+    .unwrap();
+    let m = run.metrics;
+    assert!(m.bottomed);
+    assert!(m.stroke_max > 0.30 && m.stroke_max < 0.32, "{m:?}");
+    let kinds: Vec<_> = run.events.iter().map(|e| e.kind).collect();
+    let entry = kinds
+        .iter()
+        .position(|k| *k == touchdown_dynamics::EventKind::Bottoming)
+        .unwrap();
+    assert!(
+        kinds[entry..].contains(&touchdown_dynamics::EventKind::StopRelease),
+        "{kinds:?}"
+    );
+    assert!(run.energy.stop_dissipation > 0.0);
+    assert!(m.energy_residual_max < 1e-6, "{:?}", run.energy);
+    // The strut carries the stop's load: the peak exceeds the metered first-stroke peak.
+    assert!(m.strut_force_peak > m.strut_force_max);
+}

@@ -117,6 +117,8 @@ pub fn summary(run: &Simulation, name: &str, scenario: &touchdown::Scenario) -> 
             "impact_loss": e.impact_loss,
             "stick_loss": e.stick_loss,
             "friction_work": e.friction_work,
+            "stop_stored": e.stop_stored,
+            "stop_dissipation": e.stop_dissipation,
             "residual": e.residual,
             "residual_max": run.metrics.energy_residual_max,
         }),

@@ -90,6 +90,47 @@ pub struct Warning {
     pub message: String,
 }
 
+/// An arrival at a stop: when, which, and the stroke rate into it [m/s] (positive into the
+/// bottom stop, negative into the top), with the impulse of a rigid stop's impact.
+struct Arrival {
+    time: f64,
+    stop: Stop,
+    rate: f64,
+    impulse: Option<f64>,
+}
+
+/// Every arrival at a stop: a rigid stop's impacts, or an elastic stop's contacts (whose
+/// event carries the rate at contact).
+fn arrivals(events: &[crate::Event], impacts: &[Impact]) -> Vec<Arrival> {
+    if !impacts.is_empty() {
+        return impacts
+            .iter()
+            .map(|i| Arrival {
+                time: i.time,
+                stop: i.stop,
+                rate: i.relative_velocity,
+                impulse: Some(i.impulse),
+            })
+            .collect();
+    }
+    events
+        .iter()
+        .filter_map(|e| {
+            let stop = match e.kind {
+                EventKind::Bottoming => Stop::Bottom,
+                EventKind::TopOut => Stop::Top,
+                _ => return None,
+            };
+            Some(Arrival {
+                time: e.time,
+                stop,
+                rate: e.stroke_rate,
+                impulse: None,
+            })
+        })
+        .collect()
+}
+
 /// The warnings of a landing, in time order.
 pub(crate) fn warnings(
     metrics: &Metrics,
@@ -98,25 +139,27 @@ pub(crate) fn warnings(
     duration: f64,
 ) -> Vec<Warning> {
     let mut out = Vec::new();
-    if let Some(first) = impacts.iter().find(|i| i.stop == Stop::Bottom) {
-        let count = impacts.iter().filter(|i| i.stop == Stop::Bottom).count();
+    let arrivals = arrivals(events, impacts);
+    let load = |a: &Arrival| match a.impulse {
+        Some(impulse) => format!("an impulse of {} N·s, then", Value(impulse)),
+        None => "into its elastic stop;".to_string(),
+    };
+    if let Some(first) = arrivals.iter().find(|a| a.stop == Stop::Bottom) {
+        let count = arrivals.iter().filter(|a| a.stop == Stop::Bottom).count();
         out.push(Warning {
             kind: WarningKind::Bottomed,
             time: first.time,
             message: format!(
-                "the strut bottomed at t = {} s at {} m/s ({count} time{}): an impulse of {} N·s, \
-                 then the strut carries up to {} N on its stop",
+                "the strut bottomed at t = {} s at {} m/s ({count} time{}): {} the strut \
+                 carries up to {} N on its stop",
                 Value(first.time),
-                Value(first.relative_velocity),
+                Value(first.rate),
                 if count == 1 { "" } else { "s" },
-                Value(first.impulse),
+                load(first),
                 Value(metrics.strut_force_peak),
             ),
         });
-        if metrics
-            .first_stroke_end
-            .is_some_and(|t| t.to_bits() == first.time.to_bits())
-        {
+        if metrics.first_stroke_end.is_some_and(|t| t >= first.time) {
             out.push(Warning {
                 kind: WarningKind::EfficiencyOnStop,
                 time: first.time,
@@ -131,19 +174,21 @@ pub(crate) fn warnings(
             });
         }
     }
-    for top in impacts
+    for top in arrivals
         .iter()
-        .filter(|i| i.stop == Stop::Top && -i.relative_velocity > HARD_TOP_OUT_SPEED)
+        .filter(|a| a.stop == Stop::Top && -a.rate > HARD_TOP_OUT_SPEED)
     {
+        let what = match top.impulse {
+            Some(impulse) => format!(": an impulse of {} N·s", Value(impulse)),
+            None => " into its elastic stop".to_string(),
+        };
         out.push(Warning {
             kind: WarningKind::HardTopOut,
             time: top.time,
             message: format!(
-                "the strut topped out at t = {} s at {} m/s (above {HARD_TOP_OUT_SPEED} m/s): \
-                 an impulse of {} N·s",
+                "the strut topped out at t = {} s at {} m/s (above {HARD_TOP_OUT_SPEED} m/s){what}",
                 Value(top.time),
-                Value(-top.relative_velocity),
-                Value(top.impulse)
+                Value(-top.rate),
             ),
         });
     }

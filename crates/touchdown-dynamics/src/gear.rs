@@ -1,6 +1,7 @@
 //! The gear: the two masses, the strut's parts, the tyre, the lift and the control law, and
 //! the right-hand side of its equations of motion in each mode.
 
+use crate::Stop;
 use nalgebra::SVector;
 use touchdown_core::{
     Control, Damper, Friction, GasSpring, Lift, Measurement, NoFriction, ParamError, Tyre,
@@ -136,6 +137,82 @@ impl Mode {
     }
 }
 
+/// The stops at the ends of the stroke.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Stops {
+    /// Rigid: reaching a stop is a plastic impact (momentum kept, relative motion lost) and the
+    /// strut locks on it.
+    Rigid,
+    /// Elastic: beyond an end by `δ` the stop pushes back with `k δ + c δ̇` while in contact
+    /// (never pulling), so the strut passes its ends by the stop's deflection.
+    Elastic {
+        /// Stiffness k [N/m].
+        stiffness: f64,
+        /// Damping c [N·s/m], only while in contact.
+        damping: f64,
+    },
+}
+
+impl Stops {
+    /// Elastic stops of `stiffness` k [N/m] > 0 and `damping` c [N·s/m] >= 0.
+    pub fn elastic(stiffness: f64, damping: f64) -> Result<Self, ParamError> {
+        Ok(Self::Elastic {
+            stiffness: check_positive("stop stiffness", stiffness)?,
+            damping: check_non_negative("stop damping", damping)?,
+        })
+    }
+
+    /// The stop's force [N] (positive pushing the masses apart) and its spring's part, at
+    /// `stroke` [m] and `rate` [m/s] in contact with `stop` of a strut of `limit` [m]: the
+    /// contact law continued past its release, which the integrator locates.
+    pub fn force(&self, stop: Option<Stop>, stroke: f64, rate: f64, limit: f64) -> (f64, f64) {
+        match (self, stop) {
+            (Self::Elastic { stiffness, damping }, Some(stop)) => {
+                let beyond = match stop {
+                    Stop::Bottom => stroke - limit,
+                    Stop::Top => stroke,
+                };
+                let spring = stiffness * beyond;
+                (spring + damping * rate, spring)
+            }
+            _ => (0.0, 0.0),
+        }
+    }
+
+    /// Whether the stops are elastic.
+    pub fn is_elastic(&self) -> bool {
+        matches!(self, Self::Elastic { .. })
+    }
+
+    /// A margin [m], positive while `stop` carries load at `stroke` [m] and `rate` [m/s],
+    /// crossing zero where the strut leaves it (its deflection, or its force, reaching zero).
+    pub fn contact_margin(&self, stop: Stop, stroke: f64, rate: f64, limit: f64) -> f64 {
+        let Self::Elastic { stiffness, damping } = self else {
+            return f64::INFINITY;
+        };
+        // The deflection and its rate, both positive into the stop.
+        let (deflection, into) = match stop {
+            Stop::Bottom => (stroke - limit, rate),
+            Stop::Top => (-stroke, -rate),
+        };
+        deflection.min(deflection + damping / stiffness * into)
+    }
+
+    /// The elastic energy [J] a stop in contact stores at `stroke` [m].
+    pub fn stored_energy(&self, stop: Option<Stop>, stroke: f64, limit: f64) -> f64 {
+        match (self, stop) {
+            (Self::Elastic { stiffness, .. }, Some(stop)) => {
+                let deflection = match stop {
+                    Stop::Bottom => stroke - limit,
+                    Stop::Top => -stroke,
+                };
+                0.5 * stiffness * deflection * deflection
+            }
+            _ => 0.0,
+        }
+    }
+}
+
 /// Every force at an instant [N]. Strut forces push the masses apart; tyre and lift push up.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Forces {
@@ -157,6 +234,11 @@ pub struct Forces {
     /// The friction force in the strut: opposing the stroke while it moves (its sign is the
     /// stroke rate's, like the strut force's), 0 while locked. Part of `hydraulic`.
     pub friction: f64,
+    /// An elastic stop's force, positive pushing the masses apart (0 off the stops).
+    pub stop: f64,
+    /// The strut's elastic force: the gas spring's plus an elastic stop's spring. The stick
+    /// band lies around it.
+    pub elastic: f64,
 }
 
 /// The right-hand side at one instant.
@@ -181,6 +263,7 @@ pub struct Gear<G, D, T, L, C, F = NoFriction> {
     lift: L,
     control: C,
     friction: F,
+    stops: Stops,
     /// `1/m_u`, `1/m_l`, `1/(m_u + m_l)`: the right-hand side multiplies (a division's
     /// latency, several per evaluation, is most of what the arithmetic costs).
     inverse_masses: [f64; 3],
@@ -202,6 +285,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
             lift,
             control,
             friction: NoFriction,
+            stops: Stops::Rigid,
             inverse_masses,
         }
     }
@@ -218,8 +302,19 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
             lift: self.lift,
             control: self.control,
             friction,
+            stops: self.stops,
             inverse_masses: self.inverse_masses,
         }
+    }
+
+    /// The same gear with `stops`.
+    pub fn with_stops(self, stops: Stops) -> Self {
+        Self { stops, ..self }
+    }
+
+    /// The stops.
+    pub fn stops(&self) -> &Stops {
+        &self.stops
     }
 
     /// The strut friction.
@@ -331,7 +426,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
     /// [`Gear::evaluate`] with the applied yield stress `yield_stress` [Pa] given, as for a
     /// sampled controller whose output between samples is a function of time alone.
     pub fn evaluate_with(&self, mode: Mode, t: f64, y: &State, yield_stress: f64) -> Evaluation {
-        self.assemble(mode, t, y, yield_stress, self.tyre.force(y[2], y[3]))
+        self.assemble(mode, t, y, yield_stress, self.tyre.force(y[2], y[3]), None)
     }
 
     /// [`Gear::evaluate_with`] with the contact state given rather than read from the tyre's
@@ -346,15 +441,37 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
         y: &State,
         yield_stress: f64,
     ) -> Evaluation {
+        self.evaluate_in_contact(mode, on_ground, None, t, y, yield_stress)
+    }
+
+    /// [`Gear::evaluate_on_ground`] with the contact of an elastic stop given too: in contact
+    /// with `stop`, its contact law continued past its release.
+    pub fn evaluate_in_contact(
+        &self,
+        mode: Mode,
+        on_ground: bool,
+        stop: Option<Stop>,
+        t: f64,
+        y: &State,
+        yield_stress: f64,
+    ) -> Evaluation {
         let tyre = if on_ground {
             self.tyre.contact_force(y[2], y[3])
         } else {
             0.0
         };
-        self.assemble(mode, t, y, yield_stress, tyre)
+        self.assemble(mode, t, y, yield_stress, tyre, stop)
     }
 
-    fn assemble(&self, mode: Mode, t: f64, y: &State, yield_stress: f64, tyre: f64) -> Evaluation {
+    fn assemble(
+        &self,
+        mode: Mode,
+        t: f64,
+        y: &State,
+        yield_stress: f64,
+        tyre: f64,
+        stop: Option<Stop>,
+    ) -> Evaluation {
         let a = &self.aircraft;
         let (m_u, m_l, g) = (a.upper_mass, a.lower_mass, a.gravity);
         let [inv_u, inv_l, inv_total] = self.inverse_masses;
@@ -366,36 +483,40 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
         let gas = self.gas.force(stroke);
         let friction_magnitude = self.friction.force(gas);
         let breakaway = valve_breakaway + friction_magnitude;
+        let (stop_force, stop_spring) = self.stops.force(stop, stroke, rate, self.stroke_limit());
         // m_r ((W_u - F_L)/m_u - (W_l - F_t)/m_l), with the weights cancelled.
         let locking = (m_u * tyre - m_l * lift) * inv_total;
-        let (strut, friction, acc_u, acc_l) = match mode {
+        let (strut, friction, stop_force, acc_u, acc_l) = match mode {
             Mode::Stroking(direction) => {
                 let friction = direction.sign() * friction_magnitude;
                 let valve = self.hydraulic_force(direction, stroke, rate, tau, valve_breakaway);
-                let strut = gas + valve + friction;
+                let strut = gas + valve + friction + stop_force;
                 (
                     strut,
                     friction,
+                    stop_force,
                     g - (lift + strut) * inv_u,
                     g + (strut - tyre) * inv_l,
                 )
             }
             _ => {
                 let acc = g - (lift + tyre) * inv_total;
-                (locking, 0.0, acc, acc)
+                (locking, 0.0, stop_spring, acc, acc)
             }
         };
         Evaluation {
             derivative: State::new(y[1], acc_u, y[3], acc_l),
             forces: Forces {
                 gas,
-                hydraulic: strut - gas,
+                hydraulic: strut - gas - stop_force,
                 strut,
                 tyre,
                 lift,
                 locking,
                 breakaway,
                 friction,
+                stop: stop_force,
+                elastic: gas + stop_spring,
             },
             yield_stress: tau,
         }

@@ -64,7 +64,7 @@ mod settings;
 mod simulate;
 
 pub use findings::{HARD_TOP_OUT_SPEED, Impact, RESIDUAL_WARNING, Stop, Warning, WarningKind};
-pub use gear::{Aircraft, Direction, Evaluation, Forces, Gear, Mode, State};
+pub use gear::{Aircraft, Direction, Evaluation, Forces, Gear, Mode, State, Stops};
 pub use settings::{Settings, SolveError};
 pub use simulate::simulate;
 
@@ -81,10 +81,14 @@ pub enum EventKind {
     Slip(Direction),
     /// The stroke rate reached zero outside the stick band: the stroke turns.
     Reversal(Direction),
-    /// The strut reached full extension (plastic impact on the top stop).
+    /// The strut reached full extension (a plastic impact on a rigid top stop, or the start of
+    /// contact with an elastic one).
     TopOut,
-    /// The strut reached full compression (plastic impact on the bottom stop).
+    /// The strut reached full compression (a plastic impact on a rigid bottom stop, or the
+    /// start of contact with an elastic one).
     Bottoming,
+    /// The strut left an elastic stop (its deflection or its force reached zero).
+    StopRelease,
     /// The strut left the bottom stop.
     Rebound,
     /// The tyre stopped carrying load (wheel off the ground).
@@ -105,6 +109,7 @@ impl EventKind {
             Self::Reversal(Direction::Compression) => "reversal-compression",
             Self::Reversal(Direction::Extension) => "reversal-extension",
             Self::TopOut => "top-out",
+            Self::StopRelease => "stop-release",
             Self::Bottoming => "bottoming",
             Self::Rebound => "rebound",
             Self::LiftOff => "lift-off",
@@ -263,8 +268,8 @@ impl Metrics {
 /// Where the touch-down energy went, at the end of the run [J].
 ///
 /// `kinetic + potential + gas + tyre_stored + lift_work + valve_dissipation +
-/// tyre_dissipation + impact_loss + stick_loss + friction_work = initial_kinetic`, up to
-/// `residual`.
+/// tyre_dissipation + impact_loss + stick_loss + friction_work + stop_stored +
+/// stop_dissipation = initial_kinetic`, up to `residual`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EnergyAccount {
     /// Kinetic energy at touch-down.
@@ -290,6 +295,11 @@ pub struct EnergyAccount {
     pub stick_loss: f64,
     /// Work done against the strut's friction, `∫F_f |ṡ| dt`.
     pub friction_work: f64,
+    /// Elastic energy stored in an elastic stop in contact.
+    pub stop_stored: f64,
+    /// Energy dissipated in elastic stops: their damping, and what their spring held when the
+    /// strut left them.
+    pub stop_dissipation: f64,
     /// Imbalance over the energy scale `max(½ M v0², W S_tot)` [-].
     pub residual: f64,
 }

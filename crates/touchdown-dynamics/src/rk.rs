@@ -89,7 +89,9 @@ impl<const N: usize> Step<N> {
 }
 
 /// Take one Dormand-Prince step of size `h` from `(t0, y0)` with `f0 = f(t0, y0)`.
-/// `scale[i]` is the error scale of component `i` is `atol[i] + rtol max(|y0_i|, |y1_i|)`.
+/// The error scale of component `i` is `atol[i] + rtol max(|y0_i|, |y1_i|)`; a component with
+/// an infinite `atol[i]` is integrated but left out of the error norm (an integral that no
+/// step decision should depend on).
 pub fn step<const N: usize>(
     f: &mut impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
     t0: f64,
@@ -115,11 +117,16 @@ pub fn step<const N: usize>(
     let k7 = f(t0 + h, &y1);
     let err = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
     let mut sum = 0.0;
+    let mut controlled = 0_u32;
     for i in 0..N {
-        let sc = atol[i] + rtol * y0[i].abs().max(y1[i].abs());
-        sum += (err[i] / sc).powi(2);
+        // A component of infinite tolerance rides along uncontrolled.
+        if atol[i].is_finite() {
+            let sc = atol[i] + rtol * y0[i].abs().max(y1[i].abs());
+            sum += (err[i] / sc).powi(2);
+            controlled += 1;
+        }
     }
-    let error = (sum / N as f64).sqrt();
+    let error = (sum / f64::from(controlled.max(1))).sqrt();
     let ydiff = y1 - y0;
     let bspl = k1 * h - ydiff;
     let dense = [

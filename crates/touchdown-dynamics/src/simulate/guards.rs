@@ -25,6 +25,8 @@ pub(super) enum Guard {
     Release,
     /// The tyre's contact margin, signed so that it is positive in the current contact state.
     Contact,
+    /// In an elastic stop: its contact margin (deflection, or force over stiffness).
+    StopContact,
     /// The distance to the nearest kink of a piecewise-smooth force law (a measured tyre curve
     /// on the ground, a metering pin while stroking) from inside the segment held.
     Kink,
@@ -38,7 +40,12 @@ impl Guard {
     pub(super) fn of_state_alone(self) -> bool {
         matches!(
             self,
-            Self::RateZero | Self::TopStop | Self::BottomStop | Self::Contact | Self::Kink
+            Self::RateZero
+                | Self::TopStop
+                | Self::BottomStop
+                | Self::Contact
+                | Self::StopContact
+                | Self::Kink
         )
     }
 }
@@ -57,12 +64,22 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         let never = (Guard::Never, f64::INFINITY);
         let state = |kind| (kind, self.state_guard(kind, mode, on_ground, y));
         let (first, second) = match mode {
-            Mode::LockedTop => ((Guard::Breakout, f.gas + f.breakaway - f.locking), never),
-            Mode::Stuck => (
-                (Guard::Slip, f.breakaway - (f.locking - f.gas).abs()),
+            Mode::LockedTop => (
+                (Guard::Breakout, f.elastic + f.breakaway - f.locking),
                 never,
             ),
-            Mode::LockedBottom => ((Guard::Release, f.locking - (f.gas - f.breakaway)), never),
+            Mode::Stuck => (
+                (Guard::Slip, f.breakaway - (f.locking - f.elastic).abs()),
+                never,
+            ),
+            Mode::LockedBottom => (
+                (Guard::Release, f.locking - (f.elastic - f.breakaway)),
+                never,
+            ),
+            // In an elastic stop, the stop's contact; else the stop ahead.
+            Mode::Stroking(_) if self.in_stop.is_some() => {
+                (state(Guard::RateZero), state(Guard::StopContact))
+            }
             Mode::Stroking(Direction::Compression) => {
                 (state(Guard::RateZero), state(Guard::BottomStop))
             }
@@ -83,6 +100,15 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 let margin = self.gear.tyre().contact_margin(y[X_L], y[V_L]);
                 if on_ground { margin } else { -margin }
             }
+            (Guard::StopContact, _) => match self.in_stop {
+                Some(stop) => self.gear.stops().contact_margin(
+                    stop,
+                    stroke,
+                    y.stroke_rate(),
+                    self.gear.stroke_limit(),
+                ),
+                None => f64::INFINITY,
+            },
             (Guard::Kink, _) => {
                 let tyre = if on_ground {
                     self.gear.tyre().kink_margin(self.tyre_segment, y[X_L])
@@ -105,9 +131,12 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     pub(super) fn slack(&self, guard: Guard) -> f64 {
         match guard {
             Guard::Breakout | Guard::Slip | Guard::Release => self.force_tol,
-            Guard::RateZero | Guard::TopStop | Guard::BottomStop | Guard::Contact | Guard::Kink => {
-                self.settings.atol
-            }
+            Guard::RateZero
+            | Guard::TopStop
+            | Guard::BottomStop
+            | Guard::Contact
+            | Guard::StopContact
+            | Guard::Kink => self.settings.atol,
             Guard::Never => 0.0,
         }
     }
@@ -132,7 +161,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// back (a wheel that touches and leaves within one step) is not missed.
     pub(super) fn earliest_crossing(
         &self,
-        step: &rk::Step<7>,
+        step: &rk::Step<8>,
         before: &Guards,
         after: &Guards,
         offsets: &[f64; SLOTS],

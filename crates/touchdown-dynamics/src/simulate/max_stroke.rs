@@ -42,10 +42,11 @@ impl MaxStroke {
     /// Observe the point `(t, x_u, x_l)` [s, m, m] in `mode`.
     pub(super) fn observe(&mut self, t: f64, x_u: f64, x_l: f64, mode: Mode) {
         // Rule 1: on the bottom stop the stroke is the limit, but `(x_l + S) - x_l` may miss
-        // `S` by an ulp either way; snapped, a later bottoming cannot displace the first.
+        // `S` by an ulp either way; snapped, a later bottoming cannot displace the first. (An
+        // elastic stop lets the stroke pass the limit by more: that is not snapped.)
         let stroke = x_u - x_l;
         let round_off = 4.0 * f64::EPSILON * (x_u.abs() + x_l.abs());
-        let stroke = if stroke >= self.limit - round_off {
+        let stroke = if (stroke - self.limit).abs() <= round_off {
             self.limit
         } else {
             stroke

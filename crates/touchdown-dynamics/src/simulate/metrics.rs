@@ -17,7 +17,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// force (zero of their rate along the flow).
     pub(super) fn observe_extrema(
         &mut self,
-        step: &rk::Step<7>,
+        step: &rk::Step<8>,
         f0: &Full,
         ev0: &Evaluation,
         ev1: &Evaluation,

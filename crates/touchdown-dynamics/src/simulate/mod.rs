@@ -27,7 +27,7 @@ use metrics::Tracker;
 
 /// Integrated state: the motion `[x_u, ẋ_u, x_l, ẋ_l]` and the energy integrals (valve
 /// dissipation, tyre work, work against lift), read by the names below.
-type Full = SVector<f64, 7>;
+type Full = SVector<f64, 8>;
 
 /// x_u, the sprung mass's displacement [m].
 const X_U: usize = 0;
@@ -43,6 +43,9 @@ const VALVE_WORK: usize = 4;
 const TYRE_WORK: usize = 5;
 /// `∫F_L ẋ_u dt`, the work done against lift [J].
 const LIFT_WORK: usize = 6;
+/// `∫F_stop ṡ dt`, the work done on elastic stops [J]: integrated, not error-controlled (its
+/// integrand is a function of the controlled motion).
+const STOP_WORK: usize = 7;
 
 /// The strut's stroke and rate from the integrated vector.
 trait Strut {
@@ -143,6 +146,8 @@ struct Driver<'a, G, D, T, L, C, F> {
     /// The segments of the tyre's and the valve's piecewise-smooth laws the motion is on.
     tyre_segment: usize,
     valve_segment: usize,
+    /// The elastic stop the strut is in contact with.
+    in_stop: Option<Stop>,
     /// The friction's work in the stroking phases closed so far [J].
     friction_work: f64,
     /// Where the stroking phase under way began: stroke [m] and gas energy [J].
@@ -158,9 +163,10 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             .touchdown_energy()
             .max(a.total_weight() * gear.stroke_limit());
         let mut atol = Full::repeat(settings.atol);
-        for i in 4..7 {
+        for i in VALVE_WORK..=LIFT_WORK {
             atol[i] = settings.atol * energy_scale;
         }
+        atol[STOP_WORK] = f64::INFINITY;
         let y0 = gear.initial_state();
         let mut y = Full::zeros();
         y.fixed_rows_mut::<4>(0).copy_from(&y0);
@@ -217,6 +223,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             valve_segment: gear.damper().stroke_segment(0.0, 0.0),
             friction_work: 0.0,
             friction_phase: None,
+            in_stop: None,
         }
     }
 
@@ -228,7 +235,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     fn evaluate(&self, mode: Mode, t: f64, y: &Full) -> Evaluation {
         let tau = self.applied_yield_stress(t, y);
         self.gear
-            .evaluate_on_ground(mode, self.on_ground, t, &Self::mech(y), tau)
+            .evaluate_in_contact(mode, self.on_ground, self.in_stop, t, &Self::mech(y), tau)
     }
 
     /// The full right-hand side in `mode`.
@@ -249,6 +256,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             valve_power,
             ev.forces.tyre * y[V_L],
             ev.forces.lift * y[V_U],
+            ev.forces.stop * rate,
         ]);
         (full, ev)
     }
@@ -388,7 +396,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
 
     /// One trial step in the current mode, with the evaluation at its end (the last stage is
     /// evaluated there, so its forces come for free).
-    fn step(&mut self, t0: f64, y0: &Full, f0: &Full, h: f64) -> (rk::Step<7>, Evaluation) {
+    fn step(&mut self, t0: f64, y0: &Full, f0: &Full, h: f64) -> (rk::Step<8>, Evaluation) {
         let mode = self.mode;
         let mut count = 0;
         let mut last = None;
@@ -424,8 +432,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             first_stroke_end: t.first_stroke.map(|fs| fs.time),
             energy_residual_max: t.residual_max.max(energy.residual.abs()),
             strut_force_peak: t.strut_force_peak.max(t.strut_force_max),
-            bottomed: self.impacts.iter().any(|i| i.stop == Stop::Bottom),
-            topped_out: self.impacts.iter().any(|i| i.stop == Stop::Top),
+            bottomed: self.events.iter().any(|e| e.kind == EventKind::Bottoming),
+            topped_out: self.events.iter().any(|e| e.kind == EventKind::TopOut),
         };
         let warnings = findings::warnings(
             &metrics,

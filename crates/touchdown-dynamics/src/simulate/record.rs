@@ -2,7 +2,9 @@
 
 use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
-use super::{Driver, Full, LIFT_WORK, Point, Strut, TYRE_WORK, V_L, V_U, VALVE_WORK, X_L, X_U};
+use super::{
+    Driver, Full, LIFT_WORK, Point, STOP_WORK, Strut, TYRE_WORK, V_L, V_U, VALVE_WORK, X_L, X_U,
+};
 use crate::gear::Evaluation;
 use crate::rk;
 use crate::{EnergyAccount, Row, Sample};
@@ -14,7 +16,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// sampled history, and the step's end point.
     pub(super) fn finish_step(
         &mut self,
-        step: &rk::Step<7>,
+        step: &rk::Step<8>,
         f0: &Full,
         ev0: &Evaluation,
         ev1: &Evaluation,
@@ -104,6 +106,10 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         let tyre_stored = self.gear.tyre().stored_energy(y[X_L]);
         let initial = a.touchdown_energy();
         let friction_work = self.friction_work_at(y);
+        let stop_stored =
+            self.gear
+                .stops()
+                .stored_energy(self.in_stop, y.stroke(), self.gear.stroke_limit());
         let total = kinetic
             + potential
             + gas
@@ -112,7 +118,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             + y[LIFT_WORK]
             + self.impact_loss
             + self.stick_loss
-            + friction_work;
+            + friction_work
+            + y[STOP_WORK];
         let scale = initial.max(a.total_weight() * self.gear.stroke_limit());
         EnergyAccount {
             initial_kinetic: initial,
@@ -126,6 +133,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             impact_loss: self.impact_loss,
             stick_loss: self.stick_loss,
             friction_work,
+            stop_stored,
+            stop_dissipation: y[STOP_WORK] - stop_stored,
             residual: (total - initial) / scale,
         }
     }

@@ -26,7 +26,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 self.push_event(EventKind::Rebound, ev)?;
             }
             Guard::Slip => {
-                let dir = Direction::of(ev.forces.locking - ev.forces.gas);
+                let dir = Direction::of(ev.forces.locking - ev.forces.elastic);
                 self.set_mode(Mode::Stroking(dir));
                 self.tracker.slip(dir);
                 self.push_event(EventKind::Slip(dir), ev)?;
@@ -36,7 +36,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 self.stick_loss += self.lock_velocities();
                 let compressing = was == Mode::Stroking(Direction::Compression);
                 let e = self.evaluate(Mode::Stuck, self.t, &self.y);
-                let load = e.forces.locking - e.forces.gas;
+                let load = e.forces.locking - e.forces.elastic;
                 if load.abs() <= e.forces.breakaway + self.force_tol && e.forces.breakaway > 0.0 {
                     if compressing {
                         let gas = self.gear.gas().energy(self.y.stroke());
@@ -55,6 +55,24 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                         self.push_event(EventKind::Reversal(dir), &e)?;
                     }
                 }
+            }
+            Guard::TopStop | Guard::BottomStop if self.gear.stops().is_elastic() => {
+                // Into an elastic stop: the strut strokes on into it, the stop pushing back. The
+                // first compression stroke ends on the stop, as on a rigid one.
+                let (kind, stop) = if guard == Guard::TopStop {
+                    (EventKind::TopOut, Stop::Top)
+                } else {
+                    self.end_first_stroke();
+                    (EventKind::Bottoming, Stop::Bottom)
+                };
+                self.in_stop = Some(stop);
+                let e = self.evaluate(self.mode, self.t, &self.y);
+                self.push_event(kind, &e)?;
+            }
+            Guard::StopContact => {
+                self.in_stop = None;
+                let e = self.evaluate(self.mode, self.t, &self.y);
+                self.push_event(EventKind::StopRelease, &e)?;
             }
             Guard::TopStop | Guard::BottomStop => {
                 let (kind, mode) = if guard == Guard::TopStop {
@@ -204,14 +222,14 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             let f = e.forces;
             let tol = self.force_tol;
             let next = match self.mode {
-                Mode::LockedTop if f.locking > f.gas + f.breakaway + tol => {
+                Mode::LockedTop if f.locking > f.elastic + f.breakaway + tol => {
                     Some((Mode::Stroking(Direction::Compression), EventKind::Breakout))
                 }
-                Mode::LockedBottom if f.locking < f.gas - f.breakaway - tol => {
+                Mode::LockedBottom if f.locking < f.elastic - f.breakaway - tol => {
                     Some((Mode::Stroking(Direction::Extension), EventKind::Rebound))
                 }
-                Mode::Stuck if (f.locking - f.gas).abs() > f.breakaway + tol => {
-                    let dir = Direction::of(f.locking - f.gas);
+                Mode::Stuck if (f.locking - f.elastic).abs() > f.breakaway + tol => {
+                    let dir = Direction::of(f.locking - f.elastic);
                     self.tracker.slip(dir);
                     Some((Mode::Stroking(dir), EventKind::Slip(dir)))
                 }

@@ -4,7 +4,7 @@
 
 use touchdown_control::{Actuated, Actuator, Constant, ForceTarget, Hook, Off};
 use touchdown_core::{Control, Damper, Lift, ParamError, Rheology, Tyre};
-use touchdown_dynamics::{Aircraft, Gear, Settings};
+use touchdown_dynamics::{Aircraft, Gear, Settings, Stops};
 use touchdown_friction::Coulomb;
 use touchdown_gas::Polytropic;
 use touchdown_lift::{ConstantLift, TableLift, TanhLift};
@@ -14,8 +14,8 @@ use touchdown_valve::{MeteringPin, MrValve, Orifice};
 
 use super::check::{Problem, Problems};
 use super::sections::{
-    ActuatorSpec, ControlSpec, DEFAULT_MAX_FIELD, FluidSpec, FrictionSpec, LiftSpec, Switching,
-    TyreSpec, ValveSpec,
+    ActuatorSpec, ControlSpec, DEFAULT_MAX_FIELD, FluidSpec, FrictionSpec, LiftSpec, StopsSpec,
+    Switching, TyreSpec, ValveSpec,
 };
 use super::{DynGear, Scenario};
 use crate::Error;
@@ -94,7 +94,15 @@ pub(super) fn gear(s: &Scenario) -> Result<DynGear, Error> {
             gas_coefficient,
         }) => Coulomb::new(force, gas_coefficient).map_err(refused("friction"))?,
     };
-    Ok(Gear::new(aircraft, gas, damper, tyre, lift, control).with_friction(friction))
+    let stops = match s.stops {
+        StopsSpec::Rigid {} => Stops::Rigid,
+        StopsSpec::Elastic { stiffness, damping } => {
+            Stops::elastic(stiffness, damping).map_err(refused("stops"))?
+        }
+    };
+    Ok(Gear::new(aircraft, gas, damper, tyre, lift, control)
+        .with_friction(friction)
+        .with_stops(stops))
 }
 
 fn gas_spring(s: &Scenario) -> Result<Polytropic, Error> {

@@ -67,6 +67,9 @@ pub struct Scenario {
     /// actuator for the other laws.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub actuator: Option<ActuatorSpec>,
+    /// `[stops]`; absent: rigid.
+    #[serde(default, skip_serializing_if = "is_rigid")]
+    pub stops: StopsSpec,
     /// `[friction]`; absent: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub friction: Option<FrictionSpec>,
@@ -75,6 +78,10 @@ pub struct Scenario {
     /// `[simulation]`.
     #[serde(default)]
     pub simulation: SimulationSpec,
+}
+
+fn is_rigid(stops: &StopsSpec) -> bool {
+    *stops == StopsSpec::Rigid {}
 }
 
 static DEFAULT: LazyLock<Result<Scenario, Error>> =

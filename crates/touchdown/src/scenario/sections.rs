@@ -376,6 +376,27 @@ pub enum FrictionSpec {
     },
 }
 
+/// `[stops]`: the ends of the stroke.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "model", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum StopsSpec {
+    /// Rigid stops: plastic impacts, the strut locks on them.
+    Rigid {},
+    /// Elastic stops beyond the ends: `k δ + c δ̇` while in contact.
+    Elastic {
+        /// Stiffness [N/m].
+        stiffness: f64,
+        /// Damping [N·s/m], only while in contact.
+        damping: f64,
+    },
+}
+
+impl Default for StopsSpec {
+    fn default() -> Self {
+        Self::Rigid {}
+    }
+}
+
 /// `[tyre]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "model", rename_all = "kebab-case", deny_unknown_fields)]

@@ -7,7 +7,7 @@ use super::check::{
     Checker, Problems, Value, between, finite_non_negative, non_negative, positive,
 };
 use super::sections::{
-    ActuatorSpec, ControlSpec, FluidSpec, FrictionSpec, LiftSpec, TyreSpec, ValveSpec,
+    ActuatorSpec, ControlSpec, FluidSpec, FrictionSpec, LiftSpec, StopsSpec, TyreSpec, ValveSpec,
 };
 
 /// The most history samples, or controller samples, one run may ask for.
@@ -44,6 +44,10 @@ pub fn validate(s: &Scenario) -> Result<(), Problems> {
             gas_coefficient,
             non_negative(1.0),
         );
+    }
+    if let StopsSpec::Elastic { stiffness, damping } = s.stops {
+        c.range("stops.stiffness", stiffness, between(1e3, 1e12));
+        c.range("stops.damping", damping, non_negative(1e9));
     }
     tyre(&mut c, &s.tyre);
     simulation(&mut c, s);
