@@ -219,12 +219,19 @@ fn refused(from: &str, to: &str, message: &str) {
 #[test]
 fn bad_input_of_every_kind_is_refused_cleanly() {
     let line = |n: usize, text: &str| format!("(line {n}: `{text}`)");
+    // The number of the default scenario's first line that starts with `start`.
+    let default = default_scenario();
+    let at = |start: &str| default.lines().position(|l| l.starts_with(start)).unwrap() + 1;
+    let end = default.lines().count();
     refused(
         "upper_mass = 1139.1 ",
         "upper_mass = = 1139.1",
         &format!(
             "aircraft.upper_mass: extra `=`, expected nothing {}",
-            line(6, "upper_mass = = 1139.1       # sprung mass m_u [kg]")
+            line(
+                at("upper_mass"),
+                "upper_mass = = 1139.1       # sprung mass m_u [kg]"
+            )
         ),
     );
     let fields = "expected one of `aircraft`, `lift`, `gas`, `valve`, `fluid`, `control`, \
@@ -234,13 +241,16 @@ fn bad_input_of_every_kind_is_refused_cleanly() {
         "\n[brakes]\ntorque = 1.0\n",
         &format!(
             "brakes: unknown field `brakes`, {fields} {}",
-            line(68, "[brakes]")
+            line(end + 2, "[brakes]")
         ),
     );
     refused(
         "[gas]",
         "[gaz]",
-        &format!("gaz: unknown field `gaz`, {fields} {}", line(17, "[gaz]")),
+        &format!(
+            "gaz: unknown field `gaz`, {fields} {}",
+            line(at("[gas]"), "[gaz]")
+        ),
     );
     refused(
         "[tyre]\n",
@@ -248,7 +258,7 @@ fn bad_input_of_every_kind_is_refused_cleanly() {
         &format!(
             "tyre.radius: unknown field `radius`, expected one of `stiffness`, `damping`, \
              `tension` in model \"linear\" {}",
-            line(54, "radius = 0.3")
+            line(at("[tyre]") + 1, "radius = 0.3")
         ),
     );
     refused(
@@ -257,7 +267,7 @@ fn bad_input_of_every_kind_is_refused_cleanly() {
         &format!(
             "tyre.tension: invalid type: integer `3`, expected a boolean {}",
             line(
-                57,
+                at("tension"),
                 "tension = 3            # true: the paper's unclamped force, which may pull the w…"
             )
         ),
@@ -267,7 +277,7 @@ fn bad_input_of_every_kind_is_refused_cleanly() {
         "# sink_speed",
         &format!(
             "aircraft.sink_speed: missing field `sink_speed` {}",
-            line(5, "[aircraft]")
+            line(at("[aircraft]"), "[aircraft]")
         ),
     );
     refused(
@@ -276,7 +286,7 @@ fn bad_input_of_every_kind_is_refused_cleanly() {
         &format!(
             "fluid.model: unknown variant `casson`, expected one of `newtonian`, `bingham`, \
              `herschel-bulkley` {}",
-            line(34, "model = \"casson\"")
+            line(at("[fluid]") + 1, "model = \"casson\"")
         ),
     );
     refused(
@@ -284,7 +294,7 @@ fn bad_input_of_every_kind_is_refused_cleanly() {
         "# gap",
         &format!(
             "valve.gap: missing field `gap` in model \"mr\" {}",
-            line(24, "[valve]")
+            line(at("[valve]"), "[valve]")
         ),
     );
     refused(
@@ -293,7 +303,7 @@ fn bad_input_of_every_kind_is_refused_cleanly() {
         &format!(
             "valve.density: unknown field `density`, expected one of `hydraulic_area`, \
              `inactive_length`, `active_length`, `gap`, `diameter` in model \"mr\" {}",
-            line(25, "density = 850.0")
+            line(at("[valve]") + 1, "density = 850.0")
         ),
     );
     let text = default_scenario();

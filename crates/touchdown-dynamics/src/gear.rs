@@ -531,3 +531,42 @@ fn sanitize(tau: f64) -> f64 {
         0.0
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Stiffness 1e3..1e12 N/m, damping 0..1e7 N·s/m, strokes -0.01..0.31 m of a 0.3 m
+        /// strut, rates ±10 m/s: in contact, the stop's force less the rate of its stored
+        /// energy is `c ṡ²` (its dissipation never negative); the bottom stop pushes the masses
+        /// apart and the top one pulls them together while the margin says they carry load;
+        /// the stored energy's derivative is the spring force; rigid stops exert nothing.
+        #[test]
+        fn stop_energy_bounds(k in 1e3..1e12_f64, c in 0.0..1e7_f64, s in -0.01..0.31_f64, v in -10.0..10.0_f64) {
+            let stops = Stops::elastic(k, c).unwrap();
+            let limit = 0.3;
+            for stop in [Stop::Bottom, Stop::Top] {
+                let (force, spring) = stops.force(Some(stop), s, v, limit);
+                let stored_rate = spring * v; // d/dt ½ k δ² = k δ δ̇ = spring · ṡ (either stop)
+                let dissipation = force * v - stored_rate;
+                prop_assert!(dissipation >= -1e-9 * (force * v).abs().max(1.0));
+                // The stored energy's rate is the spring force times the rate.
+                let h = 1e-9;
+                let numeric = (stops.stored_energy(Some(stop), s + h * v, limit)
+                    - stops.stored_energy(Some(stop), s - h * v, limit))
+                    / (2.0 * h);
+                prop_assert!((numeric - stored_rate).abs() <= 1e-5 * stored_rate.abs().max(1.0));
+                if stops.contact_margin(stop, s, v, limit) > 0.0 {
+                    match stop {
+                        Stop::Bottom => prop_assert!(force >= 0.0),
+                        Stop::Top => prop_assert!(force <= 0.0),
+                    }
+                }
+            }
+            let (force, spring) = Stops::Rigid.force(Some(Stop::Bottom), s, v, limit);
+            prop_assert!(force.abs() < f64::MIN_POSITIVE && spring.abs() < f64::MIN_POSITIVE);
+        }
+    }
+}
