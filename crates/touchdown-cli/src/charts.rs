@@ -92,13 +92,12 @@ const YIELD_STRESS: ChartSpec = ChartSpec {
 /// Points of the static gas-spring curve across the stroke, for the load-stroke diagram.
 const GAS_POINTS: usize = 200;
 
-/// The charts of one or several labelled runs of the scenario `name` whose gas spring's force
-/// is `gas_force` [N] at a stroke [m] up to `stroke` [m].
+/// The charts of one or several labelled runs of the scenario `name`, with the static curve of
+/// their gas spring `(force [N] at a stroke [m], total stroke [m])` when they share one.
 pub fn plots(
     name: &str,
     runs: &[(&str, &Simulation)],
-    gas_force: &dyn Fn(f64) -> f64,
-    stroke: f64,
+    gas: Option<(&dyn Fn(f64) -> f64, f64)>,
 ) -> Result<Vec<(String, String)>, Failure> {
     let single = runs.len() == 1;
     let varies = runs.iter().any(|(_, run)| {
@@ -143,7 +142,7 @@ pub fn plots(
                     });
                 }
             }
-            if !time_plot {
+            if let (false, Some((gas_force, stroke))) = (time_plot, gas) {
                 curves.push(Curve {
                     label: "static gas spring F_g(s)".to_string(),
                     points: (0..=GAS_POINTS)

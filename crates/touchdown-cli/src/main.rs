@@ -44,27 +44,50 @@ enum Command {
     Run {
         /// Scenario file (TOML); the embedded default scenario if omitted.
         scenario: Option<PathBuf>,
-        /// Output folder, replaced as a whole.
-        #[arg(long, default_value = "touchdown-out")]
-        out: PathBuf,
+        #[command(flatten)]
+        common: Common,
     },
-    /// The scenario with the field off (inactive) against the scenario as given, and against
-    /// every `--control` law: a table of each metric side by side (with the change from the
-    /// inactive strut when there are two), and overlaid plots.
+    /// With one scenario (or none: the default), the scenario with the field off (inactive)
+    /// against the scenario as given and every `--control` law; with several, the designs
+    /// side by side. A table of each metric (with the change from the first when there are
+    /// two), and overlaid plots.
     Compare {
-        /// Scenario file (TOML); the embedded default scenario if omitted.
-        scenario: Option<PathBuf>,
-        /// Output folder, replaced as a whole.
-        #[arg(long, default_value = "touchdown-out")]
-        out: PathBuf,
+        /// Scenario files (TOML); the embedded default scenario if none.
+        scenarios: Vec<PathBuf>,
+        #[command(flatten)]
+        common: Common,
         /// A further control law: the keys of a [control] table written inline, e.g.
         /// 'model = "skyhook", gain = 2e3', with an optional 'actuator = { ... }' of its own.
-        /// Repeat for several.
+        /// Repeat for several. With one scenario only.
         #[arg(long = "control", value_name = "KEYS")]
         controls: Vec<String>,
     },
     /// Print the default scenario as a commented TOML file to start from.
     Scenario,
+}
+
+/// What every simulating command takes.
+#[derive(clap::Args)]
+struct Common {
+    /// Output folder, replaced as a whole.
+    #[arg(long, default_value = "touchdown-out")]
+    out: PathBuf,
+    /// Override a key of the scenario, as section.key=value (the value in TOML; a bare word
+    /// is a string). Repeat for several.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
+    /// Write no plots.
+    #[arg(long)]
+    no_plots: bool,
+}
+
+impl Common {
+    fn overrides(&self) -> Result<Vec<touchdown::scenario::Override>, Failure> {
+        self.sets
+            .iter()
+            .map(|s| s.parse().map_err(Failure::from))
+            .collect()
+    }
 }
 
 /// A failure and the exit status it maps to.
@@ -74,6 +97,13 @@ struct Failure {
 }
 
 impl Failure {
+    fn input(message: impl Into<String>) -> Self {
+        Self {
+            message: message.into(),
+            status: 2,
+        }
+    }
+
     fn failed(message: impl Into<String>) -> Self {
         Self {
             message: message.into(),
@@ -103,12 +133,12 @@ impl From<OutputError> for Failure {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run { scenario, out } => run(scenario.as_deref(), &out),
+        Command::Run { scenario, common } => run(scenario.as_deref(), &common),
         Command::Compare {
-            scenario,
-            out,
+            scenarios,
+            common,
             controls,
-        } => compare(scenario.as_deref(), &out, &controls),
+        } => compare(&scenarios, &common, &controls),
         Command::Scenario => print(DEFAULT_SCENARIO),
     };
     match result {
@@ -132,11 +162,18 @@ fn print(text: &str) -> Result<(), Failure> {
     }
 }
 
-/// The scenario and a name for it.
-fn load(path: Option<&Path>) -> Result<(Scenario, String), Failure> {
+/// The scenario with `overrides`, and a name for it.
+fn load(
+    path: Option<&Path>,
+    overrides: &[touchdown::scenario::Override],
+) -> Result<(Scenario, String), Failure> {
     match path {
-        None => Ok((Scenario::embedded()?, "default".to_string())),
-        Some(p) => Ok((Scenario::load(p)?, p.display().to_string())),
+        None if overrides.is_empty() => Ok((Scenario::embedded()?, "default".to_string())),
+        None => Ok((
+            Scenario::from_toml_with(DEFAULT_SCENARIO, overrides)?,
+            "default".to_string(),
+        )),
+        Some(p) => Ok((Scenario::load_with(p, overrides)?, p.display().to_string())),
     }
 }
 
@@ -149,14 +186,19 @@ fn write_history(output: &Output, name: &str, run: &mut Simulation) -> Result<()
     Ok(())
 }
 
-fn run(path: Option<&Path>, out: &Path) -> Result<(), Failure> {
-    let (scenario, name) = load(path)?;
+fn run(path: Option<&Path>, common: &Common) -> Result<(), Failure> {
+    let out = common.out.as_path();
+    let (scenario, name) = load(path, &common.overrides()?)?;
     let output = Output::open(out)?;
     let mut sim = touchdown::simulate(&scenario)?;
     let summary = report::summary(&sim, &name, &scenario);
     output.write("summary.json", pretty(&summary)?.as_bytes())?;
     write_history(&output, "history.csv", &mut sim)?;
-    let plots = gear_plots(&scenario, &name, &[("", &sim)])?;
+    let plots = if common.no_plots {
+        Vec::new()
+    } else {
+        gear_plots(&[&scenario], &name, &[("", &sim)])?
+    };
     for (file, svg) in &plots {
         output.write(file, svg.as_bytes())?;
     }
@@ -195,29 +237,24 @@ fn warn(lines: &str) {
     let _ = std::io::stderr().write_all(lines.as_bytes());
 }
 
-fn compare(path: Option<&Path>, out: &Path, controls: &[String]) -> Result<(), Failure> {
-    let (scenario, name) = load(path)?;
-    let mut variants = vec![scenario.inactive(), scenario.clone()];
-    for text in controls {
-        let (control, actuator) = ControlSpec::from_inline(text)?;
-        variants.push(scenario.with_control(control, actuator));
-    }
+fn compare(paths: &[PathBuf], common: &Common, controls: &[String]) -> Result<(), Failure> {
+    let out = common.out.as_path();
+    let overrides = common.overrides()?;
+    let (name, variants, labels) = if paths.len() >= 2 {
+        if !controls.is_empty() {
+            return Err(Failure::input(
+                "--control compares laws on one scenario; give one scenario file, or none",
+            ));
+        }
+        designs(paths, &overrides)?
+    } else {
+        laws(paths.first().map(PathBuf::as_path), &overrides, controls)?
+    };
     // Build every variant before simulating any, so bad input fails fast.
     for v in &variants {
         v.gear()?;
     }
     let output = Output::open(out)?;
-    let labels: Vec<String> = variants
-        .iter()
-        .enumerate()
-        .map(|(i, v)| {
-            if i == 0 {
-                "inactive".to_string()
-            } else {
-                v.control_label()
-            }
-        })
-        .collect();
     // One landing at a time: each history goes to its file and only a thinned copy stays,
     // so memory does not grow with the number of laws.
     let mut runs = Vec::with_capacity(variants.len());
@@ -302,7 +339,12 @@ fn compare(path: Option<&Path>, out: &Path, controls: &[String]) -> Result<(), F
     output.write("compare.json", pretty(&document)?.as_bytes())?;
     let labelled: Vec<(&str, &Simulation)> =
         labels.iter().map(String::as_str).zip(runs.iter()).collect();
-    let plots = gear_plots(&scenario, &name, &labelled)?;
+    let plots = if common.no_plots {
+        Vec::new()
+    } else {
+        let scenarios: Vec<&Scenario> = variants.iter().collect();
+        gear_plots(&scenarios, &name, &labelled)?
+    };
     for (file, svg) in &plots {
         output.write(file, svg.as_bytes())?;
     }
@@ -322,16 +364,68 @@ fn compare(path: Option<&Path>, out: &Path, controls: &[String]) -> Result<(), F
     Ok(())
 }
 
-/// The plots of runs of `scenario`'s gear, with its static gas-spring curve.
+/// The plots of runs of `scenarios`, with their static gas-spring curve when they share one.
 fn gear_plots(
-    scenario: &Scenario,
+    scenarios: &[&Scenario],
     name: &str,
     runs: &[(&str, &Simulation)],
 ) -> Result<Vec<(String, String)>, Failure> {
     use touchdown::core::GasSpring;
-    let gear = scenario.gear()?;
+    let gear = scenarios[0].gear()?;
     let gas = |s: f64| gear.gas().force(s);
-    plots(name, runs, &gas, gear.stroke_limit())
+    let shared = scenarios.iter().all(|s| s.gas == scenarios[0].gas);
+    let curve: Option<(&dyn Fn(f64) -> f64, f64)> =
+        shared.then_some((&gas as &dyn Fn(f64) -> f64, gear.stroke_limit()));
+    plots(name, runs, curve)
+}
+
+/// The laws compared on one scenario: inactive, as given, and each `--control` law.
+fn laws(
+    path: Option<&Path>,
+    overrides: &[touchdown::scenario::Override],
+    controls: &[String],
+) -> Result<(String, Vec<Scenario>, Vec<String>), Failure> {
+    let (scenario, name) = load(path, overrides)?;
+    let mut variants = vec![scenario.inactive(), scenario.clone()];
+    for text in controls {
+        let (control, actuator) = ControlSpec::from_inline(text)?;
+        variants.push(scenario.with_control(control, actuator));
+    }
+    let labels = variants
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            if i == 0 {
+                "inactive".to_string()
+            } else {
+                v.control_label()
+            }
+        })
+        .collect();
+    Ok((name, variants, labels))
+}
+
+/// Designs side by side: each file as given, labelled by its name.
+fn designs(
+    paths: &[PathBuf],
+    overrides: &[touchdown::scenario::Override],
+) -> Result<(String, Vec<Scenario>, Vec<String>), Failure> {
+    let mut variants = Vec::new();
+    let mut labels: Vec<String> = Vec::new();
+    for p in paths {
+        variants.push(load(Some(p), overrides)?.0);
+        let stem = p.file_stem().map_or_else(
+            || p.display().to_string(),
+            |s| s.to_string_lossy().into_owned(),
+        );
+        let label = if labels.contains(&stem) {
+            p.display().to_string()
+        } else {
+            stem
+        };
+        labels.push(label);
+    }
+    Ok((labels.join(" vs "), variants, labels))
 }
 
 fn pretty(v: &serde_json::Value) -> Result<String, Failure> {

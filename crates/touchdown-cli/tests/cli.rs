@@ -928,3 +928,103 @@ fn the_history_names_each_event_once_and_repeats_no_row() {
     }
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn overrides_and_no_plots_change_the_run_as_a_file_would() {
+    let dir = scratch("set");
+    let out = dir.join("set");
+    let o = touchdown(&[
+        "run",
+        "--set",
+        "aircraft.sink_speed=2.5",
+        "--set",
+        "friction={ model = \"coulomb\", force = 800.0 }",
+        "--no-plots",
+        "--out",
+        s(&out),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let names: Vec<String> = snapshot(&out).into_keys().collect();
+    assert_eq!(names, [".touchdown-output", "history.csv", "summary.json"]);
+    // The same as the file with those keys.
+    let text = default_scenario()
+        .replacen("sink_speed = 3.2 ", "sink_speed = 2.5 ", 1)
+        .replacen(
+            "[tyre]",
+            "[friction]\nmodel = \"coulomb\"\nforce = 800.0\n\n[tyre]",
+            1,
+        );
+    let file = dir.join("edited.toml");
+    std::fs::write(&file, text).unwrap();
+    let by_file = dir.join("file");
+    assert!(
+        touchdown(&["run", s(&file), "--out", s(&by_file)])
+            .status
+            .success()
+    );
+    let (a, b) = (
+        read_json(&out.join("summary.json")),
+        read_json(&by_file.join("summary.json")),
+    );
+    for key in ["stroke_max", "strut_force_peak", "efficiency"] {
+        assert_eq!(a[key], b[key], "{key}");
+    }
+    assert_eq!(a["parameters"], b["parameters"]);
+    // A bad override names its key.
+    let o = touchdown(&[
+        "run",
+        "--set",
+        "aircraft.sink_speed=-1",
+        "--out",
+        s(&dir.join("x")),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        String::from_utf8_lossy(&o.stderr),
+        "touchdown: invalid aircraft.sink_speed: -1 is below the least value 0\n"
+    );
+    let o = touchdown(&["run", "--set", "sink_speed", "--out", s(&dir.join("x"))]);
+    assert_eq!(
+        String::from_utf8_lossy(&o.stderr),
+        "touchdown: --set: give section.key=value, got \"sink_speed\"\n"
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn compare_takes_several_designs_side_by_side() {
+    let dir = scratch("designs");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let (a, b) = (
+        root.join("reference-50kpa.toml"),
+        root.join("reference-orifice.toml"),
+    );
+    let out = dir.join("cmp");
+    let o = touchdown(&["compare", s(&a), s(&b), "--out", s(&out)]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        stdout.starts_with("touchdown compare: reference-50kpa vs reference-orifice\n"),
+        "{stdout}"
+    );
+    let c = read_json(&out.join("compare.json"));
+    let runs = c["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    assert_eq!(runs[0]["label"], "reference-50kpa");
+    assert_eq!(runs[1]["parameters"]["valve"]["model"], "orifice");
+    let o = touchdown(&[
+        "compare",
+        s(&a),
+        s(&b),
+        "--control",
+        "model = \"off\"",
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        String::from_utf8_lossy(&o.stderr),
+        "touchdown: --control compares laws on one scenario; give one scenario file, or none\n"
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}

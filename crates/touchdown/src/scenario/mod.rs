@@ -9,6 +9,7 @@
 
 mod build;
 mod check;
+mod overrides;
 mod parse;
 pub mod sections;
 mod validate;
@@ -23,6 +24,7 @@ use touchdown_gas::Polytropic;
 
 pub use build::ScenarioTyre;
 pub use check::{Problem, Problems, Value};
+pub use overrides::Override;
 pub use parse::{MAX_FILE_BYTES, from_toml, read};
 pub use sections::*;
 pub use validate::{MAX_ATOL_PER_STROKE, MAX_EVENTS, MAX_SAMPLES, MAX_STEPS, MAX_TABLE_LEN};
@@ -104,6 +106,17 @@ impl Scenario {
     /// Read and parse a scenario file (a regular file of at most [`MAX_FILE_BYTES`]).
     pub fn load(path: &std::path::Path) -> Result<Self, Error> {
         Self::from_toml(&read(path)?).map_err(|e| e.in_file(path))
+    }
+
+    /// [`Scenario::from_toml`] with `overrides` of its keys applied first. An error after
+    /// overrides quotes the overridden document.
+    pub fn from_toml_with(text: &str, overrides: &[Override]) -> Result<Self, Error> {
+        Self::from_toml(&overrides::applied(text, overrides)?)
+    }
+
+    /// [`Scenario::load`] with `overrides` applied.
+    pub fn load_with(path: &std::path::Path, overrides: &[Override]) -> Result<Self, Error> {
+        Self::from_toml_with(&read(path)?, overrides).map_err(|e| e.in_file(path))
     }
 
     /// Check every value against its range and the rules between sections, reporting all
