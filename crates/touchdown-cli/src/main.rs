@@ -9,6 +9,9 @@ mod charts;
 mod output;
 mod plot;
 mod report;
+mod slurm;
+mod study_plots;
+mod sweep;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -61,6 +64,39 @@ enum Command {
         /// Repeat for several. With one scenario only.
         #[arg(long = "control", value_name = "KEYS")]
         controls: Vec<String>,
+    },
+    /// Run a design study: every landing of STUDY.toml's axes, in parallel, into results.csv
+    /// (one row per landing, in index order), study.json and plots.
+    Sweep {
+        /// The study file (TOML).
+        study: PathBuf,
+        #[command(flatten)]
+        common: Common,
+        /// Run only shard K of N (a contiguous range of the indices), as K/N.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// Continue a killed run of the same study (and shard) from its last complete row.
+        #[arg(long)]
+        resume: bool,
+        /// No progress on stderr.
+        #[arg(long)]
+        quiet: bool,
+        /// Write DIR/submit.sh, a Slurm job array of N shards and a merge that waits for them,
+        /// instead of running the study here.
+        #[arg(long, value_name = "N")]
+        slurm: Option<u64>,
+        /// With --slurm: also submit it (runs DIR/submit.sh, which calls sbatch).
+        #[arg(long, requires = "slurm")]
+        submit: bool,
+    },
+    /// Merge the shards of one study (folders written by `sweep --shard`) into OUT: the
+    /// results one unsharded run writes.
+    Merge {
+        /// The output folder, replaced as a whole.
+        out: PathBuf,
+        /// The shards' folders.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
     },
     /// Print the default scenario as a commented TOML file to start from.
     Scenario,
@@ -139,6 +175,30 @@ fn main() -> ExitCode {
             common,
             controls,
         } => compare(&scenarios, &common, &controls),
+        Command::Sweep {
+            study,
+            common,
+            shard,
+            resume,
+            quiet,
+            slurm,
+            submit,
+        } => match slurm {
+            Some(n) => slurm::write(&study, &common, n, submit),
+            None => common.overrides().and_then(|overrides| {
+                let shard = shard.as_deref().map(sweep::parse_shard).transpose()?;
+                sweep::sweep(&sweep::SweepArgs {
+                    study: &study,
+                    out: &common.out,
+                    overrides: &overrides,
+                    shard,
+                    resume,
+                    quiet,
+                    no_plots: common.no_plots,
+                })
+            }),
+        },
+        Command::Merge { out, shards } => sweep::merge(&out, &shards),
         Command::Scenario => print(DEFAULT_SCENARIO),
     };
     match result {

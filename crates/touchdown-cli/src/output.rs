@@ -6,7 +6,8 @@
 //!
 //! A lock file beside the folder (`.NAME.lock`, an exclusive `flock`) makes one command at a
 //! time the writer of `NAME`; a second fails at once. Staging folders a killed command left
-//! (`.NAME.staging-*`) are removed by the next command that takes the lock. A folder is only
+//! (`.NAME.staging-*`) are removed by the next command that takes the lock, except the fixed
+//! `.NAME.staging-resumable` of a study the next command asks to resume. A folder is only
 //! replaced if touchdown wrote it (it holds [`MARKER`]) or it is empty, so pointing `--out`
 //! at a folder of other files cannot delete them.
 
@@ -42,6 +43,8 @@ pub struct Output {
     target: PathBuf,
     staging: PathBuf,
     committed: bool,
+    /// A resumable command's staging survives a failure, to be resumed.
+    keep_on_failure: bool,
     // Held until the command ends; the lock goes with the handle.
     _lock: File,
 }
@@ -49,6 +52,35 @@ pub struct Output {
 impl Output {
     /// Lock `target`, clear staging left by killed commands, and start a new staging folder.
     pub fn open(target: &Path) -> Result<Self, OutputError> {
+        Self::open_staging(target, None)
+    }
+
+    /// [`Output::open`] for a command that can resume: its staging folder has a fixed name,
+    /// kept (not cleared) when `resume` is asked for, so a killed run's files can be continued.
+    pub fn open_resumable(target: &Path, resume: bool) -> Result<Self, OutputError> {
+        Self::open_staging(target, Some(resume))
+    }
+
+    /// The staging folder (for a resumable command, what a killed run left in it).
+    pub fn staging(&self) -> &Path {
+        &self.staging
+    }
+
+    /// Open `name` in the staging folder to append to it, as it was left.
+    pub fn append(&self, name: &str) -> Result<StagedFile, OutputError> {
+        let path = self.staging.join(name);
+        let file = File::options()
+            .append(true)
+            .create(true)
+            .open(&path)
+            .map_err(|e| self.write_error(name, &e))?;
+        Ok(StagedFile {
+            name: name.to_string(),
+            writer: BufWriter::new(file),
+        })
+    }
+
+    fn open_staging(target: &Path, resumable: Option<bool>) -> Result<Self, OutputError> {
         let name = target
             .file_name()
             .and_then(|n| n.to_str())
@@ -97,20 +129,35 @@ impl Output {
             )));
         }
         let prefix = format!(".{name}.staging-");
+        let kept = parent.join(format!("{prefix}resumable"));
         if let Ok(entries) = fs::read_dir(&parent) {
             for entry in entries.flatten() {
-                if entry.file_name().to_string_lossy().starts_with(&prefix) {
+                let resumed = resumable == Some(true) && entry.path() == kept;
+                if entry.file_name().to_string_lossy().starts_with(&prefix) && !resumed {
                     let _ = fs::remove_dir_all(entry.path());
                 }
             }
         }
-        let staging = parent.join(format!("{prefix}{}", std::process::id()));
+        let staging = match resumable {
+            Some(_) => kept,
+            None => parent.join(format!("{prefix}{}", std::process::id())),
+        };
+        if staging.is_dir() {
+            return Ok(Self {
+                target: target.to_path_buf(),
+                staging,
+                committed: false,
+                keep_on_failure: true,
+                _lock: lock,
+            });
+        }
         fs::create_dir(&staging)
             .map_err(|e| input(format!("cannot write beside {}: {e}", target.display())))?;
         Ok(Self {
             target: target.to_path_buf(),
             staging,
             committed: false,
+            keep_on_failure: resumable.is_some(),
             _lock: lock,
         })
     }
@@ -181,7 +228,7 @@ impl Output {
 
 impl Drop for Output {
     fn drop(&mut self) {
-        if !self.committed {
+        if !self.committed && !self.keep_on_failure {
             let _ = fs::remove_dir_all(&self.staging);
         }
     }

@@ -33,8 +33,10 @@ pub use touchdown_tyre as tyre;
 pub use touchdown_valve as valve;
 
 pub mod scenario;
+pub mod study;
 
 pub use scenario::{DEFAULT_SCENARIO, DynGear, Scenario};
+pub use study::Study;
 pub use touchdown_dynamics::Simulation;
 
 /// Everything that can go wrong between a scenario file and a result.

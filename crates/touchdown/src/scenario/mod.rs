@@ -25,6 +25,7 @@ use touchdown_gas::Polytropic;
 pub use build::ScenarioTyre;
 pub use check::{Problem, Problems, Value};
 pub use overrides::Override;
+pub(crate) use overrides::applied as overrides_applied;
 pub use parse::{MAX_FILE_BYTES, from_toml, read};
 pub use sections::*;
 pub use validate::{MAX_ATOL_PER_STROKE, MAX_EVENTS, MAX_SAMPLES, MAX_STEPS, MAX_TABLE_LEN};

@@ -1,0 +1,104 @@
+//! `touchdown sweep --slurm N`: the scripts that run a study on a Slurm cluster as an ordinary
+//! job array of N shards (requeue allowed, logs appended, each shard resuming what a requeued
+//! attempt left) and a merge job that starts when every shard has succeeded.
+
+use std::path::Path;
+
+use crate::{Common, Failure, print};
+
+/// A path as the scripts name it: absolute, single-quoted for the shell.
+fn quoted(path: &Path) -> Result<String, Failure> {
+    let absolute = std::path::absolute(path)
+        .map_err(|e| Failure::input(format!("cannot resolve {}: {e}", path.display())))?;
+    let text = absolute.display().to_string();
+    Ok(format!("'{}'", text.replace('\'', "'\\''")))
+}
+
+/// Write DIR/shard.sh, DIR/merge.sh and DIR/submit.sh for `study` in `n` shards; run
+/// submit.sh too when `submit`.
+pub fn write(study: &Path, common: &Common, n: u64, submit: bool) -> Result<(), Failure> {
+    if n == 0 {
+        return Err(Failure::input(
+            "--slurm takes the number of shards, 1 or more",
+        ));
+    }
+    // The study must parse here, before anything is queued.
+    touchdown::Study::load(study, &common.overrides()?)?;
+    let dir = &common.out;
+    std::fs::create_dir_all(dir.join("logs"))
+        .map_err(|e| Failure::input(format!("cannot create {}: {e}", dir.display())))?;
+    let exe = std::env::current_exe()
+        .map_err(|e| Failure::failed(format!("cannot find the touchdown executable: {e}")))?;
+    let (exe, study_q, dir_q) = (quoted(&exe)?, quoted(study)?, quoted(dir)?);
+    let sets: String = common
+        .sets
+        .iter()
+        .map(|s| format!(" --set '{}'", s.replace('\'', "'\\''")))
+        .collect();
+    let shard = format!(
+        "#!/usr/bin/env bash\n\
+         # One shard of the study: Slurm's array index picks it. A requeued attempt resumes what\n\
+         # the previous one left, so its rows equal an uninterrupted run's.\n\
+         #SBATCH --job-name=touchdown-sweep\n\
+         #SBATCH --array=0-{last}\n\
+         #SBATCH --requeue\n\
+         #SBATCH --open-mode=append\n\
+         #SBATCH --output={dir}/logs/shard-%a.log\n\
+         set -euo pipefail\n\
+         exec {exe} sweep {study_q}{sets} --shard \"$SLURM_ARRAY_TASK_ID/{n}\" --resume --quiet \\\n    --no-plots --out {dir_q}/shards/\"$SLURM_ARRAY_TASK_ID\"\n",
+        last = n - 1,
+        dir = dir.display(),
+    );
+    let merge = format!(
+        "#!/usr/bin/env bash\n\
+         # Merge the shards into results/, byte for byte the unsharded study's results.csv.\n\
+         #SBATCH --job-name=touchdown-merge\n\
+         #SBATCH --open-mode=append\n\
+         #SBATCH --output={dir}/logs/merge.log\n\
+         set -euo pipefail\n\
+         shards=()\n\
+         for k in $(seq 0 {last}); do shards+=({dir_q}/shards/\"$k\"); done\n\
+         exec {exe} merge {dir_q}/results \"${{shards[@]}}\"\n",
+        last = n - 1,
+        dir = dir.display(),
+    );
+    let submit_sh = format!(
+        "#!/usr/bin/env bash\n\
+         # Submit the shards as a job array, and the merge to run once all of them succeeded.\n\
+         # To rerun failed shards only: sbatch --array=3,7 {dir}/shard.sh, then sbatch {dir}/merge.sh.\n\
+         set -euo pipefail\n\
+         array=$(sbatch --parsable {dir_q}/shard.sh)\n\
+         array=${{array%%;*}}\n\
+         merge=$(sbatch --parsable --dependency=afterok:\"$array\" {dir_q}/merge.sh)\n\
+         echo \"submitted the shards as job $array and the merge as job ${{merge%%;*}}\"\n",
+        dir = dir.display(),
+    );
+    for (name, text) in [
+        ("shard.sh", shard),
+        ("merge.sh", merge),
+        ("submit.sh", submit_sh),
+    ] {
+        let path = dir.join(name);
+        std::fs::write(&path, text)
+            .map_err(|e| Failure::input(format!("cannot write {}: {e}", path.display())))?;
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let _ = std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755));
+        }
+    }
+    print(&format!(
+        "touchdown sweep: wrote {0}/submit.sh ({n} shards); run `bash {0}/submit.sh` on the cluster\n",
+        dir.display()
+    ))?;
+    if submit {
+        let status = std::process::Command::new("bash")
+            .arg(dir.join("submit.sh"))
+            .status()
+            .map_err(|e| Failure::failed(format!("cannot run submit.sh: {e}")))?;
+        if !status.success() {
+            return Err(Failure::failed(format!("submit.sh failed ({status})")));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,422 @@
+//! Design studies: a base scenario and axes of its keys, sampled as a grid, side by side
+//! (zip) or by latin hypercube, each point one landing. A point is a pure function of the
+//! study and its index, so any subset of the indices (a shard) can run anywhere and the rows
+//! merge into the file one process would write.
+
+use std::path::{Path, PathBuf};
+
+use rand::SeedableRng;
+use rand::seq::SliceRandom;
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use crate::scenario::{DEFAULT_SCENARIO, Override, from_toml, read};
+use crate::{Error, Scenario, Simulation};
+
+/// The most landings one study may ask for.
+pub const MAX_POINTS: u64 = 100_000_000;
+
+/// How the axes combine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Sampling {
+    /// Every combination, the first axis outermost.
+    Grid,
+    /// The axes side by side: point i takes value i of each.
+    Zip,
+    /// `count` points, each axis's range cut into `count` strata hit once each, in an order
+    /// drawn from `seed`.
+    LatinHypercube,
+}
+
+/// How an axis is spaced between its ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Scale {
+    /// Evenly.
+    #[default]
+    Linear,
+    /// Evenly in the logarithm (both ends positive).
+    Log,
+}
+
+/// One axis: a scenario key and its values (listed, or spaced between two ends).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Axis {
+    /// The dotted scenario key, as `aircraft.sink_speed`.
+    pub key: String,
+    /// The values, listed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub values: Option<Vec<f64>>,
+    /// The first end.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<f64>,
+    /// The last end.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stop: Option<f64>,
+    /// How many values from start to stop (not for latin-hypercube, where the study's count
+    /// sets it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub count: Option<u64>,
+    /// The spacing.
+    #[serde(default)]
+    pub scale: Scale,
+}
+
+/// A study file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudySpec {
+    /// The base scenario file, relative to the study file; absent: the embedded default.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scenario: Option<PathBuf>,
+    /// How the axes combine.
+    pub sampling: Sampling,
+    /// latin-hypercube: the number of points.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub count: Option<u64>,
+    /// latin-hypercube: the seed of its order.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    /// The axes, one `[[axis]]` each.
+    #[serde(rename = "axis")]
+    pub axes: Vec<Axis>,
+}
+
+/// A study ready to run: its spec, the base scenario's text, and every axis's values.
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// The study as parsed.
+    pub spec: StudySpec,
+    /// The base scenario's TOML.
+    base_text: String,
+    /// The base scenario as a table, for overrides.
+    base: toml::Table,
+    /// Each axis's values (latin-hypercube: its strata's points, in their drawn order).
+    values: Vec<Vec<f64>>,
+    /// The number of points.
+    points: u64,
+    /// SHA-256 of the study and of the base scenario, in hex.
+    hash: String,
+}
+
+fn bad(key: impl Into<String>, message: impl Into<String>) -> Error {
+    Error::Syntax {
+        key: key.into(),
+        message: message.into(),
+    }
+}
+
+impl Study {
+    /// Read a study file (its `scenario` relative to it), the base scenario's keys set by
+    /// `overrides`.
+    pub fn load(path: &Path, overrides: &[Override]) -> Result<Self, Error> {
+        let text = read(path)?;
+        let spec: StudySpec = from_toml(&text).map_err(|e| e.in_file(path))?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        Self::with_overrides(spec, Some(dir), overrides).map_err(|e| e.in_file(path))
+    }
+
+    /// A study from its spec; a relative `scenario` is read from `dir`.
+    pub fn new(spec: StudySpec, dir: Option<&Path>) -> Result<Self, Error> {
+        Self::with_overrides(spec, dir, &[])
+    }
+
+    /// [`Study::new`] with the base scenario's keys set by `overrides`.
+    pub fn with_overrides(
+        spec: StudySpec,
+        dir: Option<&Path>,
+        overrides: &[Override],
+    ) -> Result<Self, Error> {
+        let base_text = match &spec.scenario {
+            None => DEFAULT_SCENARIO.to_string(),
+            Some(p) => {
+                let full = match dir {
+                    Some(d) if p.is_relative() => d.join(p),
+                    _ => p.clone(),
+                };
+                read(&full)?
+            }
+        };
+        let base_text = crate::scenario::overrides_applied(&base_text, overrides)?;
+        Scenario::from_toml(&base_text).map_err(|e| bad("scenario", e.to_string()))?;
+        let base: toml::Table = from_toml(&base_text)?;
+        if spec.axes.is_empty() {
+            return Err(bad("axis", "a study needs at least one [[axis]]"));
+        }
+        let lhs = spec.sampling == Sampling::LatinHypercube;
+        let count = match (lhs, spec.count, spec.seed) {
+            (true, Some(n), Some(_)) if (1..=MAX_POINTS).contains(&n) => Some(n),
+            (true, Some(n), Some(_)) => {
+                return Err(bad("count", format!("{n} is outside 1..={MAX_POINTS}")));
+            }
+            (true, _, _) => return Err(bad("sampling", "latin-hypercube needs count and seed")),
+            (false, None, None) => None,
+            (false, ..) => return Err(bad("count", "count and seed go with latin-hypercube")),
+        };
+        let mut values = Vec::new();
+        for (i, axis) in spec.axes.iter().enumerate() {
+            let key = format!("axis[{i}]");
+            format!("{}=0", axis.key).parse::<Override>().map_err(|_| {
+                bad(
+                    format!("{key}.key"),
+                    format!("{:?} is not a dotted key", axis.key),
+                )
+            })?;
+            if spec.axes[..i].iter().any(|a| a.key == axis.key) {
+                return Err(bad(
+                    format!("{key}.key"),
+                    format!("{} is on two axes", axis.key),
+                ));
+            }
+            values.push(axis_values(axis, &key, count)?);
+        }
+        let points = match spec.sampling {
+            Sampling::Grid => values
+                .iter()
+                .try_fold(1_u64, |n, v| n.checked_mul(v.len() as u64))
+                .filter(|&n| n <= MAX_POINTS)
+                .ok_or_else(|| bad("axis", format!("more than {MAX_POINTS} points")))?,
+            Sampling::Zip => {
+                let n = values[0].len();
+                if let Some(i) = values.iter().position(|v| v.len() != n) {
+                    return Err(bad(
+                        format!("axis[{i}]"),
+                        format!(
+                            "{} values beside {n}: zip takes axes of one length",
+                            values[i].len()
+                        ),
+                    ));
+                }
+                n as u64
+            }
+            Sampling::LatinHypercube => {
+                let n = count.unwrap_or(1);
+                let seed = spec.seed.unwrap_or(0);
+                for (i, v) in values.iter_mut().enumerate() {
+                    // A stream of its own per axis: adding an axis does not reorder the others.
+                    let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(
+                        seed ^ (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15),
+                    );
+                    v.shuffle(&mut rng);
+                }
+                n
+            }
+        };
+        let hash = {
+            let mut h = Sha256::new();
+            h.update(toml::to_string(&spec).unwrap_or_default().as_bytes());
+            h.update([0]);
+            h.update(base_text.as_bytes());
+            h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+        };
+        Ok(Self {
+            spec,
+            base_text,
+            base,
+            values,
+            points,
+            hash,
+        })
+    }
+
+    /// The number of landings.
+    pub fn len(&self) -> u64 {
+        self.points
+    }
+
+    /// Whether the study has no landing (never: an axis has a value at least).
+    pub fn is_empty(&self) -> bool {
+        self.points == 0
+    }
+
+    /// SHA-256 of the study and its base scenario, in hex: shards of one study share it.
+    pub fn hash(&self) -> &str {
+        &self.hash
+    }
+
+    /// The base scenario's TOML.
+    pub fn base_text(&self) -> &str {
+        &self.base_text
+    }
+
+    /// The axes' keys.
+    pub fn keys(&self) -> Vec<&str> {
+        self.spec.axes.iter().map(|a| a.key.as_str()).collect()
+    }
+
+    /// The axis values of point `index` (< [`Study::len`]).
+    pub fn point(&self, index: u64) -> Vec<f64> {
+        match self.spec.sampling {
+            Sampling::Grid => {
+                let mut rest = index;
+                let mut out = vec![0.0; self.values.len()];
+                for (slot, v) in out.iter_mut().zip(&self.values).rev() {
+                    let n = v.len() as u64;
+                    *slot = v[(rest % n) as usize];
+                    rest /= n;
+                }
+                out
+            }
+            Sampling::Zip | Sampling::LatinHypercube => self
+                .values
+                .iter()
+                .map(|v| v[(index as usize).min(v.len() - 1)])
+                .collect(),
+        }
+    }
+
+    /// The scenario of point `index`: the base with each axis's key set.
+    pub fn scenario(&self, index: u64) -> Result<Scenario, Error> {
+        let mut table = self.base.clone();
+        for (axis, value) in self.spec.axes.iter().zip(self.point(index)) {
+            let o = Override {
+                key: axis.key.clone(),
+                value: format!("{value:?}"),
+            };
+            o.apply(&mut table)?;
+        }
+        let scenario: Scenario = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| bad("scenario", e.message().trim().to_string()))?;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// Run point `index`.
+    pub fn run(&self, index: u64) -> Result<Simulation, Error> {
+        crate::simulate(&self.scenario(index)?)
+    }
+}
+
+/// An axis's values: listed, or `count` from start to stop (for latin-hypercube, one point in
+/// each of `lhs_count` strata).
+fn axis_values(axis: &Axis, key: &str, lhs_count: Option<u64>) -> Result<Vec<f64>, Error> {
+    let finite = |name: &str, v: f64| {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(bad(
+                format!("{key}.{name}"),
+                format!("{v} is not a finite number"),
+            ))
+        }
+    };
+    if let Some(values) = &axis.values {
+        if axis.start.is_some() || axis.stop.is_some() || axis.count.is_some() {
+            return Err(bad(key, "give values, or start, stop and count, not both"));
+        }
+        if lhs_count.is_some() {
+            return Err(bad(
+                format!("{key}.values"),
+                "latin-hypercube samples ranges: give start and stop",
+            ));
+        }
+        if values.is_empty() {
+            return Err(bad(format!("{key}.values"), "an axis needs a value"));
+        }
+        for &v in values {
+            finite("values", v)?;
+        }
+        return Ok(values.clone());
+    }
+    let (Some(start), Some(stop)) = (axis.start, axis.stop) else {
+        return Err(bad(key, "give values, or start and stop"));
+    };
+    let (start, stop) = (finite("start", start)?, finite("stop", stop)?);
+    if axis.scale == Scale::Log && !(start > 0.0 && stop > 0.0) {
+        return Err(bad(
+            format!("{key}.scale"),
+            "a log axis needs positive ends",
+        ));
+    }
+    let at = |u: f64| match axis.scale {
+        Scale::Linear => start + (stop - start) * u,
+        Scale::Log => (start.ln() + (stop.ln() - start.ln()) * u).exp(),
+    };
+    match (lhs_count, axis.count) {
+        (Some(_), Some(_)) => Err(bad(
+            format!("{key}.count"),
+            "the study's count sets a latin-hypercube axis",
+        )),
+        (Some(n), None) => Ok((0..n).map(|i| at((i as f64 + 0.5) / n as f64)).collect()),
+        (None, None) => Err(bad(format!("{key}.count"), "start and stop need a count")),
+        (None, Some(0)) => Err(bad(format!("{key}.count"), "0 values: give 1 or more")),
+        (None, Some(1)) => Ok(vec![start]),
+        (None, Some(n)) if n <= MAX_POINTS => {
+            Ok((0..n).map(|i| at(i as f64 / (n - 1) as f64)).collect())
+        }
+        (None, Some(n)) => Err(bad(
+            format!("{key}.count"),
+            format!("{n} values is too many"),
+        )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn study(text: &str) -> Result<Study, Error> {
+        Study::new(from_toml(text)?, None)
+    }
+
+    #[test]
+    fn a_grid_runs_the_first_axis_outermost() {
+        let s = study(
+            "sampling = \"grid\"\n[[axis]]\nkey = \"aircraft.sink_speed\"\nvalues = [1.0, 2.0]\n\
+             [[axis]]\nkey = \"control.yield_stress\"\nstart = 0.0\nstop = 50e3\ncount = 3\n",
+        )
+        .unwrap();
+        assert_eq!(s.len(), 6);
+        assert_eq!(s.point(0), [1.0, 0.0]);
+        assert_eq!(s.point(2), [1.0, 50e3]);
+        assert_eq!(s.point(4), [2.0, 25e3]);
+        let scenario = s.scenario(4).unwrap();
+        assert!((scenario.aircraft.sink_speed - 2.0).abs() < f64::EPSILON);
+    }
+
+    #[test]
+    fn a_latin_hypercube_hits_each_stratum_once_and_is_reproducible() {
+        let text = "sampling = \"latin-hypercube\"\ncount = 10\nseed = 7\n[[axis]]\n\
+                    key = \"aircraft.sink_speed\"\nstart = 1.0\nstop = 3.0\n[[axis]]\n\
+                    key = \"aircraft.upper_mass\"\nstart = 500.0\nstop = 2000.0\nscale = \"log\"\n";
+        let (a, b) = (study(text).unwrap(), study(text).unwrap());
+        let mut strata: Vec<u64> = (0..10)
+            .map(|i| ((a.point(i)[0] - 1.0) / 0.2).floor() as u64)
+            .collect();
+        strata.sort_unstable();
+        assert_eq!(strata, (0..10).collect::<Vec<_>>());
+        assert_eq!(
+            (0..10).map(|i| a.point(i)).collect::<Vec<_>>(),
+            (0..10).map(|i| b.point(i)).collect::<Vec<_>>()
+        );
+        assert_eq!(a.hash(), b.hash());
+    }
+
+    #[test]
+    fn bad_studies_name_their_key() {
+        let e = |text: &str| study(text).unwrap_err().to_string();
+        assert_eq!(
+            e(
+                "sampling = \"latin-hypercube\"\n[[axis]]\nkey = \"aircraft.sink_speed\"\nstart = 1.0\nstop = 2.0\n"
+            ),
+            "sampling: latin-hypercube needs count and seed"
+        );
+        assert_eq!(
+            e(
+                "sampling = \"zip\"\n[[axis]]\nkey = \"a.b\"\nvalues = [1.0]\n[[axis]]\nkey = \"a.c\"\nvalues = [1.0, 2.0]\n"
+            ),
+            "axis[1]: 2 values beside 1: zip takes axes of one length"
+        );
+        assert_eq!(
+            e("sampling = \"grid\"\n[[axis]]\nkey = \"a.b\"\nstart = 1.0\nstop = 2.0\n"),
+            "axis[0].count: start and stop need a count"
+        );
+        assert_eq!(
+            e("sampling = \"grid\"\naxis = []\n"),
+            "axis: a study needs at least one [[axis]]"
+        );
+    }
+}
