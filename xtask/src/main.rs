@@ -2,7 +2,8 @@
 //!
 //! - `ci`: everything CI checks (`.ci/run` calls it): the tests (the README's command), the
 //!   format, clippy with warnings as errors, the docs, `tidy`, `reproduce --check`, the
-//!   README's first command, and its history read by pandas (`tests/python/read_history.py`).
+//!   README's first command, its history read by pandas (`tests/python/read_history.py`),
+//!   and a sharded study on a real Slurm cluster (`tests/slurm/run.sh`, as root).
 //! - `tidy`: the architecture invariants of ARCHITECTURE.md, checked from the manifests (also a
 //!   test of this package, so `cargo test --workspace` runs it).
 //! - `reproduce [--check]`: regenerate the README's seed comparison (tables and figures) by
@@ -106,6 +107,16 @@ fn ci(root: &Path) -> Result<()> {
         .context("cannot run python3 tests/python/read_history.py")?;
     if !status.success() {
         bail!("tests/python/read_history.py failed ({status}); it needs pandas");
+    }
+    // A study on a real single-node Slurm cluster (installs Slurm with apt when missing; as
+    // root, as CI runs).
+    let status = Command::new("bash")
+        .args(["tests/slurm/run.sh", "target/release/touchdown"])
+        .current_dir(root)
+        .status()
+        .context("cannot run tests/slurm/run.sh")?;
+    if !status.success() {
+        bail!("tests/slurm/run.sh failed ({status})");
     }
     eprintln!("xtask: ci passed");
     Ok(())
