@@ -284,9 +284,12 @@ impl Study {
         Ok(scenario)
     }
 
-    /// Run point `index`.
+    /// Run point `index`, recording no history (one sample at the end): the metrics are
+    /// located, not read off samples, so they are the same as with any history.
     pub fn run(&self, index: u64) -> Result<Simulation, Error> {
-        crate::simulate(&self.scenario(index)?)
+        let mut scenario = self.scenario(index)?;
+        scenario.simulation.output_interval = scenario.simulation.duration;
+        crate::simulate(&scenario)
     }
 }
 
