@@ -65,8 +65,6 @@ fn report_accuracy() {
 fn bingham_root(c: &mut Criterion) {
     report_accuracy();
     let mut group = c.benchmark_group("valve/bingham_root");
-    group.warm_up_time(std::time::Duration::from_millis(500));
-    group.measurement_time(std::time::Duration::from_secs(2));
     for (name, solve) in SOLVERS {
         for bn in BINGHAM {
             group.bench_with_input(
@@ -105,5 +103,13 @@ fn valve_force(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bingham_root, valve_force);
+// Short defaults for the many solver-by-Bn cases, set where `--warm-up-time` and
+// `--measurement-time` on the command line still override them.
+criterion_group! {
+    name = benches;
+    config = Criterion::default()
+        .warm_up_time(std::time::Duration::from_millis(500))
+        .measurement_time(std::time::Duration::from_secs(2));
+    targets = bingham_root, valve_force
+}
 criterion_main!(benches);
