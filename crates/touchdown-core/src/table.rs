@@ -104,6 +104,11 @@ impl PiecewiseLinear {
         }
     }
 
+    /// Whether the table has a kink at all.
+    pub fn has_kinks(&self) -> bool {
+        (0..self.xs.len()).any(|i| self.is_kink(i))
+    }
+
     /// How far `x` is inside segment `k` from its kinks [same unit as x]: positive inside,
     /// negative outside, infinite where the segment ends in no kink.
     pub fn kink_margin(&self, k: usize, x: f64) -> f64 {

@@ -59,6 +59,11 @@ pub trait Damper {
         let _ = (segment, stroke);
         f64::INFINITY
     }
+
+    /// Whether the law has kinks in stroke at all (an integrator then watches them).
+    fn has_kinks(&self) -> bool {
+        false
+    }
 }
 
 /// The pneumatic part of a strut: a gas spring over a finite stroke.
@@ -136,6 +141,11 @@ pub trait Tyre {
     fn kink_margin(&self, segment: usize, deflection: f64) -> f64 {
         let _ = (segment, deflection);
         f64::INFINITY
+    }
+
+    /// Whether the law has kinks in deflection at all (an integrator then watches them).
+    fn has_kinks(&self) -> bool {
+        false
     }
 }
 
@@ -240,6 +250,7 @@ forward!(Damper {
     fn force_at(&self, stroke: f64, rate: f64, yield_stress: f64) -> f64;
     fn stroke_segment(&self, stroke: f64, rate: f64) -> usize;
     fn kink_margin(&self, segment: usize, stroke: f64) -> f64;
+    fn has_kinks(&self) -> bool;
 });
 forward!(GasSpring {
     fn force(&self, stroke: f64) -> f64;
@@ -254,6 +265,7 @@ forward!(Tyre {
     fn stored_energy(&self, deflection: f64) -> f64;
     fn deflection_segment(&self, deflection: f64, rate: f64) -> usize;
     fn kink_margin(&self, segment: usize, deflection: f64) -> f64;
+    fn has_kinks(&self) -> bool;
 });
 forward!(Lift {
     fn force(&self, time: f64) -> f64;

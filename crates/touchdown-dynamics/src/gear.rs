@@ -165,6 +165,7 @@ impl Stops {
     /// The stop's force [N] (positive pushing the masses apart) and its spring's part, at
     /// `stroke` [m] and `rate` [m/s] in contact with `stop` of a strut of `limit` [m]: the
     /// contact law continued past its release, which the integrator locates.
+    #[inline]
     pub fn force(&self, stop: Option<Stop>, stroke: f64, rate: f64, limit: f64) -> (f64, f64) {
         match (self, stop) {
             (Self::Elastic { stiffness, damping }, Some(stop)) => {
@@ -180,12 +181,14 @@ impl Stops {
     }
 
     /// Whether the stops are elastic.
+    #[inline]
     pub fn is_elastic(&self) -> bool {
         matches!(self, Self::Elastic { .. })
     }
 
     /// A margin [m], positive while `stop` carries load at `stroke` [m] and `rate` [m/s],
     /// crossing zero where the strut leaves it (its deflection, or its force, reaching zero).
+    #[inline]
     pub fn contact_margin(&self, stop: Stop, stroke: f64, rate: f64, limit: f64) -> f64 {
         let Self::Elastic { stiffness, damping } = self else {
             return f64::INFINITY;
@@ -199,6 +202,7 @@ impl Stops {
     }
 
     /// The elastic energy [J] a stop in contact stores at `stroke` [m].
+    #[inline]
     pub fn stored_energy(&self, stop: Option<Stop>, stroke: f64, limit: f64) -> f64 {
         match (self, stop) {
             (Self::Elastic { stiffness, .. }, Some(stop)) => {

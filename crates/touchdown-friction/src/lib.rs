@@ -48,10 +48,12 @@ impl Coulomb {
 }
 
 impl Friction for Coulomb {
+    #[inline]
     fn force(&self, gas_force: f64) -> f64 {
         self.bearing + self.gas_coefficient * gas_force.max(0.0)
     }
 
+    #[inline]
     fn work(&self, travel: f64, gas_work: f64) -> f64 {
         self.bearing * travel.abs() + self.gas_coefficient * gas_work.abs()
     }

@@ -102,6 +102,10 @@ impl Tyre for TableTyre {
     fn kink_margin(&self, segment: usize, deflection: f64) -> f64 {
         self.curve.kink_margin(segment, deflection)
     }
+
+    fn has_kinks(&self) -> bool {
+        self.curve.has_kinks()
+    }
 }
 
 #[cfg(test)]

@@ -97,6 +97,10 @@ impl Damper for MeteringPin {
     fn kink_margin(&self, segment: usize, stroke: f64) -> f64 {
         self.areas.kink_margin(segment, stroke)
     }
+
+    fn has_kinks(&self) -> bool {
+        self.areas.has_kinks()
+    }
 }
 
 #[cfg(test)]

@@ -85,7 +85,13 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             }
             Mode::Stroking(Direction::Extension) => (state(Guard::RateZero), state(Guard::TopStop)),
         };
-        [first, second, state(Guard::Contact), state(Guard::Kink)]
+        // A gear without kinked laws leaves the kink slot unused, at no cost.
+        let kink = if self.kinks {
+            state(Guard::Kink)
+        } else {
+            never
+        };
+        [first, second, state(Guard::Contact), kink]
     }
 
     /// The value of a guard of the state alone ([`Guard::of_state_alone`]); infinite for the

@@ -146,6 +146,8 @@ struct Driver<'a, G, D, T, L, C, F> {
     /// The segments of the tyre's and the valve's piecewise-smooth laws the motion is on.
     tyre_segment: usize,
     valve_segment: usize,
+    /// Whether the tyre or the valve has kinks to watch.
+    kinks: bool,
     /// The elastic stop the strut is in contact with.
     in_stop: Option<Stop>,
     /// The friction's work in the stroking phases closed so far [J].
@@ -221,6 +223,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             next_sample: 1,
             tyre_segment: gear.tyre().deflection_segment(0.0, y0[V_L]),
             valve_segment: gear.damper().stroke_segment(0.0, 0.0),
+            kinks: gear.tyre().has_kinks() || gear.damper().has_kinks(),
             friction_work: 0.0,
             friction_phase: None,
             in_stop: None,

@@ -286,27 +286,38 @@ macro_rules! each_tyre {
 }
 
 impl Tyre for ScenarioTyre {
+    #[inline]
     fn force(&self, deflection: f64, rate: f64) -> f64 {
         each_tyre!(self, t => t.force(deflection, rate))
     }
 
+    #[inline]
     fn contact_force(&self, deflection: f64, rate: f64) -> f64 {
         each_tyre!(self, t => t.contact_force(deflection, rate))
     }
 
+    #[inline]
     fn contact_margin(&self, deflection: f64, rate: f64) -> f64 {
         each_tyre!(self, t => t.contact_margin(deflection, rate))
     }
 
+    #[inline]
     fn stored_energy(&self, deflection: f64) -> f64 {
         each_tyre!(self, t => t.stored_energy(deflection))
     }
 
+    #[inline]
     fn deflection_segment(&self, deflection: f64, rate: f64) -> usize {
         each_tyre!(self, t => t.deflection_segment(deflection, rate))
     }
 
+    #[inline]
     fn kink_margin(&self, segment: usize, deflection: f64) -> f64 {
         each_tyre!(self, t => t.kink_margin(segment, deflection))
+    }
+
+    #[inline]
+    fn has_kinks(&self) -> bool {
+        each_tyre!(self, t => t.has_kinks())
     }
 }
