@@ -4,30 +4,13 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::process::{Command, Stdio};
 use std::time::Duration;
 
-const EXE: &str = env!("CARGO_BIN_EXE_touchdown");
-
-fn scratch(tag: &str) -> PathBuf {
-    static COUNTER: AtomicUsize = AtomicUsize::new(0);
-    let n = COUNTER.fetch_add(1, Ordering::SeqCst);
-    let dir =
-        std::env::temp_dir().join(format!("touchdown-sweep-{}-{tag}-{n}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn touchdown(args: &[&str]) -> Output {
-    Command::new(EXE).args(args).output().expect("runs")
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+use common::*;
 
 const GRID: &str = "sampling = \"grid\"\n\
     [[axis]]\nkey = \"aircraft.sink_speed\"\nvalues = [1.5, 2.5, 3.5]\n\
@@ -36,6 +19,14 @@ const GRID: &str = "sampling = \"grid\"\n\
 const LHS: &str = "sampling = \"latin-hypercube\"\ncount = 12\nseed = 7\n\
     [[axis]]\nkey = \"aircraft.upper_mass\"\nstart = 600.0\nstop = 2600.0\n\
     [[axis]]\nkey = \"tyre.stiffness\"\nstart = 2e5\nstop = 1e6\nscale = \"log\"\n";
+
+/// Run `touchdown sweep STUDY ARGS... --out OUT` quietly and expect success.
+fn swept(study: &Path, out: &Path, args: &[&str]) {
+    let mut all = vec!["sweep", s(study), "--quiet", "--out", s(out)];
+    all.extend_from_slice(args);
+    let o = touchdown(&all);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
 
 fn study(dir: &Path, name: &str, text: &str) -> PathBuf {
     let path = dir.join(name);
@@ -106,18 +97,7 @@ fn shards_merge_into_the_unsharded_file_byte_for_byte() {
     let dir = scratch("shards");
     let file = study(&dir, "grid.toml", GRID);
     let whole = dir.join("whole");
-    assert!(
-        touchdown(&[
-            "sweep",
-            s(&file),
-            "--quiet",
-            "--no-plots",
-            "--out",
-            s(&whole)
-        ])
-        .status
-        .success()
-    );
+    swept(&file, &whole, &["--no-plots"]);
     let mut shards = Vec::new();
     for k in 0..5 {
         let out = dir.join(format!("shard-{k}"));
@@ -186,18 +166,7 @@ fn a_killed_study_resumed_equals_an_uninterrupted_one() {
                 [[axis]]\nkey = \"control.yield_stress\"\nstart = 0.0\nstop = 50e3\ncount = 60\n";
     let file = study(&dir, "big.toml", text);
     let whole = dir.join("whole");
-    assert!(
-        touchdown(&[
-            "sweep",
-            s(&file),
-            "--quiet",
-            "--no-plots",
-            "--out",
-            s(&whole)
-        ])
-        .status
-        .success()
-    );
+    swept(&file, &whole, &["--no-plots"]);
     let out = dir.join("out");
     let mut killed_mid_way = false;
     for wait in [700, 1500, 2500] {
@@ -282,18 +251,7 @@ fn slurm_scripts_run_the_shards_as_an_array_and_merge_after_them() {
             .success()
     );
     let whole = dir.join("whole");
-    assert!(
-        touchdown(&[
-            "sweep",
-            s(&file),
-            "--quiet",
-            "--no-plots",
-            "--out",
-            s(&whole)
-        ])
-        .status
-        .success()
-    );
+    swept(&file, &whole, &["--no-plots"]);
     assert_eq!(
         std::fs::read(out.join("results/results.csv")).unwrap(),
         std::fs::read(whole.join("results.csv")).unwrap()

@@ -51,3 +51,17 @@ mod orifice;
 pub use metering_pin::MeteringPin;
 pub use mr::MrValve;
 pub use orifice::Orifice;
+
+/// A discharge coefficient in (0, 1]: no orifice discharges more than its area.
+fn check_discharge_coefficient(value: f64) -> Result<f64, touchdown_core::ParamError> {
+    let cd = touchdown_core::check_positive("discharge coefficient", value)?;
+    if cd > 1.0 {
+        return Err(touchdown_core::ParamError::AboveLimit {
+            name: "discharge coefficient",
+            value: cd,
+            limit: 1.0,
+            reason: "no orifice discharges more than its area",
+        });
+    }
+    Ok(cd)
+}

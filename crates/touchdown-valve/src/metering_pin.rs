@@ -29,15 +29,7 @@ impl MeteringPin {
     ) -> Result<Self, ParamError> {
         let a_h = check_positive("hydraulic area", hydraulic_area)?;
         let a_r = check_positive("recoil area", recoil_area)?;
-        let cd = check_positive("discharge coefficient", discharge_coefficient)?;
-        if cd > 1.0 {
-            return Err(ParamError::AboveLimit {
-                name: "discharge coefficient",
-                value: cd,
-                limit: 1.0,
-                reason: "no orifice discharges more than its area",
-            });
-        }
+        let cd = crate::check_discharge_coefficient(discharge_coefficient)?;
         let rho = check_positive("density", density)?;
         let areas = PiecewiseLinear::new("metering pin", strokes, areas, Beyond::Held)?;
         for (name, area) in areas

@@ -24,15 +24,7 @@ impl Orifice {
         let a_h = check_positive("hydraulic area", hydraulic_area)?;
         let a_o = check_positive("orifice area", area)?;
         let a_r = check_positive("recoil area", recoil_area)?;
-        let cd = check_positive("discharge coefficient", discharge_coefficient)?;
-        if cd > 1.0 {
-            return Err(ParamError::AboveLimit {
-                name: "discharge coefficient",
-                value: cd,
-                limit: 1.0,
-                reason: "no orifice discharges more than its area",
-            });
-        }
+        let cd = crate::check_discharge_coefficient(discharge_coefficient)?;
         for (name, area) in [("orifice area", a_o), ("recoil area", a_r)] {
             if area >= a_h {
                 return Err(ParamError::AboveLimit {
