@@ -1,6 +1,7 @@
 //! Project automation, run as `cargo xtask <task>`:
 //!
-//! - `ci`: everything CI checks (`.ci/run` calls it): the tests (the README's command), the
+//! - `ci`: everything CI checks: the tests (the README's command), then `checks`.
+//! - `checks`: what CI checks after the tests (`.ci/run` runs the tests, then this): the
 //!   format, clippy with warnings as errors, the docs, `tidy`, `reproduce --check`, the
 //!   README's first command, its history read by pandas (`tests/python/read_history.py`),
 //!   and a sharded study on a real Slurm cluster (`tests/slurm/run.sh`, as root).
@@ -23,7 +24,12 @@ fn main() -> Result<()> {
     let task = std::env::args().nth(1).unwrap_or_default();
     let root = workspace_root();
     match task.as_str() {
-        "ci" => ci(&root),
+        "ci" => {
+            // The README's test command, exactly, then the rest.
+            cargo(&root, &["test", "--workspace"])?;
+            checks(&root)
+        }
+        "checks" => checks(&root),
         "tidy" => tidy::check(&root),
         "reproduce" => {
             let check = match std::env::args().nth(2).as_deref() {
@@ -34,7 +40,7 @@ fn main() -> Result<()> {
             reproduce::run(&root, check)
         }
         "bench" => bench::run(&root),
-        _ => bail!("usage: cargo xtask <ci | tidy | reproduce [--check] | bench>"),
+        _ => bail!("usage: cargo xtask <ci | checks | tidy | reproduce [--check] | bench>"),
     }
 }
 
@@ -58,9 +64,8 @@ fn cargo(dir: &Path, args: &[&str]) -> Result<()> {
     Ok(())
 }
 
-fn ci(root: &Path) -> Result<()> {
-    // The README's test command, exactly.
-    cargo(root, &["test", "--workspace"])?;
+/// Every check of CI after the tests (`.ci/run` runs the tests itself, then this).
+fn checks(root: &Path) -> Result<()> {
     tidy::check(root)?;
     cargo(root, &["fmt", "--all", "--", "--check"])?;
     cargo(
