@@ -56,7 +56,7 @@ fn number(v: f64) -> String {
 }
 
 /// One landing's row.
-fn row(study: &Study, index: u64) -> (String, bool) {
+fn row(study: &Study, index: u64) -> String {
     let mut cells = vec![index.to_string()];
     cells.extend(study.point(index).into_iter().map(number));
     let metrics = |m: &Metrics| {
@@ -77,12 +77,11 @@ fn row(study: &Study, index: u64) -> (String, bool) {
             m.topped_out.to_string(),
         ]
     };
-    let ok = match study.run(index) {
+    match study.run(index) {
         Ok(run) => {
             cells.extend(metrics(&run.metrics));
             cells.push("ok".into());
             cells.push(String::new());
-            true
         }
         Err(e) => {
             cells.extend(std::iter::repeat_n(String::new(), METRIC_COLUMNS.len()));
@@ -93,10 +92,9 @@ fn row(study: &Study, index: u64) -> (String, bool) {
                 .replace('"', "\"\"")
                 .replace(['\n', '\r'], " ");
             cells.push(format!("\"{message}\""));
-            false
         }
-    };
-    (cells.join(",") + "\n", ok)
+    }
+    cells.join(",") + "\n"
 }
 
 /// Shard `k` of `n`: a contiguous range of the indices.
@@ -153,22 +151,18 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     }
     let total = range.end - range.start;
     let progress = Progress::new(total, done, args.quiet);
-    let mut failed: Vec<u64> = Vec::new();
     let mut next = range.start + done;
     let mut block = FIRST_BLOCK;
     while next < range.end {
         let block_start = Instant::now();
         let end = (next + block).min(range.end);
         let indices: Vec<u64> = (next..end).collect();
-        let rows: Vec<(String, bool)> = indices
+        let rows: Vec<String> = indices
             .par_iter()
             .with_max_len(1)
             .map(|&i| row(&study, i))
             .collect();
-        for (i, (text, ok)) in (next..end).zip(&rows) {
-            if !ok {
-                failed.push(i);
-            }
+        for text in &rows {
             file.writer()
                 .write_all(text.as_bytes())
                 .map_err(|e| output.write_error("results.csv", &e))?;
@@ -185,7 +179,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     }
     progress.finish();
     output.finish(file)?;
-    // Failures before a resume are in the file: count them from it.
+    // Counted from the file, which holds the rows of a resumed run's earlier attempts too.
     let failed = failed_indices(&output.staging().join("results.csv"))?;
     let summary = json!({
         "study": serde_json::to_value(&study.spec).unwrap_or_default(),

@@ -62,11 +62,9 @@ impl LinearTyre {
 
 impl Tyre for LinearTyre {
     fn force(&self, deflection: f64, rate: f64) -> f64 {
-        if deflection < 0.0 {
-            return 0.0;
-        }
-        let force = self.contact_force(deflection, rate);
-        if self.tension { force } else { force.max(0.0) }
+        ground_force(deflection, self.tension, || {
+            self.contact_force(deflection, rate)
+        })
     }
 
     fn contact_force(&self, deflection: f64, rate: f64) -> f64 {
@@ -86,6 +84,16 @@ impl Tyre for LinearTyre {
         let x = deflection.max(0.0);
         0.5 * self.stiffness * x * x
     }
+}
+
+/// The ground's force on a wheel at `deflection` [m] from its contact law `contact`: none off
+/// the ground, and without `tension` never pulling the wheel down.
+fn ground_force(deflection: f64, tension: bool, contact: impl FnOnce() -> f64) -> f64 {
+    if deflection < 0.0 {
+        return 0.0;
+    }
+    let force = contact();
+    if tension { force } else { force.max(0.0) }
 }
 
 #[cfg(test)]

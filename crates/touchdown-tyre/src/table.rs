@@ -64,11 +64,9 @@ impl TableTyre {
 
 impl Tyre for TableTyre {
     fn force(&self, deflection: f64, rate: f64) -> f64 {
-        if deflection < 0.0 {
-            return 0.0;
-        }
-        let force = self.contact_force(deflection, rate);
-        if self.tension { force } else { force.max(0.0) }
+        crate::ground_force(deflection, self.tension, || {
+            self.contact_force(deflection, rate)
+        })
     }
 
     fn contact_force(&self, deflection: f64, rate: f64) -> f64 {
@@ -88,10 +86,9 @@ impl Tyre for TableTyre {
 
     fn stored_energy(&self, deflection: f64) -> f64 {
         let x = deflection.max(0.0);
-        let xs = self.curve.xs();
-        // The point at or below x, and the trapezoid from it.
-        let i = xs.iter().take_while(|&&b| b <= x).count().max(1) - 1;
-        let (x_i, f_i) = (xs[i], self.curve.ys()[i]);
+        // The trapezoid from the start of x's segment.
+        let i = self.curve.segment(x) - 1;
+        let (x_i, f_i) = (self.curve.xs()[i], self.curve.ys()[i]);
         self.energies[i] + 0.5 * (f_i + self.static_force(x)) * (x - x_i)
     }
 

@@ -65,3 +65,21 @@ fn check_discharge_coefficient(value: f64) -> Result<f64, touchdown_core::ParamE
     }
     Ok(cd)
 }
+
+/// An orifice area [m²]: positive, and below the hydraulic area `hydraulic_area` [m²].
+fn check_orifice_area(
+    name: &'static str,
+    area: f64,
+    hydraulic_area: f64,
+) -> Result<f64, touchdown_core::ParamError> {
+    let area = touchdown_core::check_positive(name, area)?;
+    if area >= hydraulic_area {
+        return Err(touchdown_core::ParamError::AboveLimit {
+            name,
+            value: area,
+            limit: hydraulic_area,
+            reason: "the hydraulic area",
+        });
+    }
+    Ok(area)
+}

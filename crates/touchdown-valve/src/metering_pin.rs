@@ -28,25 +28,12 @@ impl MeteringPin {
         density: f64,
     ) -> Result<Self, ParamError> {
         let a_h = check_positive("hydraulic area", hydraulic_area)?;
-        let a_r = check_positive("recoil area", recoil_area)?;
+        let a_r = crate::check_orifice_area("recoil area", recoil_area, a_h)?;
         let cd = crate::check_discharge_coefficient(discharge_coefficient)?;
         let rho = check_positive("density", density)?;
         let areas = PiecewiseLinear::new("metering pin", strokes, areas, Beyond::Held)?;
-        for (name, area) in areas
-            .ys()
-            .iter()
-            .map(|&a| ("metering pin area", a))
-            .chain([("recoil area", a_r)])
-        {
-            check_positive(name, area)?;
-            if area >= a_h {
-                return Err(ParamError::AboveLimit {
-                    name,
-                    value: area,
-                    limit: a_h,
-                    reason: "the hydraulic area",
-                });
-            }
+        for &area in areas.ys() {
+            crate::check_orifice_area("metering pin area", area, a_h)?;
         }
         let numerator = rho * a_h.powi(3) / (2.0 * cd * cd);
         Ok(Self {

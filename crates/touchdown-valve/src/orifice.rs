@@ -22,19 +22,9 @@ impl Orifice {
         density: f64,
     ) -> Result<Self, ParamError> {
         let a_h = check_positive("hydraulic area", hydraulic_area)?;
-        let a_o = check_positive("orifice area", area)?;
-        let a_r = check_positive("recoil area", recoil_area)?;
+        let a_o = crate::check_orifice_area("orifice area", area, a_h)?;
+        let a_r = crate::check_orifice_area("recoil area", recoil_area, a_h)?;
         let cd = crate::check_discharge_coefficient(discharge_coefficient)?;
-        for (name, area) in [("orifice area", a_o), ("recoil area", a_r)] {
-            if area >= a_h {
-                return Err(ParamError::AboveLimit {
-                    name,
-                    value: area,
-                    limit: a_h,
-                    reason: "the hydraulic area",
-                });
-            }
-        }
         let rho = check_positive("density", density)?;
         let coefficient = |a: f64| rho * a_h.powi(3) / (2.0 * (cd * a).powi(2));
         Ok(Self {

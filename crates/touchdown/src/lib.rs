@@ -115,8 +115,7 @@ impl Error {
 
 /// Build and simulate a scenario.
 pub fn simulate(scenario: &Scenario) -> Result<Simulation, Error> {
-    let settings = scenario.settings()?;
-    let gear = scenario.gear()?;
+    let (settings, gear) = scenario.build()?;
     Ok(touchdown_dynamics::simulate(&gear, &settings)?)
 }
 

@@ -267,21 +267,16 @@ impl Study {
         }
     }
 
-    /// The scenario of point `index`: the base with each axis's key set.
+    /// The scenario of point `index`: the base with each axis's key set. Its values are
+    /// checked when it runs ([`Scenario::validate`]).
     pub fn scenario(&self, index: u64) -> Result<Scenario, Error> {
         let mut table = self.base.clone();
         for (axis, value) in self.spec.axes.iter().zip(self.point(index)) {
-            let o = Override {
-                key: axis.key.clone(),
-                value: format!("{value:?}"),
-            };
-            o.apply(&mut table)?;
+            crate::scenario::set_key(&mut table, &axis.key, toml::Value::Float(value))?;
         }
-        let scenario: Scenario = toml::Value::Table(table)
+        toml::Value::Table(table)
             .try_into()
-            .map_err(|e: toml::de::Error| bad("scenario", e.message().trim().to_string()))?;
-        scenario.validate()?;
-        Ok(scenario)
+            .map_err(|e: toml::de::Error| bad("scenario", e.message().trim().to_string()))
     }
 
     /// Run point `index`, recording no history (one sample at the end): the metrics are

@@ -118,7 +118,6 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         };
         // The first compression stroke's peak is a metric; later ones count for the landing's
         // peak strut force.
-        let y_ahead = y + f * delta;
         if mode.is_locked() && !self.tracker.first_stroke_open() {
             // Locked, the strut force is `(m_u F_t - m_l F_L) / M`: its rate from the tyre's and
             // the lift's, without a second evaluation of the gear.
@@ -128,6 +127,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 (a.upper_mass() * tyre_rate - a.lower_mass() * lift_rate) / a.total_mass();
             return [tyre_rate, strut_rate];
         }
+        let y_ahead = y + f * delta;
         let ahead = if mode.is_locked() {
             self.evaluate(mode, t + delta, &y_ahead).forces.strut
         } else {

@@ -25,7 +25,7 @@ use touchdown_gas::Polytropic;
 pub use build::ScenarioTyre;
 pub use check::{Problem, Problems, Value};
 pub use overrides::Override;
-pub(crate) use overrides::applied as overrides_applied;
+pub(crate) use overrides::{applied as overrides_applied, set as set_key};
 pub use parse::{MAX_FILE_BYTES, from_toml, read};
 pub use sections::*;
 pub use validate::{MAX_ATOL_PER_STROKE, MAX_EVENTS, MAX_SAMPLES, MAX_STEPS, MAX_TABLE_LEN};
@@ -174,6 +174,12 @@ impl Scenario {
     pub fn gear(&self) -> Result<DynGear, Error> {
         self.validate()?;
         build::gear(self)
+    }
+
+    /// The integration settings and the gear, validating every value once.
+    pub fn build(&self) -> Result<(Settings, DynGear), Error> {
+        self.validate()?;
+        Ok((build::settings(self)?, build::gear(self)?))
     }
 }
 

@@ -61,25 +61,29 @@ impl Override {
 
     /// Set this key of `table`, making the tables on its path.
     pub(crate) fn apply(&self, table: &mut toml::Table) -> Result<(), Error> {
-        let value = self.toml_value()?;
-        let parts: Vec<&str> = self.key.split('.').collect();
-        let (last, path) = parts.split_last().ok_or_else(|| Error::Syntax {
-            key: "--set".into(),
-            message: "an empty key".into(),
-        })?;
-        let mut here = table;
-        for part in path {
-            let entry = here
-                .entry(part.to_string())
-                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-            here = entry.as_table_mut().ok_or_else(|| Error::Syntax {
-                key: format!("--set {}", self.key),
-                message: format!("{part} is a value, not a section"),
-            })?;
-        }
-        here.insert(last.to_string(), value);
-        Ok(())
+        set(table, &self.key, self.toml_value()?)
     }
+}
+
+/// Set the dotted `key` of `table` to `value`, making the tables on its path.
+pub(crate) fn set(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(), Error> {
+    let parts: Vec<&str> = key.split('.').collect();
+    let (last, path) = parts.split_last().ok_or_else(|| Error::Syntax {
+        key: "--set".into(),
+        message: "an empty key".into(),
+    })?;
+    let mut here = table;
+    for part in path {
+        let entry = here
+            .entry(part.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        here = entry.as_table_mut().ok_or_else(|| Error::Syntax {
+            key: format!("--set {key}"),
+            message: format!("{part} is a value, not a section"),
+        })?;
+    }
+    here.insert(last.to_string(), value);
+    Ok(())
 }
 
 /// `text` with `overrides` applied, as TOML text (the same text when there are none).
