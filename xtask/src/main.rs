@@ -4,7 +4,9 @@
 //! - `checks`: what CI checks after the tests (`.ci/run` runs the tests, then this): the
 //!   format, clippy with warnings as errors, the docs, `tidy`, `reproduce --check`, the
 //!   README's first command, its history read by pandas (`tests/python/read_history.py`),
-//!   and a sharded study on a real Slurm cluster (`tests/slurm/run.sh`, as root).
+//!   a sharded study on a real Slurm cluster (`tests/slurm/run.sh`, as root), and the Python
+//!   package's tests (`crates/touchdown-py/tests/run.sh`: a virtual environment, the package
+//!   built by pip and maturin, pytest).
 //! - `tidy`: the architecture invariants of ARCHITECTURE.md, checked from the manifests (also a
 //!   test of this package, so `cargo test --workspace` runs it).
 //! - `reproduce [--check]`: regenerate the README's seed comparison (tables and figures) by
@@ -136,6 +138,15 @@ fn checks(root: &Path) -> Result<()> {
         .context("cannot run tests/slurm/run.sh")?;
     if !status.success() {
         bail!("tests/slurm/run.sh failed ({status})");
+    }
+    // The Python package, built and installed as a user installs it, under pytest.
+    let status = Command::new("bash")
+        .args(["crates/touchdown-py/tests/run.sh"])
+        .current_dir(root)
+        .status()
+        .context("cannot run crates/touchdown-py/tests/run.sh")?;
+    if !status.success() {
+        bail!("crates/touchdown-py/tests/run.sh failed ({status})");
     }
     eprintln!("xtask: ci passed");
     Ok(())

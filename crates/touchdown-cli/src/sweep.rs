@@ -11,6 +11,7 @@ use rayon::prelude::*;
 use serde_json::json;
 use touchdown::Study;
 use touchdown::dynamics::Metrics;
+use touchdown::report::{Cell, METRIC_COLUMNS, metric_cells};
 
 use crate::output::Output;
 use crate::{Failure, pretty, print};
@@ -22,23 +23,6 @@ const MOST_BLOCK: u64 = 4096;
 const BLOCK_TIME: Duration = Duration::from_millis(500);
 /// The most landings a study plots (its results file holds them all).
 const MOST_PLOTTED: u64 = 100_000;
-
-/// The metric columns of `results.csv`, after the index and the axes.
-pub const METRIC_COLUMNS: [&str; 13] = [
-    "stroke_max",
-    "time_of_stroke_max",
-    "strut_force_max",
-    "strut_force_peak",
-    "tyre_force_max",
-    "upper_displacement_max",
-    "upper_velocity_min",
-    "efficiency",
-    "load_factor",
-    "first_stroke_end",
-    "energy_residual_max",
-    "bottomed",
-    "topped_out",
-];
 
 /// The columns of `results.csv`.
 fn header(study: &Study) -> String {
@@ -60,22 +44,10 @@ fn row(study: &Study, index: u64) -> String {
     let mut cells = vec![index.to_string()];
     cells.extend(study.point(index).into_iter().map(number));
     let metrics = |m: &Metrics| {
-        let opt = |v: Option<f64>| v.map(number).unwrap_or_default();
-        vec![
-            number(m.stroke_max),
-            number(m.time_of_stroke_max),
-            number(m.strut_force_max),
-            number(m.strut_force_peak),
-            number(m.tyre_force_max),
-            number(m.upper_displacement_max),
-            number(m.upper_velocity_min),
-            opt(m.efficiency),
-            number(m.load_factor),
-            opt(m.first_stroke_end),
-            number(m.energy_residual_max),
-            m.bottomed.to_string(),
-            m.topped_out.to_string(),
-        ]
+        metric_cells(m).map(|cell| match cell {
+            Cell::Number(v) => v.map(number).unwrap_or_default(),
+            Cell::Flag(flag) => flag.to_string(),
+        })
     };
     match study.run(index) {
         Ok(run) => {
@@ -87,20 +59,11 @@ fn row(study: &Study, index: u64) -> String {
             cells.extend(std::iter::repeat_n(String::new(), METRIC_COLUMNS.len()));
             cells.push("failed".into());
             // A CSV field: quoted, quotes doubled, on one line.
-            let message = e
-                .to_string()
-                .replace('"', "\"\"")
-                .replace(['\n', '\r'], " ");
+            let message = touchdown::report::one_line(&e).replace('"', "\"\"");
             cells.push(format!("\"{message}\""));
         }
     }
     cells.join(",") + "\n"
-}
-
-/// Shard `k` of `n`: a contiguous range of the indices.
-pub fn shard_range(len: u64, k: u64, n: u64) -> std::ops::Range<u64> {
-    let at = |i: u64| ((len as u128 * i as u128) / n as u128) as u64;
-    at(k)..at(k + 1)
 }
 
 /// `K/N` of `--shard`.
@@ -133,7 +96,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     let started = Instant::now();
     let study = Study::load(args.study, args.overrides)?;
     let (k, n) = args.shard.unwrap_or((0, 1));
-    let range = shard_range(study.len(), k, n);
+    let range = study.shard(k, n)?;
     let output = Output::open_resumable(args.out, args.resume)?;
     // What a killed run left: its complete rows are kept, the rest is redone.
     let done = if args.resume {

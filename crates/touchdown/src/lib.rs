@@ -34,6 +34,7 @@ pub use touchdown_valve as valve;
 
 pub mod certify;
 pub mod correlate;
+pub mod report;
 pub mod scenario;
 pub mod study;
 
@@ -119,6 +120,14 @@ impl Error {
 pub fn simulate(scenario: &Scenario) -> Result<Simulation, Error> {
     let (settings, gear) = scenario.build()?;
     Ok(touchdown_dynamics::simulate(&gear, &settings)?)
+}
+
+/// Simulate a scenario for its metrics, recording no history (one sample at the end): the
+/// metrics are located, not read off samples, so they are the ones a run with any history
+/// gives. What a study's landings run.
+pub fn simulate_metrics(mut scenario: Scenario) -> Result<Simulation, Error> {
+    scenario.simulation.output_interval = scenario.simulation.duration;
+    simulate(&scenario)
 }
 
 /// Simulate many scenarios in parallel on rayon's current thread pool (every core, unless

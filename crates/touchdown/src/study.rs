@@ -113,9 +113,19 @@ impl Study {
     /// `overrides`.
     pub fn load(path: &Path, overrides: &[Override]) -> Result<Self, Error> {
         let text = read(path)?;
-        let spec: StudySpec = from_toml(&text).map_err(|e| e.in_file(path))?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        Self::with_overrides(spec, Some(dir), overrides).map_err(|e| e.in_file(path))
+        Self::from_toml(&text, Some(dir), overrides).map_err(|e| e.in_file(path))
+    }
+
+    /// A study from the text of a study file; a relative `scenario` is read from `dir` (the
+    /// working directory if `None`), its keys set by `overrides`.
+    pub fn from_toml(
+        text: &str,
+        dir: Option<&Path>,
+        overrides: &[Override],
+    ) -> Result<Self, Error> {
+        let spec: StudySpec = from_toml(text)?;
+        Self::with_overrides(spec, dir, overrides)
     }
 
     /// A study from its spec; a relative `scenario` is read from `dir`.
@@ -140,6 +150,13 @@ impl Study {
             }
         };
         let base_text = crate::scenario::overrides_applied(&base_text, overrides)?;
+        Self::from_parts(spec, base_text)
+    }
+
+    /// A study from its spec and the text of its base scenario, as read: `spec.scenario` is
+    /// not read again. What a study sent to another machine is rebuilt from
+    /// ([`Study::spec_toml`], [`Study::base_text`]); it has the same points and hash.
+    pub fn from_parts(spec: StudySpec, base_text: String) -> Result<Self, Error> {
         Scenario::from_toml(&base_text).map_err(|e| bad("scenario", e.to_string()))?;
         let base: toml::Table = from_toml(&base_text)?;
         if spec.axes.is_empty() {
@@ -241,6 +258,22 @@ impl Study {
         &self.base_text
     }
 
+    /// The study as parsed, as TOML ([`Study::from_parts`] takes it back).
+    pub fn spec_toml(&self) -> String {
+        toml::to_string(&self.spec).unwrap_or_default()
+    }
+
+    /// Shard `k` of `n` (0 <= k < n): a contiguous range of the indices, the same on every
+    /// machine. The shards of one `n` cover every index once; some are empty when `n`
+    /// exceeds the study's length.
+    pub fn shard(&self, k: u64, n: u64) -> Result<std::ops::Range<u64>, Error> {
+        if k >= n {
+            return Err(bad("shard", format!("shard {k} of {n}: give 0 <= K < N")));
+        }
+        let at = |i: u64| ((self.points as u128 * i as u128) / n as u128) as u64;
+        Ok(at(k)..at(k + 1))
+    }
+
     /// The axes' keys.
     pub fn keys(&self) -> Vec<&str> {
         self.spec.axes.iter().map(|a| a.key.as_str()).collect()
@@ -278,9 +311,7 @@ impl Study {
     /// Run point `index`, recording no history (one sample at the end): the metrics are
     /// located, not read off samples, so they are the same as with any history.
     pub fn run(&self, index: u64) -> Result<Simulation, Error> {
-        let mut scenario = self.scenario(index)?;
-        scenario.simulation.output_interval = scenario.simulation.duration;
-        crate::simulate(&scenario)
+        crate::simulate_metrics(self.scenario(index)?)
     }
 }
 

@@ -45,6 +45,12 @@ impl FromStr for Override {
 }
 
 impl Override {
+    /// The override `--set key=<value as TOML>` gives: a front end that holds values, not
+    /// text, sets keys as the command does, with its errors.
+    pub fn new(key: &str, value: &toml::Value) -> Result<Self, Error> {
+        format!("{key}={value}").parse()
+    }
+
     /// The value as TOML: parsed as a value, else taken as a bare string.
     fn toml_value(&self) -> Result<toml::Value, Error> {
         if self.value.contains(['\n', '\r']) {
@@ -86,7 +92,6 @@ pub(crate) fn set(table: &mut toml::Table, key: &str, value: toml::Value) -> Res
     Ok(())
 }
 
-/// `text` with `overrides` applied, as TOML text (the same text when there are none).
 /// The scenario of `table` with each of `values`' keys set to its number (unchecked: call
 /// [`super::Scenario::validate`]); a table that does not fit the format is an error under
 /// `blame`.
@@ -107,7 +112,8 @@ pub(crate) fn with_numbers<'a>(
         })
 }
 
-pub(crate) fn applied(text: &str, overrides: &[Override]) -> Result<String, Error> {
+/// `text` with `overrides` applied, as TOML text (the same text when there are none).
+pub fn applied(text: &str, overrides: &[Override]) -> Result<String, Error> {
     if overrides.is_empty() {
         return Ok(text.to_string());
     }

@@ -1,0 +1,306 @@
+//! A run's results as every front end reports them: the metrics by key with their labels and
+//! units, `summary.json`, the history's columns, and a study row's metric cells. The command
+//! writes these; the Python package returns them, so both say the same thing.
+
+use serde_json::{Value, json};
+use touchdown_dynamics::Metrics;
+
+use crate::{Scenario, Simulation};
+
+/// The metrics as `(key, label, unit, value)` rows, in the order tables show them.
+pub fn metric_rows(m: &Metrics) -> Vec<(&'static str, &'static str, &'static str, Option<f64>)> {
+    vec![
+        ("stroke_max", "max stroke", "m", Some(m.stroke_max)),
+        (
+            "time_of_stroke_max",
+            "time of max stroke",
+            "s",
+            Some(m.time_of_stroke_max),
+        ),
+        (
+            "strut_force_max",
+            "peak strut force, first stroke",
+            "N",
+            Some(m.strut_force_max),
+        ),
+        (
+            "strut_force_peak",
+            "peak strut force, whole landing",
+            "N",
+            Some(m.strut_force_peak),
+        ),
+        (
+            "tyre_force_max",
+            "peak tyre force",
+            "N",
+            Some(m.tyre_force_max),
+        ),
+        (
+            "upper_displacement_max",
+            "max upper displacement",
+            "m",
+            Some(m.upper_displacement_max),
+        ),
+        (
+            "upper_velocity_min",
+            "min upper velocity",
+            "m/s",
+            Some(m.upper_velocity_min),
+        ),
+        ("efficiency", "strut efficiency", "-", m.efficiency),
+        ("load_factor", "load factor", "-", Some(m.load_factor)),
+    ]
+}
+
+/// The largest upward speed of the sprung mass after touch-down [m/s] (0 if it never rises).
+pub fn rebound_speed(m: &Metrics) -> f64 {
+    (-m.upper_velocity_min).max(0.0)
+}
+
+/// The metrics as `summary.json` has them at its top level, by key.
+pub fn metrics(m: &Metrics) -> serde_json::Map<String, Value> {
+    let mut object = serde_json::Map::new();
+    for (key, _, _, value) in metric_rows(m) {
+        object.insert(key.into(), json!(value));
+    }
+    object.insert("first_stroke_end".into(), json!(m.first_stroke_end));
+    object.insert("bottomed".into(), json!(m.bottomed));
+    object.insert("topped_out".into(), json!(m.topped_out));
+    object
+}
+
+/// `summary.json` of one run: the metrics at top level, then the energy account, the events
+/// and the solver's counts.
+pub fn summary(run: &Simulation, name: &str, scenario: &Scenario) -> Value {
+    let mut object = serde_json::Map::new();
+    object.insert("scenario".into(), json!(name));
+    object.extend(metrics(&run.metrics));
+    let impacts: Vec<Value> = run
+        .impacts
+        .iter()
+        .map(|i| {
+            json!({
+                "time": i.time,
+                "stop": i.stop.name(),
+                "relative_velocity": i.relative_velocity,
+                "impulse": i.impulse,
+                "energy_lost": i.energy_lost,
+            })
+        })
+        .collect();
+    object.insert("impacts".into(), Value::Array(impacts));
+    object.insert("warnings".into(), warnings(run));
+    let e = &run.energy;
+    object.insert(
+        "energy".into(),
+        json!({
+            "initial_kinetic": e.initial_kinetic,
+            "kinetic": e.kinetic,
+            "potential": e.potential,
+            "gas": e.gas,
+            "tyre_stored": e.tyre_stored,
+            "lift_work": e.lift_work,
+            "valve_dissipation": e.valve_dissipation,
+            "tyre_dissipation": e.tyre_dissipation,
+            "impact_loss": e.impact_loss,
+            "stick_loss": e.stick_loss,
+            "friction_work": e.friction_work,
+            "stop_stored": e.stop_stored,
+            "stop_dissipation": e.stop_dissipation,
+            "residual": e.residual,
+            "residual_max": run.metrics.energy_residual_max,
+        }),
+    );
+    let events: Vec<Value> = run
+        .events
+        .iter()
+        .map(|ev| {
+            json!({
+                "time": ev.time,
+                "kind": ev.kind.name(),
+                "stroke": ev.stroke,
+                "stroke_rate": ev.stroke_rate,
+                "strut_force": ev.strut_force,
+                "tyre_force": ev.tyre_force,
+            })
+        })
+        .collect();
+    object.insert("events".into(), Value::Array(events));
+    object.insert(
+        "solver".into(),
+        json!({ "steps": run.steps, "rejected_steps": run.rejected_steps, "evaluations": run.evaluations }),
+    );
+    object.insert("impacts_note".into(), json!(IMPACTS_NOTE));
+    // The scenario as it ran, every default filled in: the file describes itself.
+    object.insert(
+        "parameters".into(),
+        serde_json::to_value(scenario).unwrap_or(Value::Null),
+    );
+    let columns: Vec<Value> = HISTORY_COLUMNS
+        .iter()
+        .map(|(name, unit, meaning)| json!({ "name": name, "unit": unit, "meaning": meaning }))
+        .collect();
+    object.insert("columns".into(), Value::Array(columns));
+    Value::Object(object)
+}
+
+/// The CSV header of `history.csv`.
+pub const HISTORY_COLUMNS: [(&str, &str, &str); 19] = [
+    ("time", "s", "time from first contact"),
+    (
+        "upper_displacement",
+        "m",
+        "x_u, sprung mass, positive down from first contact",
+    ),
+    ("upper_velocity", "m/s", "ẋ_u, positive down"),
+    (
+        "lower_displacement",
+        "m",
+        "x_l, unsprung mass (wheel), positive down",
+    ),
+    ("lower_velocity", "m/s", "ẋ_l, positive down"),
+    ("upper_acceleration", "m/s²", "ẍ_u, positive down"),
+    ("lower_acceleration", "m/s²", "ẍ_l, positive down"),
+    ("stroke", "m", "s = x_u - x_l, positive in compression"),
+    ("stroke_rate", "m/s", "ṡ, positive in compression"),
+    ("gas_force", "N", "F_g, gas spring"),
+    (
+        "hydraulic_force",
+        "N",
+        "F_h = F_s - F_g: the valve's force, or the constraint's share when locked",
+    ),
+    (
+        "strut_force",
+        "N",
+        "F_s, positive pushing the masses apart; locked, the force that keeps them together",
+    ),
+    ("tyre_force", "N", "F_t, positive up"),
+    ("lift_force", "N", "F_L, positive up"),
+    ("yield_stress", "Pa", "applied yield stress τ_y"),
+    (
+        "commanded_yield_stress",
+        "Pa",
+        "yield stress the controller commands (held between samples; the actuator's lag follows it)",
+    ),
+    (
+        "mode",
+        "-",
+        "strut mode: locked-top, compressing, extending, stuck, locked-bottom",
+    ),
+    ("on_ground", "-", "true while the tyre is on the ground"),
+    (
+        "event",
+        "-",
+        "the event at this row (a kind of summary.json's events), empty for a sample and for the state just before an impact",
+    ),
+];
+
+/// A sample's numbers, in the order of the first 16 of [`HISTORY_COLUMNS`] (then come the
+/// mode, whether the tyre is on the ground, and the event).
+pub fn sample_numbers(s: &touchdown_dynamics::Sample) -> [f64; 16] {
+    [
+        s.time,
+        s.upper_displacement,
+        s.upper_velocity,
+        s.lower_displacement,
+        s.lower_velocity,
+        s.upper_acceleration,
+        s.lower_acceleration,
+        s.stroke,
+        s.stroke_rate,
+        s.gas_force,
+        s.hydraulic_force,
+        s.strut_force,
+        s.tyre_force,
+        s.lift_force,
+        s.yield_stress,
+        s.commanded_yield_stress,
+    ]
+}
+
+/// What the impulse of an impact at a stop means.
+const IMPACTS_NOTE: &str = "the stops are rigid: an impact is an impulse (N·s) that stops the \
+    relative motion in no time, not a force; its energy_lost is booked in energy.impact_loss";
+
+/// The warnings as JSON: `{kind, time, message}` each.
+pub fn warnings(run: &Simulation) -> Value {
+    Value::Array(
+        run.warnings
+            .iter()
+            .map(|w| json!({ "kind": w.kind.name(), "time": w.time, "message": w.message }))
+            .collect(),
+    )
+}
+
+/// An error as a study's row holds it: its message on one line.
+pub fn one_line(e: &crate::Error) -> String {
+    e.to_string().replace(['\n', '\r'], " ")
+}
+
+/// The metric columns of a study's rows (`results.csv`, the Python frames), after the index
+/// and the axes.
+pub const METRIC_COLUMNS: [&str; 13] = [
+    "stroke_max",
+    "time_of_stroke_max",
+    "strut_force_max",
+    "strut_force_peak",
+    "tyre_force_max",
+    "upper_displacement_max",
+    "upper_velocity_min",
+    "efficiency",
+    "load_factor",
+    "first_stroke_end",
+    "energy_residual_max",
+    "bottomed",
+    "topped_out",
+];
+
+/// The columns of [`METRIC_COLUMNS`] that hold flags ([`Cell::Flag`]); the rest hold numbers.
+pub const FLAG_COLUMNS: [&str; 2] = ["bottomed", "topped_out"];
+
+/// One metric cell of a study's row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Cell {
+    /// A number; `None` where the landing has none (no efficiency without a stroke, no end
+    /// of a first stroke that never ends).
+    Number(Option<f64>),
+    /// A flag.
+    Flag(bool),
+}
+
+/// The cells of [`METRIC_COLUMNS`], in their order.
+pub fn metric_cells(m: &Metrics) -> [Cell; 13] {
+    use Cell::{Flag, Number};
+    [
+        Number(Some(m.stroke_max)),
+        Number(Some(m.time_of_stroke_max)),
+        Number(Some(m.strut_force_max)),
+        Number(Some(m.strut_force_peak)),
+        Number(Some(m.tyre_force_max)),
+        Number(Some(m.upper_displacement_max)),
+        Number(Some(m.upper_velocity_min)),
+        Number(m.efficiency),
+        Number(Some(m.load_factor)),
+        Number(m.first_stroke_end),
+        Number(Some(m.energy_residual_max)),
+        Flag(m.bottomed),
+        Flag(m.topped_out),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_flag_columns_are_the_flag_cells() {
+        let run = crate::simulate_metrics(Scenario::default()).unwrap();
+        for (name, cell) in METRIC_COLUMNS.iter().zip(metric_cells(&run.metrics)) {
+            assert_eq!(
+                FLAG_COLUMNS.contains(name),
+                matches!(cell, Cell::Flag(_)),
+                "{name}"
+            );
+        }
+    }
+}
