@@ -297,6 +297,42 @@ fn equal_accuracy(
     Ok(())
 }
 
+/// The Python package's section (`benches/python/binding.py`), run in the tests' virtual
+/// environment with scipy added; `default_toml` is the embedded default scenario's file.
+pub fn python_section(root: &Path, default_toml: &Path, md: &mut String) -> Result<()> {
+    let status = Command::new("bash")
+        .args(["crates/touchdown-py/tests/run.sh", "--install-only"])
+        .current_dir(root)
+        .status()
+        .context("cannot run crates/touchdown-py/tests/run.sh")?;
+    if !status.success() {
+        bail!("cannot install the Python package ({status})");
+    }
+    let python = root.join("target/python-venv/bin/python");
+    let status = Command::new(&python)
+        .args(["-m", "pip", "install", "--quiet", "scipy==1.17.1"])
+        .status()
+        .context("cannot run pip")?;
+    if !status.success() {
+        bail!("cannot install scipy into target/python-venv ({status})");
+    }
+    eprintln!("xtask: benches/python/binding.py");
+    let out = Command::new(&python)
+        .arg(root.join("benches/python/binding.py"))
+        .arg(default_toml)
+        .output()
+        .context("cannot run benches/python/binding.py")?;
+    if !out.status.success() {
+        bail!(
+            "benches/python/binding.py failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    md.push('\n');
+    md.push_str(&String::from_utf8_lossy(&out.stdout));
+    Ok(())
+}
+
 pub fn run(root: &Path) -> Result<()> {
     crate::cargo(root, &["bench", "--package", "touchdown-benches"])?;
     let exe = crate::reproduce::build_cli(root)?;
@@ -524,6 +560,7 @@ pub fn run(root: &Path) -> Result<()> {
     ));
     equal_accuracy(root, &script, &scenario, &tol, &mut md)?;
     crate::bench_study::section(root, &exe, &mut md)?;
+    python_section(root, &scenario, &mut md)?;
     fs::write(root.join("BENCHMARKS.md"), md).context("write BENCHMARKS.md")?;
     eprintln!("xtask: BENCHMARKS.md written");
     Ok(())

@@ -11,8 +11,9 @@
 //!   test of this package, so `cargo test --workspace` runs it).
 //! - `reproduce [--check]`: regenerate the README's seed comparison (tables and figures) by
 //!   running the `touchdown` command itself; `--check` fails if the committed ones are stale.
-//! - `bench [--studies]`: the criterion benchmarks, the SciPy baseline and the design-study
-//!   figures, written to BENCHMARKS.md; `--studies` prints the design-study section alone.
+//! - `bench [--studies | --python]`: the criterion benchmarks, the SciPy baseline, the
+//!   design-study figures and the Python package's costs, written to BENCHMARKS.md;
+//!   `--studies` and `--python` print their section alone.
 
 mod bench;
 mod bench_study;
@@ -52,10 +53,21 @@ fn main() -> Result<()> {
                 print!("{md}");
                 Ok(())
             }
-            Some(other) => bail!("bench takes only --studies, got {other}"),
+            Some("--python") => {
+                let exe = reproduce::build_cli(&root)?;
+                let default_toml = root.join("target/xtask/default.toml");
+                std::fs::create_dir_all(root.join("target/xtask"))?;
+                let printed = Command::new(&exe).arg("scenario").output()?;
+                std::fs::write(&default_toml, printed.stdout)?;
+                let mut md = String::new();
+                bench::python_section(&root, &default_toml, &mut md)?;
+                print!("{md}");
+                Ok(())
+            }
+            Some(other) => bail!("bench takes only --studies or --python, got {other}"),
         },
         _ => bail!(
-            "usage: cargo xtask <ci | checks | tidy | reproduce [--check] | bench [--studies]>"
+            "usage: cargo xtask <ci | checks | tidy | reproduce [--check] | bench [--studies | --python]>"
         ),
     }
 }
