@@ -1,6 +1,7 @@
 """Types of the native module `touchdown._touchdown` (re-exported by `touchdown`)."""
 
 from os import PathLike
+from pathlib import Path
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -34,7 +35,7 @@ class Scenario:
     def to_toml(self) -> str: ...
     def inactive(self) -> Scenario: ...
     @property
-    def path(self) -> Optional[str]: ...
+    def path(self) -> Optional[Path]: ...
     def __eq__(self, other: object) -> bool: ...
 
 class Run:
