@@ -99,7 +99,7 @@ def test_bad_studies_are_scenario_errors_with_the_commands_message(cli, tmp_path
     with pytest.raises(TypeError):
         touchdown.sweep(42)
     study = touchdown.study({"sampling": "zip", "axis": [{"key": "aircraft.sink_speed", "values": [1.0]}]})
-    with pytest.raises(touchdown.ScenarioError, match="shard 2 of 2"):
+    with pytest.raises(touchdown.ScenarioError, match="shard: 2/2: give K/N with 0 <= K < N"):
         study.run_shard(2, 2)
     with pytest.raises(touchdown.ScenarioError, match="index: 1 is outside 0..1"):
         study.point(1)

@@ -268,7 +268,7 @@ impl Study {
     /// exceeds the study's length.
     pub fn shard(&self, k: u64, n: u64) -> Result<std::ops::Range<u64>, Error> {
         if k >= n {
-            return Err(bad("shard", format!("shard {k} of {n}: give 0 <= K < N")));
+            return Err(bad("shard", format!("{k}/{n}: give K/N with 0 <= K < N")));
         }
         let at = |i: u64| ((self.points as u128 * i as u128) / n as u128) as u64;
         Ok(at(k)..at(k + 1))
@@ -418,6 +418,29 @@ mod tests {
             (0..10).map(|i| b.point(i)).collect::<Vec<_>>()
         );
         assert_eq!(a.hash(), b.hash());
+    }
+
+    #[test]
+    fn shards_cover_every_index_once_and_a_study_rebuilds_from_its_parts() {
+        let s = study(
+            "sampling = \"grid\"\n[[axis]]\nkey = \"aircraft.sink_speed\"\nstart = 1.0\nstop = 3.0\ncount = 7\n",
+        )
+        .unwrap();
+        for n in [1, 2, 3, 7, 10] {
+            let indices: Vec<u64> = (0..n).flat_map(|k| s.shard(k, n).unwrap()).collect();
+            assert_eq!(indices, (0..7).collect::<Vec<_>>(), "{n} shards");
+        }
+        assert_eq!(
+            s.shard(3, 3).unwrap_err().to_string(),
+            "shard: 3/3: give K/N with 0 <= K < N"
+        );
+        let spec = from_toml(&s.spec_toml()).unwrap();
+        let back = Study::from_parts(spec, s.base_text().to_string()).unwrap();
+        assert_eq!(back.hash(), s.hash());
+        assert_eq!(
+            (0..7).map(|i| back.point(i)).collect::<Vec<_>>(),
+            (0..7).map(|i| s.point(i)).collect::<Vec<_>>()
+        );
     }
 
     #[test]
