@@ -146,7 +146,7 @@ def main() -> None:
     md.append(f"| SciPy, one landing with its metrics | | {scipy * 1e3:.2f} ms | |\n")
     md.append(
         f"The process peaked at {peak:.0f} MB with the {count} scenarios built (each keeps its "
-        "document and its\nparsed form). touchdown runs these landings at its default tolerance "
+        "parsed form and\nthe keys set on the document it shares with the others). touchdown runs these landings at its default tolerance "
         "(rtol 1e-6), tighter than\nthe rtol 1e-3 at which it already keeps every metric within "
         "0.1 %, so the ratio is a lower bound.\nA grid is cheaper as a study: `touchdown.sweep` "
         "sets each point's keys in Rust, without the\nper-scenario `set` above.\n"

@@ -3,6 +3,7 @@
 //! runs its file with the same `--set`s, and fails with the same message.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use pyo3::prelude::*;
 use touchdown::Scenario;
@@ -11,16 +12,25 @@ use touchdown::scenario::Override;
 use crate::convert::{to_python, to_toml};
 use crate::errors::{bad_input, to_py};
 
+/// Where a scenario came from: a document as given, shared by every scenario `set` makes of it.
+struct Source {
+    /// The file's or the caller's text.
+    text: String,
+    /// The text parsed, for `set`'s fast path.
+    table: toml::Table,
+    /// The file it was read from: its errors and its name in `summary` say so.
+    path: Option<PathBuf>,
+    /// What `summary["scenario"]` says: the file as given, `default`, or the caller's name.
+    name: String,
+}
+
 /// A landing scenario: immutable; `set` returns a new one.
 #[pyclass(name = "Scenario", module = "touchdown", frozen, eq)]
 #[derive(Clone)]
 pub struct PyScenario {
-    /// The document: the file or text as given, with every `set` applied.
-    text: String,
-    /// The file it was read from: its errors and its name in `summary` say so.
-    path: Option<PathBuf>,
-    /// What `summary["scenario"]` says: the file as given, or `default`.
-    name: String,
+    source: Arc<Source>,
+    /// The keys set on the source, in order, as `--set` would give them.
+    overrides: Vec<Override>,
     /// The parsed, checked scenario.
     pub scenario: Scenario,
 }
@@ -35,17 +45,39 @@ impl PyScenario {
     /// Parse `text` (from `path`, if it came from a file).
     fn parse(py: Python<'_>, text: String, path: Option<PathBuf>, name: String) -> PyResult<Self> {
         let scenario = Scenario::from_toml(&text).map_err(|e| in_file(py, e, path.as_ref()))?;
+        // The text parsed as a scenario, so it parses as a table.
+        let table = touchdown::scenario::from_toml(&text).map_err(|e| to_py(py, &e))?;
         Ok(Self {
-            text,
-            path,
-            name,
+            source: Arc::new(Source {
+                text,
+                table,
+                path,
+                name,
+            }),
+            overrides: Vec::new(),
+            scenario,
+        })
+    }
+
+    /// The source with `overrides` applied: parsed from its table, or, if that fails, from
+    /// its text as the command does, for the command's message.
+    fn with_overrides(&self, py: Python<'_>, overrides: Vec<Override>) -> PyResult<Self> {
+        let source = &self.source;
+        let scenario = match Scenario::from_table_with(&source.table, &overrides) {
+            Ok(scenario) => scenario,
+            Err(_) => Scenario::from_toml_with(&source.text, &overrides)
+                .map_err(|e| in_file(py, e, source.path.as_ref()))?,
+        };
+        Ok(Self {
+            source: Arc::clone(source),
+            overrides,
             scenario,
         })
     }
 
     /// The name `summary["scenario"]` gives.
     pub fn name(&self) -> &str {
-        &self.name
+        &self.source.name
     }
 }
 
@@ -95,9 +127,15 @@ impl PyScenario {
     fn set(&self, py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<Self> {
         let value = to_toml(key, value)?;
         let o = Override::new(key, &value).map_err(|e| to_py(py, &e))?;
-        let text = touchdown::scenario::overrides_applied(&self.text, &[o])
-            .map_err(|e| in_file(py, e, self.path.as_ref()))?;
-        Self::parse(py, text, self.path.clone(), self.name.clone())
+        // A key set again replaces its earlier value whole, so the earlier set can go.
+        let mut overrides: Vec<Override> = self
+            .overrides
+            .iter()
+            .filter(|earlier| earlier.key != o.key)
+            .cloned()
+            .collect();
+        overrides.push(o);
+        self.with_overrides(py, overrides)
     }
 
     /// The value of the dotted `key`, every default filled in (as `summary["parameters"]`).
@@ -114,43 +152,58 @@ impl PyScenario {
         to_python(py, &here)
     }
 
-    /// The scenario's document: the text given, with every `set` applied. It runs the same
-    /// under `touchdown run`.
-    fn to_toml(&self) -> &str {
-        &self.text
+    /// The scenario's document: the text given, with every `set` applied as the command
+    /// applies `--set`. It runs the same under `touchdown run`.
+    fn to_toml(&self, py: Python<'_>) -> PyResult<String> {
+        touchdown::scenario::overrides_applied(&self.source.text, &self.overrides)
+            .map_err(|e| to_py(py, &e))
     }
 
     /// The same landing with the field off: the inactive strut.
-    fn inactive(&self) -> Self {
-        let scenario = self.scenario.inactive();
-        Self {
-            text: scenario.to_toml(),
-            path: None,
-            name: self.name.clone(),
-            scenario,
-        }
+    fn inactive(&self, py: Python<'_>) -> PyResult<Self> {
+        Self::parse(
+            py,
+            self.scenario.inactive().to_toml(),
+            None,
+            self.source.name.clone(),
+        )
     }
 
     /// The file it was read from, if any.
     #[getter]
     fn path(&self) -> Option<PathBuf> {
-        self.path.clone()
+        self.source.path.clone()
     }
 
     fn __repr__(&self) -> String {
-        format!("<touchdown.Scenario {}>", self.name)
+        format!("<touchdown.Scenario {}>", self.source.name)
     }
 
-    /// Pickled as its document, so a scenario travels to another process or machine.
+    /// Pickled as its source and its keys set, so a scenario travels to another process or
+    /// machine.
     #[allow(clippy::type_complexity)]
     fn __reduce__<'py>(
         &self,
         py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, (String, Option<PathBuf>, String))> {
+    ) -> PyResult<(
+        Bound<'py, PyAny>,
+        (String, Option<PathBuf>, String, Vec<(String, String)>),
+    )> {
         let rebuild = py.get_type::<Self>().getattr("_rebuild")?;
+        let source = &self.source;
+        let sets = self
+            .overrides
+            .iter()
+            .map(|o| (o.key.clone(), o.value.clone()))
+            .collect();
         Ok((
             rebuild,
-            (self.text.clone(), self.path.clone(), self.name.clone()),
+            (
+                source.text.clone(),
+                source.path.clone(),
+                source.name.clone(),
+                sets,
+            ),
         ))
     }
 
@@ -160,8 +213,13 @@ impl PyScenario {
         text: String,
         path: Option<PathBuf>,
         name: String,
+        sets: Vec<(String, String)>,
     ) -> PyResult<Self> {
-        Self::parse(py, text, path, name)
+        let overrides = sets
+            .into_iter()
+            .map(|(key, value)| Override { key, value })
+            .collect();
+        Self::parse(py, text, path, name)?.with_overrides(py, overrides)
     }
 }
 

@@ -112,3 +112,14 @@ def test_bad_arguments_are_python_errors():
         touchdown.run_many([touchdown.Scenario()], threads=0)
     with pytest.raises(OverflowError):
         touchdown.run_many([touchdown.Scenario()], threads=-1)
+
+
+def test_an_error_after_several_sets_is_the_commands_with_them(cli):
+    path = REPO / "scenarios" / "reference-orifice.toml"
+    message = command_message(
+        cli, "run", path, "--set", "aircraft.sink_speed=2.0", "--set", "tyre.stiffness=-5", "--out", "o"
+    )
+    with pytest.raises(touchdown.ScenarioError) as caught:
+        touchdown.Scenario.load(str(path)).set("aircraft.sink_speed", 2.0).set("tyre.stiffness", -5)
+    assert str(caught.value) == message
+    assert caught.value.keys == ["tyre.stiffness"]

@@ -156,3 +156,13 @@ def test_landings_release_the_gil():
     longest = max(b - a for a, b in zip(ticks, ticks[1:]))
     assert length > 0.2, "the study is too short to tell"
     assert longest < length / 2, (longest, length)
+
+
+def test_a_key_set_again_takes_its_last_value():
+    base = touchdown.Scenario()
+    twice = base.set("aircraft.sink_speed", 1.0).set("aircraft.sink_speed", 2.0)
+    once = base.set("aircraft.sink_speed", 2.0)
+    assert twice == once and twice.to_toml() == once.to_toml()
+    # A section set whole, then one of its keys.
+    friction = base.set("friction", {"model": "coulomb", "force": 800.0}).set("friction.force", 500.0)
+    assert friction.get("friction") == {"model": "coulomb", "force": 500.0, "gas_coefficient": 0.0}

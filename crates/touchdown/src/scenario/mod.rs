@@ -117,6 +117,20 @@ impl Scenario {
         Self::from_toml(&overrides::applied(text, overrides)?)
     }
 
+    /// The scenario of a parsed document `table` with `overrides` applied, checked: what
+    /// [`Scenario::from_toml_with`] gives on the document's text, without writing and reading
+    /// the text again. Its errors are verdicts without a line to quote; for the message the
+    /// command prints, call [`Scenario::from_toml_with`] on the text.
+    pub fn from_table_with(table: &toml::Table, overrides: &[Override]) -> Result<Self, Error> {
+        let mut table = table.clone();
+        for o in overrides {
+            o.apply(&mut table)?;
+        }
+        let scenario = parse::scenario_of_table(table)?;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
     /// [`Scenario::load`] with `overrides` applied.
     pub fn load_with(path: &std::path::Path, overrides: &[Override]) -> Result<Self, Error> {
         Self::from_toml_with(&read(path)?, overrides).map_err(|e| e.in_file(path))

@@ -34,6 +34,20 @@ pub fn from_toml<T: DeserializeOwned>(text: &str) -> Result<T, Error> {
 }
 
 /// A scenario from TOML text; a file of the previous format gets one message saying what moved.
+/// The scenario of a parsed document (no line to quote: an error here is only a verdict; the
+/// text path, [`scenario`], words it).
+pub(super) fn scenario_of_table(table: toml::Table) -> Result<Scenario, Error> {
+    if let Some((key, message)) = moved(&table) {
+        return Err(Error::Syntax { key, message });
+    }
+    toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| Error::Syntax {
+            key: String::new(),
+            message: e.message().trim().to_string(),
+        })
+}
+
 pub(super) fn scenario(text: &str) -> Result<Scenario, Error> {
     let table: toml::Table = from_toml(text)?;
     if let Some(message) = moved(&table) {

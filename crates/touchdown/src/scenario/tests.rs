@@ -240,3 +240,33 @@ fn inline_control_refuses_text_after_its_table() {
          control.max_field there in `model = \"constant\", max_field = 2e5, yield_stress = 1`"
     );
 }
+
+#[test]
+fn a_document_table_with_overrides_is_the_text_with_them() {
+    let table: toml::Table = toml::from_str(DEFAULT_SCENARIO).unwrap();
+    let cases: &[&[&str]] = &[
+        &[],
+        &["aircraft.sink_speed=2.5", "aircraft.upper_mass=900"],
+        &["friction={ model = \"coulomb\", force = 800.0 }"],
+        &["valve.model=orifice"],
+        &[
+            "simulation.output_interval=2e-3",
+            "control.yield_stress=0.1",
+        ],
+        &["aircraft.sink_speed=-1"],
+        &["aircraft.speed=1"],
+        &["control.lag=0.01"],
+        &["tyre=3"],
+        &["aircraft.sink_speed=\"fast\""],
+    ];
+    for overrides in cases {
+        let overrides: Vec<Override> = overrides.iter().map(|o| o.parse().unwrap()).collect();
+        let text = Scenario::from_toml_with(DEFAULT_SCENARIO, &overrides);
+        let table = Scenario::from_table_with(&table, &overrides);
+        match (text, table) {
+            (Ok(a), Ok(b)) => assert_eq!(a, b, "{overrides:?}"),
+            (Err(_), Err(_)) => {}
+            (a, b) => panic!("{overrides:?}: from the text {a:?}, from the table {b:?}"),
+        }
+    }
+}
