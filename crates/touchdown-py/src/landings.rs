@@ -12,11 +12,14 @@ use rayon::prelude::*;
 use touchdown::dynamics::Metrics;
 use touchdown::report::{Cell, FLAG_COLUMNS, METRIC_COLUMNS, metric_cells, one_line};
 
-/// Landings run between two checks for signals: the first block, and the most. Blocks double
-/// while one takes less than [`BLOCK_TIME`], so an interrupt is seen within about that time.
+/// Landings run between two checks for signals: the first block, and the most. A block doubles
+/// while one takes less than half of [`BLOCK_TIME`], so blocks stay within about that time and
+/// an interrupt is seen within it.
 const FIRST_BLOCK: u64 = 16;
 const MOST_BLOCK: u64 = 4096;
 const BLOCK_TIME: Duration = Duration::from_millis(200);
+/// The most threads a call may ask for: more is a typo, not a machine.
+const MOST_THREADS: usize = 1024;
 
 /// `f` of every index in `range`, in order, run in parallel on `threads` threads (every core if
 /// `None`) with the GIL released.
@@ -31,7 +34,11 @@ where
     F: Fn(u64) -> T + Sync,
 {
     let pool = match threads {
-        Some(0) => return Err(PyValueError::new_err("threads: give 1 or more, or None")),
+        Some(n) if n == 0 || n > MOST_THREADS => {
+            return Err(PyValueError::new_err(format!(
+                "threads: {n} is outside 1..={MOST_THREADS}: give a count of threads, or None"
+            )));
+        }
         Some(n) => Some(
             rayon::ThreadPoolBuilder::new()
                 .num_threads(n)
@@ -62,7 +69,7 @@ where
         });
         out.extend(rows);
         py.check_signals()?;
-        if started.elapsed() < BLOCK_TIME {
+        if started.elapsed() < BLOCK_TIME / 2 {
             block = (2 * block).min(MOST_BLOCK);
         }
         next = end;

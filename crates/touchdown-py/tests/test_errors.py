@@ -108,8 +108,10 @@ def test_bad_studies_are_scenario_errors_with_the_commands_message(cli, tmp_path
 def test_bad_arguments_are_python_errors():
     with pytest.raises(TypeError):
         touchdown.run("default.toml")
-    with pytest.raises(ValueError, match="threads"):
+    with pytest.raises(ValueError, match="threads: 0 is outside 1..=1024"):
         touchdown.run_many([touchdown.Scenario()], threads=0)
+    with pytest.raises(ValueError, match="threads: 1000000 is outside 1..=1024"):
+        touchdown.sweep({"sampling": "zip", "axis": [{"key": "aircraft.sink_speed", "values": [1.0]}]}, threads=10**6)
     with pytest.raises(OverflowError):
         touchdown.run_many([touchdown.Scenario()], threads=-1)
 
