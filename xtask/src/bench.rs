@@ -3,7 +3,7 @@
 //! by hand.
 
 use std::fs;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use anyhow::{Context, Result, bail};
@@ -297,6 +297,16 @@ fn equal_accuracy(
     Ok(())
 }
 
+/// The embedded default scenario as `touchdown scenario` prints it, in
+/// `target/xtask/default.toml`: the scripts of the baselines read a file.
+pub fn default_scenario_file(root: &Path, exe: &Path) -> Result<PathBuf> {
+    let file = root.join("target/xtask/default.toml");
+    fs::create_dir_all(root.join("target/xtask"))?;
+    let printed = Command::new(exe).arg("scenario").output()?;
+    fs::write(&file, printed.stdout)?;
+    Ok(file)
+}
+
 /// The Python package's section (`benches/python/binding.py`), run in the tests' virtual
 /// environment with scipy added; `default_toml` is the embedded default scenario's file.
 pub fn python_section(root: &Path, default_toml: &Path, md: &mut String) -> Result<()> {
@@ -336,11 +346,7 @@ pub fn python_section(root: &Path, default_toml: &Path, md: &mut String) -> Resu
 pub fn run(root: &Path) -> Result<()> {
     crate::cargo(root, &["bench", "--package", "touchdown-benches"])?;
     let exe = crate::reproduce::build_cli(root)?;
-    // The SciPy baseline reads a file: the embedded default, as `touchdown scenario` prints it.
-    let scenario = root.join("target/xtask/default.toml");
-    fs::create_dir_all(root.join("target/xtask"))?;
-    let printed = Command::new(&exe).arg("scenario").output()?;
-    fs::write(&scenario, printed.stdout)?;
+    let scenario = default_scenario_file(root, &exe)?;
     let ours_dir = root.join("target/bench-run");
     touchdown(&exe, &["run", path(&scenario)?, "--out", path(&ours_dir)?])?;
     let ours = read_json(&ours_dir.join("summary.json"))?;

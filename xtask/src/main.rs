@@ -55,10 +55,7 @@ fn main() -> Result<()> {
             }
             Some("--python") => {
                 let exe = reproduce::build_cli(&root)?;
-                let default_toml = root.join("target/xtask/default.toml");
-                std::fs::create_dir_all(root.join("target/xtask"))?;
-                let printed = Command::new(&exe).arg("scenario").output()?;
-                std::fs::write(&default_toml, printed.stdout)?;
+                let default_toml = bench::default_scenario_file(&root, &exe)?;
                 let mut md = String::new();
                 bench::python_section(&root, &default_toml, &mut md)?;
                 print!("{md}");

@@ -43,7 +43,7 @@ impl PyRun {
     /// `strut_force`, `tyre_force`), as in `summary.json`.
     #[getter]
     fn events<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.summary(py)?.get_item("events")
+        json_to_python(py, &touchdown::report::events(&self.sim))
     }
 
     /// The warnings, each a dict (`kind`, `time`, `message`).

@@ -111,21 +111,7 @@ pub fn summary(run: &Simulation, name: &str, scenario: &Scenario) -> Value {
             "residual_max": run.metrics.energy_residual_max,
         }),
     );
-    let events: Vec<Value> = run
-        .events
-        .iter()
-        .map(|ev| {
-            json!({
-                "time": ev.time,
-                "kind": ev.kind.name(),
-                "stroke": ev.stroke,
-                "stroke_rate": ev.stroke_rate,
-                "strut_force": ev.strut_force,
-                "tyre_force": ev.tyre_force,
-            })
-        })
-        .collect();
-    object.insert("events".into(), Value::Array(events));
+    object.insert("events".into(), events(run));
     object.insert(
         "solver".into(),
         json!({ "steps": run.steps, "rejected_steps": run.rejected_steps, "evaluations": run.evaluations }),
@@ -221,6 +207,26 @@ pub fn sample_numbers(s: &touchdown_dynamics::Sample) -> [f64; 16] {
 /// What the impulse of an impact at a stop means.
 const IMPACTS_NOTE: &str = "the stops are rigid: an impact is an impulse (N·s) that stops the \
     relative motion in no time, not a force; its energy_lost is booked in energy.impact_loss";
+
+/// The located events as JSON: `{time, kind, stroke, stroke_rate, strut_force, tyre_force}`
+/// each, as `summary.json` lists them.
+pub fn events(run: &Simulation) -> Value {
+    Value::Array(
+        run.events
+            .iter()
+            .map(|ev| {
+                json!({
+                    "time": ev.time,
+                    "kind": ev.kind.name(),
+                    "stroke": ev.stroke,
+                    "stroke_rate": ev.stroke_rate,
+                    "strut_force": ev.strut_force,
+                    "tyre_force": ev.tyre_force,
+                })
+            })
+            .collect(),
+    )
+}
 
 /// The warnings as JSON: `{kind, time, message}` each.
 pub fn warnings(run: &Simulation) -> Value {
