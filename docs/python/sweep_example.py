@@ -24,7 +24,7 @@ repo = Path(__file__).resolve().parents[2]
 # %% The gear: the reference scenario at 50 kPa, one landing first.
 gear = touchdown.Scenario.load(str(repo / "scenarios" / "reference-50kpa.toml"))
 one = touchdown.run(gear)
-print(f"one landing: stroke {one.metrics['stroke_max']:.3f} m, n = {one.metrics['load_factor']:.2f}")
+print(f"one landing: stroke {one.metrics['stroke_max']:.3f} m, n = {one.metrics['ground_load_factor']:.2f}")
 
 # %% The study: 25 sink speeds by 21 yield stresses, as a dict of a study file's keys.
 study = {
@@ -43,7 +43,7 @@ print(f"{len(frame)} landings, {int(frame['bottomed'].sum())} bottomed, "
 fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), constrained_layout=True)
 for ax, metric, label in [
     (axes[0], "efficiency", "strut efficiency [-]"),
-    (axes[1], "load_factor", "load factor [-]"),
+    (axes[1], "ground_load_factor", "load factor [-]"),
 ]:
     grid = frame.pivot(index="control.yield_stress", columns="aircraft.sink_speed", values=metric)
     mesh = ax.pcolormesh(grid.columns, grid.index / 1e3, grid.to_numpy(), shading="nearest")
@@ -62,5 +62,5 @@ print(f"wrote {out / 'sweep_example.png'}")
 # %% The best yield stress for each sink speed, by efficiency, among landings that do not bottom.
 ok = frame[~frame["bottomed"].fillna(True).astype(bool)]
 best = ok.loc[ok.groupby("aircraft.sink_speed")["efficiency"].idxmax()]
-print(best[["aircraft.sink_speed", "control.yield_stress", "efficiency", "load_factor"]]
+print(best[["aircraft.sink_speed", "control.yield_stress", "efficiency", "ground_load_factor"]]
       .to_string(index=False))

@@ -656,3 +656,22 @@ fn the_reference_landings_do_not_bottom() {
         assert!(!run.metrics.bottomed, "{tau}");
     }
 }
+
+/// A strut creeping to rest (fixture's header): the landing ends, at rest in the top stop, in
+/// a few tens of thousands of steps, with the energy account closed. Before the strut was put
+/// at rest once its rate fell below its resolution, the steps shrank with the rate and the
+/// landing gave up after 500 000.
+#[test]
+fn a_strut_creeping_to_its_stick_band_comes_to_rest() {
+    let s =
+        touchdown::Scenario::from_toml(include_str!("fixtures/creeping-into-the-top-stop.toml"))
+            .unwrap();
+    let run = touchdown::simulate(&s).unwrap();
+    let last = run.events.last().unwrap();
+    assert_eq!(last.kind, EventKind::Stick, "{:?}", run.events);
+    assert!(last.stroke < 0.0, "in the elastic top stop: {last:?}");
+    assert!(run.steps < 100_000, "{} steps", run.steps);
+    assert!(run.metrics.energy_residual_max < 1e-6, "{:?}", run.energy);
+    // Stuck to the end.
+    assert!(run.samples.last().unwrap().mode == Mode::Stuck);
+}

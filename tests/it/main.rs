@@ -8,6 +8,7 @@ mod components;
 mod control;
 mod dynamics;
 mod friction;
+mod metrics;
 mod parts;
 mod reference;
 mod scenario;

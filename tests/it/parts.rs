@@ -135,9 +135,11 @@ fn bottoming(stops: touchdown::scenario::StopsSpec) -> Scenario {
 }
 
 /// Very stiff, overdamped elastic stops (restitution near zero) land as the rigid, plastic
-/// ones: every metric within 1 % (the stop takes about 0.1 ms to stop the relative motion,
-/// against the rigid stop's instant), and the landing's peak strut force is finite and of the
-/// order of the locked strut's load.
+/// ones: every motion metric within 1 % (the stop takes about 0.1 ms to stop the relative
+/// motion, against the rigid stop's instant). The first compression stroke goes on into an
+/// elastic stop until the stroke turns, so its peak strut force is the stop's finite spike
+/// (its damping times the rate at contact), where a rigid stop's is an impulse and its first
+/// stroke ends at the stop.
 #[test]
 fn very_stiff_elastic_stops_land_as_rigid_ones() {
     use touchdown::scenario::StopsSpec;
@@ -162,11 +164,18 @@ fn very_stiff_elastic_stops_land_as_rigid_ones() {
             e.upper_velocity_min,
             r.upper_velocity_min,
         ),
-        ("strut_force_max", e.strut_force_max, r.strut_force_max),
     ] {
         assert!((a - b).abs() <= 0.01 * b.abs(), "{name}: {a} vs {b}");
     }
     assert!(e.strut_force_peak.is_finite());
+    // The stop's damping times the rate at contact (the rigid stop's impact rate).
+    let spike = 2.0e6 * rigid.impacts[0].relative_velocity;
+    assert!(
+        e.strut_force_max > 0.5 * spike
+            && e.strut_force_max.to_bits() == e.strut_force_peak.to_bits(),
+        "{e:?}"
+    );
+    assert!(e.strut_force_max > r.strut_force_max);
     assert!(
         e.strut_force_peak >= 0.9 * r.strut_force_peak,
         "{e:?}\nvs {r:?}"
@@ -203,6 +212,17 @@ fn a_soft_elastic_stop_deflects_and_keeps_the_energy_account() {
     );
     assert!(run.energy.stop_dissipation > 0.0);
     assert!(m.energy_residual_max < 1e-6, "{:?}", run.energy);
-    // The strut carries the stop's load: the peak exceeds the metered first-stroke peak.
-    assert!(m.strut_force_peak > m.strut_force_max);
+    // The first stroke goes on into the stop: its peak is the stop's load, and it ends where
+    // the stroke turns, in the stop.
+    let entry_time = run.events[entry].time;
+    assert!(m.first_stroke_end.is_some_and(|t| t > entry_time), "{m:?}");
+    let peak = run
+        .events
+        .iter()
+        .find(|e| {
+            e.kind == touchdown_dynamics::EventKind::PeakStrutForce
+                && e.strut_force.to_bits() == m.strut_force_max.to_bits()
+        })
+        .unwrap();
+    assert!(peak.time > entry_time && peak.strut_force > run.events[entry].strut_force);
 }

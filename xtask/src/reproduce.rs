@@ -139,7 +139,7 @@ pub fn run(root: &Path, check: bool) -> Result<()> {
         ),
         ("peak strut force [N]", "strut_force_max"),
         ("peak tyre force [N]", "tyre_force_max"),
-        ("load factor [-]", "load_factor"),
+        ("ground load factor [-]", "ground_load_factor"),
         ("strut efficiency [-]", "efficiency"),
     ];
     for (label, key) in rows {
@@ -249,7 +249,7 @@ fn laws_table(exe: &Path, work: &Path) -> Result<String> {
         ("strut_force_max", "peak strut force [N]", true),
         ("stroke_max", "max stroke [m]", true),
         ("efficiency", "efficiency", false),
-        ("load_factor", "load factor", true),
+        ("ground_load_factor", "ground load factor", true),
         ("rebound_speed", "rebound speed [m/s]", true),
     ];
     let mut text = String::from(

@@ -167,11 +167,11 @@ fn markdown(
         length(spec.limits.stroke_margin),
         length(cert.gear.gas.stroke),
     );
-    md.push_str("## Cases\n\n| case | paragraph | weight on the gear | sink speed | lift ratio | drop height | effective mass W_e | stroke max | stroke left | strut force peak | tyre force max | n_j (rig) | n (rig) | limit | result |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
+    md.push_str("## Cases\n\n| case | paragraph | weight on the gear | sink speed | lift ratio | drop height | effective mass W_e | stroke max | stroke left | strut force peak | tyre force max | n_j (rig): drop mass / ground | n (rig) | limit | result |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
     for r in results.iter().map(|r| &r.report) {
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3} | {:.3} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3} / {:.3} | {:.3} | {} | {} |",
             r.name,
             r.rule,
             kg(r.gear_mass),
@@ -183,7 +183,8 @@ fn markdown(
             length(r.stroke_margin),
             force(r.strut_force_peak),
             force(r.tyre_force_max),
-            r.n_j,
+            r.n_j_mass,
+            r.n_j_ground,
             r.n,
             r.load_factor_limit,
             if r.pass { "pass" } else { "**fail**" },
@@ -191,9 +192,13 @@ fn markdown(
     }
     md.push_str(
         "\nThe stroke and forces are the landing's; `n_j` and `n` the rig's, as the rules define \
-         them. A limit case fails if the landing or the rig bottoms, leaves less than the stroke \
+         them: `n_j` is read from the drop mass's deceleration (`F_s,max / W_u`, `W_u` the weight \
+         of the drop mass above the strut) and from the ground force (`F_t,max / W_e`), and the \
+         larger counts. A limit case fails if the landing or the rig bottoms, leaves less than the stroke \
          margin, or exceeds the limit load factor; the reserve case if either exceeds the \
-         ultimate load factor.\n\n## The landing against the rig\n\nThe landing flies the \
+         ultimate load factor, or bottoms on a rigid stop (an impulse, no bounded load). The \
+         reserve criterion `n <= ultimate` is this project's reading: CS 25.723(b) requires only \
+         that the gear not fail.\n\n## The landing against the rig\n\nThe landing flies the \
          gear's share of the weight at the case's sink speed with a constant lift; the rig drops \
          the effective mass `W_e = W (h + (1 - L) d) / (h + d)` from the drop height with no \
          lift. Their difference is the reduced-mass method's error for this gear.\n\n| case | \
@@ -201,13 +206,19 @@ fn markdown(
     );
     for r in results.iter().map(|r| &r.report) {
         let (l, g) = (&r.landing, &r.rig);
-        let rows: [ComparedRow; 7] = [
+        let rows: [ComparedRow; 9] = [
             ("mass", |x| x.mass, kg),
             ("contact speed", |x| x.contact_speed, speed),
             ("stroke max", |x| x.stroke_max, length),
             ("travel d (tyre + stroke)", |x| x.travel_max, length),
             ("strut force peak", |x| x.strut_force_peak, force),
             ("tyre force max", |x| x.tyre_force_max, force),
+            ("n from the drop mass", |x| x.n_mass, |n| format!("{n:.3}")),
+            (
+                "n from the ground force",
+                |x| x.n_ground,
+                |n| format!("{n:.3}"),
+            ),
             ("inertia load factor n", |x| x.n, |n| format!("{n:.3}")),
         ];
         for (quantity, get, show) in rows {
@@ -223,7 +234,8 @@ fn markdown(
         }
     }
     md.push_str("\n## Each case\n");
-    for r in results.iter().map(|r| &r.report) {
+    for result in results {
+        let r = &result.report;
         let _ = write!(
             md,
             "\n### {} ({})\n\n{} case at the design {} weight. ",
@@ -264,15 +276,24 @@ fn markdown(
                 let _ = writeln!(md, "- {reason}");
             }
         }
+        for (what, run) in [("landing", &result.landing), ("rig", &result.rig)] {
+            if run.samples.last().is_some_and(|s| !s.on_ground) {
+                let _ = writeln!(
+                    md,
+                    "- The {what} ends with the wheel in the air: its duration cuts off the \
+                     second impact (raise `simulation.duration` to see it)."
+                );
+            }
+        }
         for file in plotted.iter().filter(|f| {
             f.strip_prefix(&r.name)
-                .is_some_and(|rest| rest == "-forces.svg" || rest == "-load-stroke.svg")
+                .is_some_and(|rest| rest.starts_with('-') && rest.ends_with(".svg"))
         }) {
             let _ = write!(md, "\n![{file}]({file})\n");
         }
     }
     md.push_str(
-        "\n## Method and sources\n\n- CS 25.473(a)(1), (a)(2) and 14 CFR 25.473: limit descent \
+        "\n## Method and sources\n\n- CS 25.473(a)(2), (a)(3) and 14 CFR 25.473: limit descent \
          velocity 10 ft/s at the design landing weight, 6 ft/s at the design take-off weight; \
          lift not exceeding the weight may be assumed. CS 25.723(b): reserve energy, 12 ft/s at \
          the design landing weight, lift not greater than the weight.\n- 14 CFR 23 before \
@@ -283,8 +304,9 @@ fn markdown(
          reserve drop from 1.44 h with `W_e = W h / (h + d)`.\n- `W` is the static weight on \
          this gear; `d` is the largest travel of the drop mass after contact (tyre deflection \
          plus stroke), taken from the drop itself (23.725(d): it may not exceed the value the \
-         test obtains), iterated to a fixed point; `n_j` is the rig's peak ground force over \
-         `W_e g` (its deceleration in g plus 1).\n\ndocs/certification.md states the method in \
+         test obtains), iterated to a fixed point; `n_j` is the drop mass's largest deceleration in \
+         g plus 1 (23.725; the rotorcraft text 27.725 words it the same way), `F_s,max / W_u`, \
+         or the peak ground force over `W_e g` where that is larger.\n\ndocs/certification.md states the method in \
          full.\n",
     );
     md

@@ -34,21 +34,18 @@ fn units(flags: &[String]) -> Result<BTreeMap<String, String>, Failure> {
     Ok(out)
 }
 
-/// The plot of one channel: measured, simulated as given, and fitted.
+/// The plot of one channel: measured, simulated as given, and fitted, in the unit it was
+/// read in (`unit`, one of which is `factor` in SI).
 fn channel_plot(
     channel: Channel,
-    unit_label: &str,
+    (unit, factor): (&str, f64),
     measured: &Measured,
     values: &[f64],
     runs: &[(&str, &Simulation)],
 ) -> Result<String, Failure> {
-    let (scale, unit) = match channel {
-        Channel::Stroke | Channel::UpperDisplacement => (1e3, "mm"),
-        Channel::TyreForce | Channel::StrutForce => (1e-3, "kN"),
-        Channel::UpperAcceleration => (1.0, "m/s²"),
-    };
+    let scale = 1.0 / factor;
     let mut curves = vec![Curve {
-        label: format!("measured (given in {unit_label})"),
+        label: "measured".to_string(),
         points: measured
             .time
             .iter()
@@ -94,7 +91,7 @@ fn error_rows(errors: &[correlate::ChannelError]) -> String {
             e.channel.name(),
             100.0 * e.peak_error,
             e.rms_error,
-            e.channel.si_unit(),
+            e.unit,
             100.0 * e.rms_relative
         );
     }
@@ -171,8 +168,8 @@ pub fn correlate(args: &CorrelateArgs) -> Result<(), Failure> {
         if let Some(run) = &fitted_run {
             runs.push(("fitted", run));
         }
-        for (channel, unit, values) in &measured.channels {
-            let svg = channel_plot(*channel, unit, &measured, values, &runs)?;
+        for ((channel, unit, values), factor) in measured.channels.iter().zip(&measured.factors) {
+            let svg = channel_plot(*channel, (unit, *factor), &measured, values, &runs)?;
             output.write(&format!("{}.svg", channel.name()), svg.as_bytes())?;
             files += 1;
         }

@@ -56,7 +56,7 @@ fn colour(i: usize) -> RGBColor {
 }
 
 /// The codes of the events marked on time plots, and what they mean.
-pub const EVENT_CODES: [(&str, &str); 7] = [
+pub const EVENT_CODES: [(&str, &str); 8] = [
     ("B", "breakout"),
     ("S", "stick"),
     ("P", "slip"),
@@ -64,6 +64,7 @@ pub const EVENT_CODES: [(&str, &str); 7] = [
     ("T", "top-out"),
     ("L", "lift-off"),
     ("C", "touch-down again"),
+    ("^", "a summary's peak"),
 ];
 
 /// The marker code of an event row, if its kind is marked.
@@ -77,6 +78,7 @@ pub fn event_code(row: Row) -> Option<&'static str> {
         EventKind::TopOut => "T",
         EventKind::LiftOff => "L",
         EventKind::Contact => "C",
+        EventKind::PeakStrutForce | EventKind::PeakTyreForce | EventKind::MaxStroke => "^",
         _ => return None,
     })
 }

@@ -14,7 +14,7 @@ const PLOTTED: [(&str, &str); 6] = [
     ("strut_force_peak", "peak strut force, whole landing [N]"),
     ("tyre_force_max", "peak tyre force [N]"),
     ("efficiency", "strut efficiency [-]"),
-    ("load_factor", "load factor [-]"),
+    ("ground_load_factor", "ground load factor [-]"),
     ("upper_velocity_min", "min upper velocity [m/s]"),
 ];
 

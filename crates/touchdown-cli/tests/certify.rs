@@ -32,7 +32,7 @@ fn the_shipped_cs25_file_passes_and_reports_every_case() {
     let rules: Vec<&str> = cases.iter().map(|c| c["rule"].as_str().unwrap()).collect();
     assert_eq!(
         rules,
-        ["CS 25.473(a)(1)", "CS 25.473(a)(2)", "CS 25.723(b)"]
+        ["CS 25.473(a)(2)", "CS 25.473(a)(3)", "CS 25.723(b)"]
     );
     for c in cases {
         for key in [
@@ -47,7 +47,7 @@ fn the_shipped_cs25_file_passes_and_reports_every_case() {
             "stroke_margin",
             "strut_force_peak",
             "tyre_force_max",
-            "load_factor",
+            "ground_load_factor",
             "n_j",
             "n",
             "bottomed",

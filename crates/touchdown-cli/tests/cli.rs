@@ -30,7 +30,7 @@ fn run_writes_consistent_files_and_reproduces_the_25_kpa_row() {
         "upper_velocity_min",
         "time_of_stroke_max",
         "efficiency",
-        "load_factor",
+        "ground_load_factor",
     ] {
         assert!(summary[key].is_f64(), "{key}");
     }

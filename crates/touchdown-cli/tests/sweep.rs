@@ -169,7 +169,11 @@ fn a_killed_study_resumed_equals_an_uninterrupted_one() {
     swept(&file, &whole, &["--no-plots"]);
     let out = dir.join("out");
     let mut killed_mid_way = false;
-    for wait in [700, 1500, 2500] {
+    let partial = dir.join(".out.staging-resumable/results.csv");
+    let rows_written = || std::fs::read_to_string(&partial).map_or(0, |text| text.lines().count());
+    // Killed once the staging file holds a first block of rows, then later ones: whatever the
+    // machine's speed, each kill lands while rows are being written.
+    for least_rows in [2, 600, 1500] {
         let _ = std::fs::remove_dir_all(&out);
         let mut child = Command::new(EXE)
             .args(["sweep", s(&file), "--quiet", "--no-plots", "--out", s(&out)])
@@ -177,12 +181,13 @@ fn a_killed_study_resumed_equals_an_uninterrupted_one() {
             .stderr(Stdio::null())
             .spawn()
             .unwrap();
-        std::thread::sleep(Duration::from_millis(wait));
+        while rows_written() < least_rows && child.try_wait().unwrap().is_none() {
+            std::thread::sleep(Duration::from_millis(2));
+        }
         let _ = child.kill();
         let status = child.wait().unwrap();
-        let partial = dir.join(".out.staging-resumable/results.csv");
         if !status.success() && partial.exists() {
-            let rows = std::fs::read_to_string(&partial).unwrap().lines().count();
+            let rows = rows_written();
             killed_mid_way |= rows > 1 && rows < 3001;
             let o = touchdown(&[
                 "sweep",
@@ -197,7 +202,7 @@ fn a_killed_study_resumed_equals_an_uninterrupted_one() {
             assert_eq!(
                 std::fs::read(out.join("results.csv")).unwrap(),
                 std::fs::read(whole.join("results.csv")).unwrap(),
-                "resumed after {wait} ms"
+                "resumed after a kill at {rows} rows"
             );
         }
     }

@@ -212,9 +212,14 @@ impl<D: Damper, G: GasSpring> ForceTarget<D, G> {
 impl<D: Damper, G: GasSpring> Control for ForceTarget<D, G> {
     fn yield_stress(&self, m: &Measurement) -> f64 {
         let remaining = self.gas.stroke_limit() - self.margin - m.stroke;
-        if m.upper_velocity <= 0.0 || remaining <= 0.0 {
-            // Not sinking any more (damp the rebound) or out of stroke (all it has).
+        if m.stroke_rate < 0.0 || remaining <= 0.0 {
+            // Extending (damp the rebound) or out of stroke (all it has).
             return self.max_yield_stress;
+        }
+        if m.upper_velocity <= 0.0 {
+            // The sprung mass has stopped while the strut still compresses (the wheel rising
+            // under it): the plan is done, and any field would only add load.
+            return 0.0;
         }
         let hydraulic = self.target_force(m) - self.gas.force(m.stroke);
         if hydraulic <= 0.0 {
@@ -420,12 +425,19 @@ mod tests {
         // -> τ = 246 000 Pa.
         let tau = law.yield_stress(&fast);
         assert!((tau - 246_000.0).abs() < 1e-2, "{tau}");
-        // Rising: full field to damp the rebound.
+        // The sprung mass rising while the strut still compresses (the wheel rising faster):
+        // the plan is done and no field is added.
         let rising = Measurement {
             upper_velocity: -0.5,
             ..meas
         };
-        assert_eq!(law.yield_stress(&rising).to_bits(), 1.0e6_f64.to_bits());
+        assert_eq!(law.yield_stress(&rising).to_bits(), 0.0_f64.to_bits());
+        // Extending: full field to damp the rebound.
+        let rebound = Measurement {
+            stroke_rate: -0.5,
+            ..rising
+        };
+        assert_eq!(law.yield_stress(&rebound).to_bits(), 1.0e6_f64.to_bits());
         assert!(ForceTarget::new(Plastic, Spring, 1000.0, 10.0, 1.0, 0.3, 1.0e6).is_err());
     }
 

@@ -160,17 +160,25 @@ pub(crate) fn warnings(
             ),
         });
         if metrics.first_stroke_end.is_some_and(|t| t >= first.time) {
+            let efficiency = metrics
+                .efficiency
+                .map_or("-".to_string(), |e| Value(e).to_string());
+            let message = match first.impulse {
+                Some(_) => format!(
+                    "the first stroke ended on the bottom stop: the efficiency {efficiency} is \
+                     not that of a metered stroke, and the peak strut force of that stroke \
+                     leaves out the load on the stop"
+                ),
+                None => format!(
+                    "the first stroke went into the elastic bottom stop: the efficiency \
+                     {efficiency} and the stroke's peak strut force hold the stop's force, not \
+                     a metered stroke's alone"
+                ),
+            };
             out.push(Warning {
                 kind: WarningKind::EfficiencyOnStop,
                 time: first.time,
-                message: format!(
-                    "the first stroke ended on the bottom stop: the efficiency {} is not that of \
-                     a metered stroke, and the peak strut force of that stroke leaves out the \
-                     load on the stop",
-                    metrics
-                        .efficiency
-                        .map_or("-".to_string(), |e| Value(e).to_string())
-                ),
+                message,
             });
         }
     }

@@ -95,6 +95,13 @@ pub enum EventKind {
     LiftOff,
     /// The tyre carries load again.
     Contact,
+    /// Not a switch: the located peak strut force of the first compression stroke or of the
+    /// landing (`strut_force_max`, `strut_force_peak`), so that the history shows it.
+    PeakStrutForce,
+    /// Not a switch: the located peak tyre force (`tyre_force_max`).
+    PeakTyreForce,
+    /// Not a switch: where the max stroke is first reached (`stroke_max`).
+    MaxStroke,
 }
 
 impl EventKind {
@@ -114,6 +121,9 @@ impl EventKind {
             Self::Rebound => "rebound",
             Self::LiftOff => "lift-off",
             Self::Contact => "contact",
+            Self::PeakStrutForce => "peak-strut-force",
+            Self::PeakTyreForce => "peak-tyre-force",
+            Self::MaxStroke => "max-stroke",
         }
     }
 }
@@ -220,8 +230,9 @@ pub struct Metrics {
     /// `∫F_s ds / (F_s,max s_max)` over the first compression stroke; `None` if the strut
     /// never strokes.
     pub efficiency: Option<f64>,
-    /// Peak tyre force over total weight [-].
-    pub load_factor: f64,
+    /// The ground load factor: peak tyre force over the total weight [-]. Not the limit
+    /// inertia load factor of the sprung mass, which the strut force sets.
+    pub ground_load_factor: f64,
     /// When the first compression stroke ended [s], if it did.
     pub first_stroke_end: Option<f64>,
     /// Largest |energy residual| seen over the run, relative to the energy scale [-].

@@ -82,10 +82,10 @@ impl PyRun {
     fn __repr__(&self) -> String {
         let m = &self.sim.metrics;
         format!(
-            "<touchdown.Run {}: stroke_max {:.4} m, load_factor {:.3}{}>",
+            "<touchdown.Run {}: stroke_max {:.4} m, ground_load_factor {:.3}{}>",
             self.scenario.name(),
             m.stroke_max,
-            m.load_factor,
+            m.ground_load_factor,
             if m.bottomed { ", BOTTOMED" } else { "" }
         )
     }

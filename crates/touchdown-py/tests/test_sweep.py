@@ -111,6 +111,9 @@ def test_a_latin_hypercube_study_equals_the_commands_file(cli, tmp_path):
     assert len(study) == 24 and study.keys == ["aircraft.upper_mass", "aircraft.sink_speed"]
     assert study.hash == read_json(tmp_path / "out" / "study.json")["hash"]
     assert_frame_is_the_file(touchdown.sweep(study), header, rows)
+    # A file with no failed row reads its flags as it holds them, not as missing.
+    assert_frame_is_the_file(touchdown.read_results(tmp_path / "out" / "results.csv"), header, rows)
+    assert any(r[header.index("bottomed")] == "true" for r in rows)
     # Shards of any count put together are the study.
     parts = [touchdown._frame(study.run_shard(k, 5)) for k in range(5)]
     pandas.testing.assert_frame_equal(pandas.concat(parts, ignore_index=True), touchdown.sweep(study))

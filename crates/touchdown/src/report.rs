@@ -48,7 +48,12 @@ pub fn metric_rows(m: &Metrics) -> Vec<(&'static str, &'static str, &'static str
             Some(m.upper_velocity_min),
         ),
         ("efficiency", "strut efficiency", "-", m.efficiency),
-        ("load_factor", "load factor", "-", Some(m.load_factor)),
+        (
+            "ground_load_factor",
+            "ground load factor",
+            "-",
+            Some(m.ground_load_factor),
+        ),
     ]
 }
 
@@ -254,7 +259,7 @@ pub const METRIC_COLUMNS: [&str; 13] = [
     "upper_displacement_max",
     "upper_velocity_min",
     "efficiency",
-    "load_factor",
+    "ground_load_factor",
     "first_stroke_end",
     "energy_residual_max",
     "bottomed",
@@ -286,7 +291,7 @@ pub fn metric_cells(m: &Metrics) -> [Cell; 13] {
         Number(Some(m.upper_displacement_max)),
         Number(Some(m.upper_velocity_min)),
         Number(m.efficiency),
-        Number(Some(m.load_factor)),
+        Number(Some(m.ground_load_factor)),
         Number(m.first_stroke_end),
         Number(Some(m.energy_residual_max)),
         Flag(m.bottomed),

@@ -69,7 +69,10 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 never,
             ),
             Mode::Stuck => (
-                (Guard::Slip, f.breakaway - (f.locking - f.elastic).abs()),
+                (
+                    Guard::Slip,
+                    f.breakaway + self.stick_margin - (f.locking - f.elastic).abs(),
+                ),
                 never,
             ),
             Mode::LockedBottom => (

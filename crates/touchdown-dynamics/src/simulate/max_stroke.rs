@@ -39,8 +39,9 @@ impl MaxStroke {
         }
     }
 
-    /// Observe the point `(t, x_u, x_l)` [s, m, m] in `mode`.
-    pub(super) fn observe(&mut self, t: f64, x_u: f64, x_l: f64, mode: Mode) {
+    /// Observe the point `(t, x_u, x_l)` [s, m, m] in `mode`; whether it set the max or its
+    /// time.
+    pub(super) fn observe(&mut self, t: f64, x_u: f64, x_l: f64, mode: Mode) -> bool {
         // Rule 1: on the bottom stop the stroke is the limit, but `(x_l + S) - x_l` may miss
         // `S` by an ulp either way; snapped, a later bottoming cannot displace the first. (An
         // elastic stop lets the stroke pass the limit by more: that is not snapped.)
@@ -70,17 +71,23 @@ impl MaxStroke {
         // the time early by up to sqrt(2 error / s̈).
         let compressing = mode == Mode::Stroking(Direction::Compression);
         let noise = self.atol + self.rtol * stroke.abs();
-        if compressing && self.max_in_phase && stroke > level - noise {
+        let set = if compressing && self.max_in_phase && stroke > level - noise {
             self.value = self.value.max(stroke);
             self.time = t;
+            true
         } else if stroke > level + margin && !extending {
             self.value = stroke;
             self.time = t;
             self.max_in_phase = compressing;
-        } else if held {
-            self.held_level = self.held_level.max(stroke);
-        }
+            true
+        } else {
+            if held {
+                self.held_level = self.held_level.max(stroke);
+            }
+            false
+        };
         self.max_in_phase &= compressing;
+        set
     }
 }
 

@@ -5,9 +5,10 @@ use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
 use super::guards::{PEAK_THETA_TOL, locate};
 use super::max_stroke::MaxStroke;
-use super::{Driver, Full, Strut, V_L, V_U, VALVE_WORK, X_L, X_U};
+use super::{Driver, Full, STOP_WORK, Strut, V_L, V_U, VALVE_WORK, X_L, X_U};
 use crate::gear::{Direction, Evaluation, Mode};
 use crate::rk;
+use crate::{EventKind, Row, Sample};
 
 impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     Driver<'_, G, D, T, L, C, F>
@@ -59,14 +60,9 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         if r0[0] > 0.0 && r1[0] <= 0.0 && ev0.forces.tyre > 0.0 {
             found[2] = Some(locate(&|th| rate_at(0, th), r0[0], r1[0], PEAK_THETA_TOL));
         }
-        let strut_peak = r0[1] > 0.0 && r1[1] <= 0.0;
-        let mut later_peak = None;
-        if self.tracker.first_stroke_open() && strut_peak {
+        if r0[1] > 0.0 && r1[1] <= 0.0 {
+            // Outside the first stroke, a peak counts for the landing's peak alone.
             found[3] = Some(locate(&|th| rate_at(1, th), r0[1], r1[1], PEAK_THETA_TOL));
-        } else if strut_peak {
-            // A later peak counts for the landing's peak alone, not the first-stroke metrics.
-            let theta = locate(&|th| rate_at(1, th), r0[1], r1[1], PEAK_THETA_TOL);
-            later_peak = Some(at(theta).3.forces.strut);
         }
         // Evaluated first, observed after: the tracker cannot be borrowed while `at` is.
         let mut points: [Option<(f64, Full, Evaluation)>; 4] = [None; 4];
@@ -84,11 +80,34 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             points.sort_by(|a, b| time(a).total_cmp(&time(b)));
         }
         for (t, y, ev) in points.iter().flatten() {
-            self.tracker.observe_point(*t, y, ev, mode);
+            self.observe(*t, y, ev);
         }
-        if let Some(peak) = later_peak {
-            self.tracker.strut_force_peak = self.tracker.strut_force_peak.max(peak);
-        }
+    }
+
+    /// Observe a point of the current mode for the metrics, with its history row at hand for
+    /// the extrema it sets.
+    pub(super) fn observe(&mut self, t: f64, y: &Full, ev: &Evaluation) {
+        let (y, ev, mode) = (*y, *ev, self.mode);
+        let row = self.row_maker(t, y, ev);
+        self.tracker.observe_point(t, &y, &ev, mode, row);
+    }
+
+    /// A maker of the history row of `(t, y)` with evaluation `ev`, tagged as a sample.
+    pub(super) fn row_maker(
+        &self,
+        t: f64,
+        y: Full,
+        ev: Evaluation,
+    ) -> impl Fn() -> Sample + use<G, D, T, L, C, F> {
+        let (mode, on_ground, hold) = (self.mode, self.on_ground, self.hold);
+        move || super::record::row(t, &y, &ev, mode, on_ground, hold, Row::Sample)
+    }
+
+    /// `∫F_s ds` from touch-down to the state `y` [J], with every force of the strut: the gas
+    /// spring's energy, the valve's dissipation, the friction's work and an elastic stop's.
+    /// The efficiency's numerator, from the same strut force as its peak.
+    pub(super) fn strut_work(&self, y: &Full) -> f64 {
+        self.gear.gas().energy(y.stroke()) + y[VALVE_WORK] + self.friction_work_at(y) + y[STOP_WORK]
     }
 
     /// Rates of change [N/s] of the tyre force and the strut force along the flow at `(t, y)`
@@ -158,6 +177,25 @@ pub(super) struct Tracker {
     pub(super) residual_max: f64,
     /// The largest strut force at any point, locked phases included [N].
     pub(super) strut_force_peak: f64,
+    /// The history rows at the extrema.
+    pub(super) rows: ExtremumRows,
+}
+
+/// The state at each extremum the summary reports, as its history row: kept as the running
+/// value moves, written into the history when the run ends, so that the history's maximum of
+/// each quantity is the summary's.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct ExtremumRows {
+    /// At the first compression stroke's peak strut force.
+    first_stroke: Option<Sample>,
+    /// At the peak strut force of a stick that may yet end the first stroke.
+    paused: Option<Sample>,
+    /// At the landing's peak strut force.
+    landing: Option<Sample>,
+    /// At the peak tyre force.
+    tyre: Option<Sample>,
+    /// Where the max stroke is first reached.
+    stroke: Option<Sample>,
 }
 
 /// The end of the first compression stroke: when, at what stroke, and `∫F_s ds` up to it.
@@ -176,13 +214,14 @@ impl Tracker {
 
     /// A stick ends the first compression stroke unless the strut slips on in compression
     /// (a law can lock it for a moment early in the stroke): keep the end pending until then.
-    pub(super) fn pause_first_stroke(&mut self, t: f64, y: &Full, gas: f64) {
+    /// `work` is `∫F_s ds` up to `y` [J].
+    pub(super) fn pause_first_stroke(&mut self, t: f64, y: &Full, work: f64) {
         if self.first_stroke_open() && self.broke_out {
             self.paused = Some((
                 FirstStroke {
                     time: t,
                     stroke: y.stroke(),
-                    work: gas + y[VALVE_WORK],
+                    work,
                 },
                 0.0,
             ));
@@ -192,41 +231,108 @@ impl Tracker {
     /// Leaving a stick: compression resumes the first stroke (its stuck phase counts);
     /// extension confirms the end at the stick.
     pub(super) fn slip(&mut self, direction: Direction) {
+        let paused_row = self.rows.paused.take();
         if let Some((end, peak)) = self.paused.take() {
             match direction {
-                Direction::Compression => self.strut_force_max = self.strut_force_max.max(peak),
+                Direction::Compression => {
+                    if peak > self.strut_force_max {
+                        self.strut_force_max = peak;
+                        self.rows.first_stroke = paused_row.or(self.rows.first_stroke);
+                    }
+                }
                 Direction::Extension => self.first_stroke = Some(end),
             }
         }
     }
 
-    pub(super) fn observe_point(&mut self, t: f64, y: &Full, ev: &Evaluation, mode: Mode) {
-        self.max_stroke.observe(t, y[X_U], y[X_L], mode);
-        self.tyre_force_max = self.tyre_force_max.max(ev.forces.tyre);
+    /// Observe the point `(t, y)` with evaluation `ev` in `mode`; `row` makes its history row,
+    /// kept (only when it is called) as the row of each extremum the point sets.
+    pub(super) fn observe_point(
+        &mut self,
+        t: f64,
+        y: &Full,
+        ev: &Evaluation,
+        mode: Mode,
+        row: impl Fn() -> Sample,
+    ) {
+        if self.max_stroke.observe(t, y[X_U], y[X_L], mode) {
+            let mut at_max = row();
+            // The stroke as the metric has it (snapped onto a rigid stop).
+            at_max.stroke = self.max_stroke.value;
+            self.rows.stroke = Some(at_max);
+        }
+        self.observe_tyre(ev.forces.tyre, &row);
         self.upper_displacement_max = self.upper_displacement_max.max(y[X_U]);
         self.upper_velocity_min = self.upper_velocity_min.min(y[V_U]);
-        self.strut_force_peak = self.strut_force_peak.max(ev.forces.strut);
+        self.observe_landing_peak(ev.forces.strut, &row);
+        let strut = ev.forces.strut;
         if self.first_stroke_open() {
-            self.strut_force_max = self.strut_force_max.max(ev.forces.strut);
-        } else if let Some((_, peak)) = &mut self.paused {
-            *peak = peak.max(ev.forces.strut);
+            if strut > self.strut_force_max || self.rows.first_stroke.is_none() {
+                self.strut_force_max = self.strut_force_max.max(strut);
+                self.rows.first_stroke = Some(row());
+            }
+        } else if let Some((_, peak)) = &mut self.paused
+            && (strut > *peak || self.rows.paused.is_none())
+        {
+            *peak = peak.max(strut);
+            self.rows.paused = Some(row());
         }
         if mode != Mode::LockedTop {
             self.broke_out = true;
         }
     }
 
-    /// `gas` is the gas spring's energy at the current stroke [J].
-    pub(super) fn end_first_stroke(&mut self, t: f64, y: &Full, gas: f64) {
+    /// A tyre force the history shows (a sample's, or a located peak's).
+    pub(super) fn observe_tyre(&mut self, tyre: f64, row: &impl Fn() -> Sample) {
+        if tyre > self.tyre_force_max || self.rows.tyre.is_none() {
+            self.tyre_force_max = self.tyre_force_max.max(tyre);
+            self.rows.tyre = Some(row());
+        }
+    }
+
+    /// A strut force that counts for the landing's peak alone.
+    pub(super) fn observe_landing_peak(&mut self, strut: f64, row: &impl Fn() -> Sample) {
+        if strut > self.strut_force_peak || self.rows.landing.is_none() {
+            self.strut_force_peak = self.strut_force_peak.max(strut);
+            self.rows.landing = Some(row());
+        }
+    }
+
+    /// The rows of the extrema the summary reports, each tagged with its event kind, in time
+    /// order; the first stroke's peak strut force only where it is not the landing's.
+    pub(super) fn peak_rows(&self) -> Vec<(EventKind, Sample)> {
+        let r = &self.rows;
+        let same = |a: &Sample, b: &Sample| {
+            a.time.to_bits() == b.time.to_bits()
+                && a.strut_force.to_bits() == b.strut_force.to_bits()
+        };
+        let first = r
+            .first_stroke
+            .filter(|f| !r.landing.as_ref().is_some_and(|l| same(f, l)));
+        let mut rows: Vec<(EventKind, Sample)> = [
+            (EventKind::PeakStrutForce, first),
+            (EventKind::PeakStrutForce, r.landing),
+            (EventKind::PeakTyreForce, r.tyre),
+            (EventKind::MaxStroke, r.stroke),
+        ]
+        .into_iter()
+        .filter_map(|(kind, row)| row.map(|row| (kind, row)))
+        .collect();
+        rows.sort_by(|a, b| a.1.time.total_cmp(&b.1.time));
+        rows
+    }
+
+    /// `work` is `∫F_s ds` up to `y` [J].
+    pub(super) fn end_first_stroke(&mut self, t: f64, y: &Full, work: f64) {
         if let Some((end, _)) = self.paused.take() {
+            self.rows.paused = None;
             self.first_stroke = self.first_stroke.or(Some(end));
         }
         if self.first_stroke.is_none() && self.broke_out {
-            // ∫F_s ds = ∫(F_g + F_h) ṡ dt = gas energy + valve dissipation.
             self.first_stroke = Some(FirstStroke {
                 time: t,
                 stroke: y.stroke(),
-                work: gas + y[VALVE_WORK],
+                work,
             });
         }
     }

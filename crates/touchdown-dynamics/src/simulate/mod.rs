@@ -154,6 +154,13 @@ struct Driver<'a, G, D, T, L, C, F> {
     friction_work: f64,
     /// Where the stroking phase under way began: stroke [m] and gas energy [J].
     friction_phase: Option<(f64, f64)>,
+    /// How far beyond its stick band [N] the load of a strut stuck at its rate's resolution
+    /// may lie: the valve force the unresolved rate leaves undetermined.
+    stick_margin: f64,
+    /// The largest |ṡ| at a step end of the stroking phase under way [m/s].
+    phase_rate_max: f64,
+    /// The stick about to be applied is of a strut that crept to rest.
+    creeping: bool,
 }
 
 impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
@@ -227,6 +234,9 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             friction_work: 0.0,
             friction_phase: None,
             in_stop: None,
+            stick_margin: 0.0,
+            phase_rate_max: 0.0,
+            creeping: false,
         }
     }
 
@@ -327,6 +337,14 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             match self.earliest_crossing(&trial, &phase.guards, &new_guards, &phase.offsets) {
                 None => {
                     self.finish_step(&trial, &phase.f0, &phase.ev, &ev1);
+                    self.phase_rate_max = self.phase_rate_max.max(trial.y1.stroke_rate().abs());
+                    if self.creeping_to_rest(y0.stroke_rate()) {
+                        self.creeping = true;
+                        self.transition(Guard::RateZero, &ev1)?;
+                        phase = self.begin_phase(true);
+                        control.restart();
+                        continue;
+                    }
                     phase.f0 = trial.f1;
                     phase.ev = ev1;
                     phase.guards = new_guards;
@@ -386,7 +404,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         if after_transition {
             self.record(self.t, &self.y.clone(), &ev.clone(), Point::Event);
         }
-        self.tracker.observe_point(self.t, &self.y, &ev, self.mode);
+        let y = self.y;
+        self.observe(self.t, &y, &ev);
         let guards = self.guards(self.mode, self.on_ground, &self.y, &ev);
         let offsets = self.offsets(&guards);
         Phase {
@@ -415,7 +434,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         (s, end)
     }
 
-    fn finish(self) -> Simulation {
+    fn finish(mut self) -> Simulation {
+        self.insert_extremum_rows();
         let energy = self.account(&self.y);
         let a = self.gear.aircraft();
         let t = &self.tracker;
@@ -431,7 +451,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             upper_displacement_max: t.upper_displacement_max,
             upper_velocity_min: t.upper_velocity_min,
             efficiency,
-            load_factor: t.tyre_force_max / a.total_weight(),
+            ground_load_factor: t.tyre_force_max / a.total_weight(),
             first_stroke_end: t.first_stroke.map(|fs| fs.time),
             energy_residual_max: t.residual_max.max(energy.residual.abs()),
             strut_force_peak: t.strut_force_peak.max(t.strut_force_max),

@@ -6,8 +6,44 @@ use super::{
     Driver, Full, LIFT_WORK, Point, STOP_WORK, Strut, TYRE_WORK, V_L, V_U, VALVE_WORK, X_L, X_U,
 };
 use crate::gear::Evaluation;
+use crate::gear::Mode;
 use crate::rk;
-use crate::{EnergyAccount, Row, Sample};
+use crate::{EnergyAccount, Event, Row, Sample};
+use touchdown_core::Hold;
+
+/// The history row of `(t, y)` with evaluation `ev`, in `mode`, with the tyre on the ground or
+/// not and a sampled controller's `hold`.
+pub(super) fn row(
+    t: f64,
+    y: &Full,
+    ev: &Evaluation,
+    mode: Mode,
+    on_ground: bool,
+    hold: Option<Hold>,
+    row: Row,
+) -> Sample {
+    Sample {
+        time: t,
+        upper_displacement: y[X_U],
+        upper_velocity: y[V_U],
+        lower_displacement: y[X_L],
+        lower_velocity: y[V_L],
+        upper_acceleration: ev.derivative[V_U],
+        lower_acceleration: ev.derivative[V_L],
+        stroke: y.stroke(),
+        stroke_rate: y.stroke_rate(),
+        gas_force: ev.forces.gas,
+        hydraulic_force: ev.forces.hydraulic,
+        strut_force: ev.forces.strut,
+        tyre_force: ev.forces.tyre,
+        lift_force: ev.forces.lift,
+        yield_stress: ev.yield_stress,
+        commanded_yield_stress: hold.map_or(ev.yield_stress, |h| h.command),
+        mode,
+        on_ground,
+        row,
+    }
+}
 
 impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     Driver<'_, G, D, T, L, C, F>
@@ -43,13 +79,17 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         self.t = step.t1();
         self.y = step.y1;
         self.check_energy(&step.y1);
-        self.tracker.observe_point(self.t, &self.y, ev1, self.mode);
+        let y1 = self.y;
+        self.observe(self.t, &y1, ev1);
     }
 
     /// Add rows to the history: a sample, the state before an impact, or one row for each
     /// event pushed since the last event row (a transition may push several).
     pub(super) fn record(&mut self, t: f64, y: &Full, ev: &Evaluation, point: Point) {
-        self.tracker.strut_force_peak = self.tracker.strut_force_peak.max(ev.forces.strut);
+        // Every row the history shows bounds the peaks the summary reports.
+        let row = self.row_maker(t, *y, *ev);
+        self.tracker.observe_landing_peak(ev.forces.strut, &row);
+        self.tracker.observe_tyre(ev.forces.tyre, &row);
         match point {
             Point::Sample => self.push_row(t, y, ev, Row::Sample),
             Point::BeforeImpact => {
@@ -67,28 +107,31 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         }
     }
 
-    pub(super) fn push_row(&mut self, t: f64, y: &Full, ev: &Evaluation, row: Row) {
-        self.samples.push(Sample {
-            time: t,
-            upper_displacement: y[X_U],
-            upper_velocity: y[V_U],
-            lower_displacement: y[X_L],
-            lower_velocity: y[V_L],
-            upper_acceleration: ev.derivative[V_U],
-            lower_acceleration: ev.derivative[V_L],
-            stroke: y.stroke(),
-            stroke_rate: y.stroke_rate(),
-            gas_force: ev.forces.gas,
-            hydraulic_force: ev.forces.hydraulic,
-            strut_force: ev.forces.strut,
-            tyre_force: ev.forces.tyre,
-            lift_force: ev.forces.lift,
-            yield_stress: ev.yield_stress,
-            commanded_yield_stress: self.hold.map_or(ev.yield_stress, |h| h.command),
-            mode: self.mode,
-            on_ground: self.on_ground,
-            row,
-        });
+    pub(super) fn push_row(&mut self, t: f64, y: &Full, ev: &Evaluation, kind: Row) {
+        let sample = row(t, y, ev, self.mode, self.on_ground, self.hold, kind);
+        self.samples.push(sample);
+    }
+
+    /// Write the rows of the extrema into the history and their events into the events,
+    /// each after the rows and events at its instant.
+    pub(super) fn insert_extremum_rows(&mut self) {
+        for (kind, mut sample) in self.tracker.peak_rows() {
+            sample.row = Row::Event(kind);
+            let at = self.samples.partition_point(|s| s.time <= sample.time);
+            self.samples.insert(at, sample);
+            let at = self.events.partition_point(|e| e.time <= sample.time);
+            self.events.insert(
+                at,
+                Event {
+                    time: sample.time,
+                    kind,
+                    stroke: sample.stroke,
+                    stroke_rate: sample.stroke_rate,
+                    strut_force: sample.strut_force,
+                    tyre_force: sample.tyre_force,
+                },
+            );
+        }
     }
 
     /// Track the largest energy residual, at step ends and event points.

@@ -33,16 +33,30 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             }
             Guard::RateZero => {
                 let was = self.mode;
+                // A strut that crept to rest sticks within the band widened by the load its
+                // unresolved rate leaves undetermined; at a located zero the band is the band.
+                let margin = if std::mem::take(&mut self.creeping) {
+                    let direction = match was {
+                        Mode::Stroking(d) => d,
+                        _ => Direction::Compression,
+                    };
+                    let tau = self.evaluate(was, self.t, &self.y).yield_stress;
+                    self.unresolved_margin(direction, tau).unwrap_or(0.0)
+                } else {
+                    0.0
+                };
                 self.stick_loss += self.lock_velocities();
                 let compressing = was == Mode::Stroking(Direction::Compression);
                 let e = self.evaluate(Mode::Stuck, self.t, &self.y);
                 let load = e.forces.locking - e.forces.elastic;
-                if load.abs() <= e.forces.breakaway + self.force_tol && e.forces.breakaway > 0.0 {
+                let band = e.forces.breakaway + self.force_tol + margin;
+                if load.abs() <= band && e.forces.breakaway > 0.0 {
                     if compressing {
-                        let gas = self.gear.gas().energy(self.y.stroke());
-                        self.tracker.pause_first_stroke(self.t, &self.y, gas);
+                        let work = self.strut_work(&self.y);
+                        self.tracker.pause_first_stroke(self.t, &self.y, work);
                     }
                     self.set_mode(Mode::Stuck);
+                    self.stick_margin = margin;
                     self.push_event(EventKind::Stick, &e)?;
                 } else {
                     let dir = Direction::of(load);
@@ -50,19 +64,23 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                     if compressing && dir == Direction::Extension {
                         self.end_first_stroke();
                     }
+                    let rate_max = self.phase_rate_max;
                     self.set_mode(Mode::Stroking(dir));
                     if Mode::Stroking(dir) != was {
                         self.push_event(EventKind::Reversal(dir), &e)?;
+                    } else {
+                        // The same stroke goes on.
+                        self.phase_rate_max = rate_max;
                     }
                 }
             }
             Guard::TopStop | Guard::BottomStop if self.gear.stops().is_elastic() => {
                 // Into an elastic stop: the strut strokes on into it, the stop pushing back. The
-                // first compression stroke ends on the stop, as on a rigid one.
+                // first compression stroke goes on into the stop until the stroke turns, so its
+                // peak and its work both hold the stop's force.
                 let (kind, stop) = if guard == Guard::TopStop {
                     (EventKind::TopOut, Stop::Top)
                 } else {
-                    self.end_first_stroke();
                     (EventKind::Bottoming, Stop::Bottom)
                 };
                 self.in_stop = Some(stop);
@@ -136,6 +154,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// Enter `mode`, closing the friction's account of the stroking phase it ends (its work
     /// over a monotone stroke is exact from the travel and the gas energy there).
     pub(super) fn set_mode(&mut self, mode: Mode) {
+        self.stick_margin = 0.0;
+        self.phase_rate_max = 0.0;
         self.friction_work = self.friction_work_at(&self.y);
         self.friction_phase = (!mode.is_locked()).then(|| {
             let s = self.y.stroke();
@@ -171,8 +191,56 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     }
 
     pub(super) fn end_first_stroke(&mut self) {
-        let gas = self.gear.gas().energy(self.y.stroke());
-        self.tracker.end_first_stroke(self.t, &self.y, gas);
+        let work = self.strut_work(&self.y);
+        self.tracker.end_first_stroke(self.t, &self.y, work);
+    }
+
+    /// A stroking strut creeping to rest at the edge of its stick band (its rate fell from
+    /// above ten times its resolution and is still falling): where a load the stroke itself
+    /// relieves (a spring, an elastic stop) drives the strut against a viscoplastic valve, the
+    /// rate falls only as `1/t²` and never reaches zero, and the valve's slope at `ṡ → 0`
+    /// (Buckingham's law: infinite) shrinks the steps with it. Once the rate is below what the
+    /// integration resolves of it (`atol + rtol |ẋ|`, the velocities' error bound) and the
+    /// locked load lies within the stick band widened by the valve force that unresolved rate
+    /// leaves undetermined, the strut is at rest, and the caller applies the stick.
+    /// `previous_rate` [m/s] is the rate a step before: a rate rising from a slip is not
+    /// creeping.
+    pub(super) fn creeping_to_rest(&self, previous_rate: f64) -> bool {
+        let Mode::Stroking(direction) = self.mode else {
+            return false;
+        };
+        let (y, settings) = (&self.y, self.settings);
+        let resolution = settings.atol + settings.rtol * y[V_U].abs().max(y[V_L].abs());
+        let rate = direction.sign() * y.stroke_rate();
+        let fell =
+            rate < direction.sign() * previous_rate && self.phase_rate_max > 10.0 * resolution;
+        if rate > resolution || !fell {
+            return false;
+        }
+        let e = self.evaluate(Mode::Stuck, self.t, y);
+        let load = e.forces.locking - e.forces.elastic;
+        self.unresolved_margin(direction, e.yield_stress)
+            .is_some_and(|margin| load.abs() <= e.forces.breakaway + margin)
+    }
+
+    /// Twice the valve force [N] that a rate below its resolution leaves undetermined, beyond
+    /// the breakaway force at yield stress `tau` [Pa] while stroking in `direction`, plus the
+    /// force tolerance: how far the stick band widens for a strut put at rest at that
+    /// resolution. `None` for a valve without a yield force (nothing to stick on).
+    fn unresolved_margin(&self, direction: Direction, tau: f64) -> Option<f64> {
+        let (y, settings) = (&self.y, self.settings);
+        let resolution = settings.atol + settings.rtol * y[V_U].abs().max(y[V_L].abs());
+        let damper = self.gear.damper();
+        let valve_breakaway = damper.breakaway_force(tau);
+        if valve_breakaway <= 0.0 {
+            return None;
+        }
+        let unresolved = (damper
+            .force_at(y.stroke(), direction.sign() * resolution, tau)
+            .abs()
+            - valve_breakaway)
+            .abs();
+        Some(2.0 * unresolved + self.force_tol)
     }
 
     /// Give both masses their common, momentum-weighted velocity; the kinetic energy of their
@@ -228,7 +296,9 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 Mode::LockedBottom if f.locking < f.elastic - f.breakaway - tol => {
                     Some((Mode::Stroking(Direction::Extension), EventKind::Rebound))
                 }
-                Mode::Stuck if (f.locking - f.elastic).abs() > f.breakaway + tol => {
+                Mode::Stuck
+                    if (f.locking - f.elastic).abs() > f.breakaway + tol + self.stick_margin =>
+                {
                     let dir = Direction::of(f.locking - f.elastic);
                     self.tracker.slip(dir);
                     Some((Mode::Stroking(dir), EventKind::Slip(dir)))

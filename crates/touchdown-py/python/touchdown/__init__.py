@@ -3,7 +3,7 @@ magnetorheological valve, simulated by the Rust engine.
 
     import touchdown
     run = touchdown.run(touchdown.Scenario().set("aircraft.sink_speed", 3.0))
-    run.metrics["load_factor"], run.history["stroke"]
+    run.metrics["ground_load_factor"], run.history["stroke"]
 
 A `Scenario` is immutable: `set` returns a new one, as `touchdown run --set` would run it.
 `sweep` runs a design study (a file or a dict, as `touchdown sweep` reads it) and `run_many`
@@ -93,11 +93,13 @@ def read_results(path: Union[str, "os.PathLike[str]"]):
         **exact,
         keep_default_na=False,
         na_values={c: [""] for c in _numeric_columns(path)},
-        dtype={"status": str, "error": str},
+        # The flags as the text the file holds: left to itself pandas makes a column with no
+        # empty cell booleans, and one with an empty cell strings.
+        dtype={"status": str, "error": str, **{name: str for name in _FLAGS}},
     )
     for name in _FLAGS:
         frame[name] = pandas.array(
-            [{"true": True, "false": False}.get(str(v)) for v in frame[name]], dtype="boolean"
+            [{"true": True, "false": False}.get(v) for v in frame[name]], dtype="boolean"
         )
     return frame
 

@@ -7,8 +7,9 @@
 //! - **as the drop-test rig** that would show it: the effective mass `W_e = W (h + (1 - L) d)
 //!   / (h + d)` dropped from the case's height h with no lift (contact at `sqrt(2 g h)`), `d`
 //!   the largest travel of the drop mass the drop produces, iterated to a fixed point; its
-//!   load factor `n_j` (peak ground force over `W_e g`) and the limit inertia load factor
-//!   `n = n_j W_e / W + L`.
+//!   load factor `n_j`, read both from the drop mass's deceleration (`F_s,max / W_u`, as
+//!   14 CFR 23.725 defines it) and from the ground force (`F_t,max / W_e`), the larger
+//!   counting, and the limit inertia load factor `n = n_j W_e / W + L`.
 //!
 //! The difference between the two is the reduced-mass method's error for this gear.
 
@@ -115,24 +116,47 @@ pub struct RunReport {
     /// The largest tyre force [N].
     pub tyre_force_max: f64,
     /// Peak tyre force over the weight on the gear `W` [-].
-    pub load_factor: f64,
-    /// The limit inertia load factor: `F_t,max / W + L` for the landing, `n_j W_e / W + L`
-    /// on the rig [-].
+    pub ground_load_factor: f64,
+    /// The limit inertia load factor read from the upper mass's deceleration: on the
+    /// landing `F_s,max / W_u + L`, on the rig `n_j,mass W_e / W + L` [-].
+    pub n_mass: f64,
+    /// The same read from the ground force: `F_t,max / W + L`, on the rig
+    /// `n_j,ground W_e / W + L` [-].
+    pub n_ground: f64,
+    /// The limit inertia load factor: the larger reading [-].
     pub n: f64,
     /// Whether the strut reached its bottom stop.
     pub bottomed: bool,
+    /// Each impact at a rigid stop: an impulse, not a bounded force.
+    pub impacts: Vec<ImpactReport>,
+}
+
+/// An impact at a rigid stop, as `summary.json` lists it.
+#[derive(Debug, Clone, Serialize)]
+pub struct ImpactReport {
+    /// Time [s].
+    pub time: f64,
+    /// `top` or `bottom`.
+    pub stop: &'static str,
+    /// Stroke rate just before [m/s].
+    pub relative_velocity: f64,
+    /// Impulse [N·s].
+    pub impulse: f64,
+    /// Kinetic energy lost [J].
+    pub energy_lost: f64,
 }
 
 impl RunReport {
-    /// A run's report from its metrics: `mass` [kg], `contact_speed` [m/s] and `lift_ratio`
-    /// as run, the total `stroke` [m], the weight on the gear `W` [N] and the run's `n`.
+    /// A run's report: `mass` [kg], `contact_speed` [m/s] and `lift_ratio` as run, the total
+    /// `stroke` [m], the weight on the gear `W` [N] and the run's two readings of `n`.
     fn of(
-        m: &touchdown_dynamics::Metrics,
+        run: &Simulation,
         (mass, contact_speed, lift_ratio): (f64, f64, f64),
         stroke: f64,
         weight: f64,
-        n: f64,
+        (n_mass, n_ground): (f64, f64),
     ) -> Self {
+        let m = &run.metrics;
         Self {
             mass,
             contact_speed,
@@ -142,9 +166,22 @@ impl RunReport {
             travel_max: m.upper_displacement_max,
             strut_force_peak: m.strut_force_peak,
             tyre_force_max: m.tyre_force_max,
-            load_factor: m.tyre_force_max / weight,
-            n,
+            ground_load_factor: m.tyre_force_max / weight,
+            n_mass,
+            n_ground,
+            n: n_mass.max(n_ground),
             bottomed: m.bottomed,
+            impacts: run
+                .impacts
+                .iter()
+                .map(|i| ImpactReport {
+                    time: i.time,
+                    stop: i.stop.name(),
+                    relative_velocity: i.relative_velocity,
+                    impulse: i.impulse,
+                    energy_lost: i.energy_lost,
+                })
+                .collect(),
         }
     }
 }
@@ -181,8 +218,15 @@ pub struct CaseReport {
     /// The landing's largest tyre force [N].
     pub tyre_force_max: f64,
     /// The landing's peak tyre force over `W` [-].
-    pub load_factor: f64,
-    /// The rig's load factor: peak ground force over `W_e g` [-].
+    pub ground_load_factor: f64,
+    /// The rig's load factor read from its drop mass, as 14 CFR 23.725 defines it: the
+    /// largest deceleration of the upper mass `W_e - m_l` in g, plus 1, that is
+    /// `F_s,max / ((W_e - m_l) g)` [-].
+    pub n_j_mass: f64,
+    /// The rig's load factor read from the ground force, `F_t,max / (W_e g)`, which averages
+    /// the drop mass's deceleration with the wheel's [-].
+    pub n_j_ground: f64,
+    /// The rig's load factor: the larger reading [-].
     pub n_j: f64,
     /// The limit inertia load factor from the rig, `n_j W_e / W + L` [-].
     pub n: f64,
@@ -281,6 +325,13 @@ impl Certification {
         s.aircraft.upper_mass = mass - s.aircraft.lower_mass;
         s.aircraft.sink_speed = speed;
         s.lift = LiftSpec::Constant { ratio: lift };
+        // A law that plans with an assumed lift plans with the case's.
+        if let crate::scenario::ControlSpec::ForceTarget {
+            assumed_lift_ratio, ..
+        } = &mut s.control
+        {
+            *assumed_lift_ratio = lift;
+        }
         s.validate().map_err(|e| {
             bad(
                 &format!("case {}", case.name),
@@ -305,12 +356,16 @@ impl Certification {
         let landing_scenario = self.scenario(case, gear_mass, case.sink_speed, case.lift_ratio)?;
         let landing = crate::simulate(&landing_scenario)?;
         let m = &landing.metrics;
+        let upper_weight = |mass: f64| (mass - self.gear.aircraft.lower_mass) * g;
         let landing_report = RunReport::of(
-            m,
+            &landing,
             (gear_mass, case.sink_speed, case.lift_ratio),
             stroke,
             weight,
-            m.tyre_force_max / weight + case.lift_ratio,
+            (
+                m.strut_force_peak / upper_weight(gear_mass) + case.lift_ratio,
+                m.tyre_force_max / weight + case.lift_ratio,
+            ),
         );
 
         // The rig: W_e from the d of the last drop, from the landing's travel to start.
@@ -344,9 +399,18 @@ impl Certification {
             }
         };
         let r = &rig.metrics;
-        let n_j = r.tyre_force_max / (effective_mass * g);
-        let n = n_j * effective_mass / gear_mass + l;
-        let rig_report = RunReport::of(r, (effective_mass, contact_speed, 0.0), stroke, weight, n);
+        let n_j_mass = r.strut_force_peak / upper_weight(effective_mass);
+        let n_j_ground = r.tyre_force_max / (effective_mass * g);
+        let n_j = n_j_mass.max(n_j_ground);
+        let n_of = |n_j: f64| n_j * effective_mass / gear_mass + l;
+        let rig_report = RunReport::of(
+            &rig,
+            (effective_mass, contact_speed, 0.0),
+            stroke,
+            weight,
+            (n_of(n_j_mass), n_of(n_j_ground)),
+        );
+        let n = n_of(n_j);
 
         let limits = &self.spec.limits;
         let load_factor_limit = match case.kind {
@@ -362,6 +426,16 @@ impl Certification {
                     reasons.push(format!(
                         "{what}: {:.4} m of stroke left, less than the margin {} m",
                         run.stroke_margin, limits.stroke_margin
+                    ));
+                }
+            }
+            if case.kind == Kind::Reserve && !run.impacts.is_empty() {
+                let bottom = run.impacts.iter().any(|i| i.stop == "bottom");
+                if bottom {
+                    reasons.push(format!(
+                        "{what}: the strut bottoms on its rigid stop, whose impact is an impulse \
+                         and gives no bounded load; assess the reserve case with elastic stops \
+                         ([stops] model = \"elastic\", the bump stop's stiffness)"
                     ));
                 }
             }
@@ -391,7 +465,9 @@ impl Certification {
             stroke_margin: landing_report.stroke_margin,
             strut_force_peak: landing_report.strut_force_peak,
             tyre_force_max: landing_report.tyre_force_max,
-            load_factor: landing_report.load_factor,
+            ground_load_factor: landing_report.ground_load_factor,
+            n_j_mass,
+            n_j_ground,
             n_j,
             n,
             bottomed: landing_report.bottomed || rig_report.bottomed,

@@ -1,8 +1,9 @@
 //! The landing cases of the certification rules, with the regulations' own units.
 //!
 //! Sources (their paragraphs are quoted in `docs/certification.md`):
-//! - CS-25 / 14 CFR 25.473(a)(1) and (a)(2): limit descent velocity 10 ft/s at the design
-//!   landing weight and 6 ft/s at the design take-off weight, lift not exceeding the weight;
+//! - CS-25 / 14 CFR 25.473(a)(2) and (a)(3) ((a)(1) is the attitudes): limit descent
+//!   velocity 10 ft/s at the design landing weight and 6 ft/s at the design take-off weight,
+//!   lift not exceeding the weight;
 //!   CS 25.723(b) / 14 CFR 25.723(b): reserve energy, 12 ft/s at the design landing weight.
 //! - 14 CFR Part 23 before amendment 23-64: 23.473(d) descent velocity `V = 4.4 (W/S)^¼` ft/s,
 //!   between 7 and 10; 23.473(e) lift at most 2/3 of the weight; 23.473(g) a limit inertia
@@ -132,14 +133,14 @@ pub fn cases(
             vec![
                 case(
                     "limit-landing-weight",
-                    "CS 25.473(a)(1)",
+                    "CS 25.473(a)(2)",
                     Kind::Limit,
                     Weight::Landing,
                     10.0,
                 ),
                 case(
                     "limit-takeoff-weight",
-                    "CS 25.473(a)(2)",
+                    "CS 25.473(a)(3)",
                     Kind::Limit,
                     Weight::Takeoff,
                     6.0,
@@ -248,7 +249,7 @@ mod tests {
         let rules: Vec<&str> = cases.iter().map(|c| c.rule).collect();
         assert_eq!(
             rules,
-            ["CS 25.473(a)(1)", "CS 25.473(a)(2)", "CS 25.723(b)"]
+            ["CS 25.473(a)(2)", "CS 25.473(a)(3)", "CS 25.723(b)"]
         );
         for (case, speed) in cases.iter().zip([3.048, 1.8288, 3.6576]) {
             assert_relative_eq!(case.sink_speed, speed, max_relative = 1e-15);

@@ -40,8 +40,20 @@ fn each_rig_case_holds_the_rules_formulas_with_its_reported_values() {
             w * (h + (1.0 - l) * d) / (h + d),
             max_relative = 1e-7
         );
-        // n = n_j W_e / W + L, n_j the rig's peak ground force over W_e g.
-        assert_relative_eq!(r.n_j, r.rig.tyre_force_max / (r.effective_mass * g));
+        // n = n_j W_e / W + L, n_j the larger of the drop mass's deceleration in g plus 1
+        // (its peak strut force over its weight) and the peak ground force over W_e g.
+        let upper_weight = (r.effective_mass - c.gear.aircraft.lower_mass) * g;
+        assert_relative_eq!(r.n_j_mass, r.rig.strut_force_peak / upper_weight);
+        assert_relative_eq!(r.n_j_ground, r.rig.tyre_force_max / (r.effective_mass * g));
+        assert_eq!(r.n_j.to_bits(), r.n_j_mass.max(r.n_j_ground).to_bits());
+        assert_eq!(
+            r.rig.n.to_bits(),
+            r.rig.n_mass.max(r.rig.n_ground).to_bits()
+        );
+        assert_eq!(
+            r.landing.n.to_bits(),
+            r.landing.n_mass.max(r.landing.n_ground).to_bits()
+        );
         assert_relative_eq!(r.n, r.n_j * r.effective_mass / w + l, max_relative = 1e-15);
         // The rig meets the ground at the free fall's speed, and for CS-25 that is the
         // landing's sink speed.
@@ -52,7 +64,7 @@ fn each_rig_case_holds_the_rules_formulas_with_its_reported_values() {
     let names: Vec<&str> = results.iter().map(|r| r.report.rule.as_str()).collect();
     assert_eq!(
         names,
-        ["CS 25.473(a)(1)", "CS 25.473(a)(2)", "CS 25.723(b)"]
+        ["CS 25.473(a)(2)", "CS 25.473(a)(3)", "CS 25.723(b)"]
     );
 }
 
@@ -185,4 +197,76 @@ fn bad_certification_files_name_their_keys() {
         e.keys(),
         ["limits.ultimate_load_factor", "limits.limit_load_factor"]
     );
+}
+
+/// The 2800 kg aircraft whose reserve drop bottoms the reference gear.
+const HEAVY: &str = r#"
+rules = "cs-25"
+[aircraft]
+design_landing_mass = 2800.0
+design_takeoff_mass = 2900.0
+gear_share = 0.48
+[limits]
+limit_load_factor = 3.5
+stroke_margin = 0.01
+"#;
+
+/// On elastic stops (5e7 N/m, undamped) the reserve drop's mass meets the stop's spring: its
+/// deceleration, the load factor the rules define, is far above what the ground force says,
+/// and above the ultimate 5.25 the case is held to.
+#[test]
+fn the_drop_mass_reading_of_n_j_sees_an_elastic_stop() {
+    let mut c = cert(HEAVY).unwrap();
+    c.gear.stops = crate::scenario::StopsSpec::Elastic {
+        stiffness: 5.0e7,
+        damping: 0.0,
+    };
+    let reserve = c.run_case(&c.cases[2]).unwrap().report;
+    assert!(reserve.n_j_mass > 1.4 * reserve.n_j_ground, "{reserve:?}");
+    assert!(reserve.n > c.ultimate_load_factor(), "{reserve:?}");
+    assert!(!reserve.pass);
+    assert!(reserve.rig.impacts.is_empty() && reserve.landing.impacts.is_empty());
+    assert!(
+        reserve.landing.n_mass > reserve.landing.n_ground,
+        "{reserve:?}"
+    );
+}
+
+/// A reserve case that bottoms on rigid stops fails: the impact is an impulse, with no
+/// bounded load, and the reason says to assess it with elastic stops.
+#[test]
+fn a_reserve_case_on_rigid_stops_that_bottoms_fails() {
+    let c = cert(HEAVY).unwrap();
+    let reserve = c.run_case(&c.cases[2]).unwrap().report;
+    assert!(reserve.bottomed && !reserve.pass, "{reserve:?}");
+    assert!(reserve.rig.impacts.iter().any(|i| i.stop == "bottom"));
+    assert!(
+        reserve
+            .reasons
+            .iter()
+            .any(|r| r.contains("no bounded load") && r.contains("elastic")),
+        "{:?}",
+        reserve.reasons
+    );
+}
+
+/// A force-target law plans with the lift the run has: the rig's, none, and the landing's.
+#[test]
+fn a_force_target_law_plans_with_the_cases_lift() {
+    let mut c = cert(CS25).unwrap();
+    c.gear.control = crate::scenario::ControlSpec::ForceTarget {
+        stroke_margin: 0.02,
+        assumed_lift_ratio: 1.0,
+    };
+    let case = &c.cases[0];
+    for (lift, mass) in [(case.lift_ratio, 1100.0), (0.0, 1000.0)] {
+        let s = c.scenario(case, mass, 3.0, lift).unwrap();
+        let crate::scenario::ControlSpec::ForceTarget {
+            assumed_lift_ratio, ..
+        } = s.control
+        else {
+            unreachable!("the law is kept")
+        };
+        assert_eq!(assumed_lift_ratio.to_bits(), lift.to_bits());
+    }
 }

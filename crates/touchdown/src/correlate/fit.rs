@@ -282,6 +282,119 @@ fn check_identifiable(keys: &[String], j: &DMatrix<f64>, where_: &str) -> Result
     Ok(())
 }
 
+/// The value farthest from the valid `value` of `key` towards `bound` that the scenario
+/// `table` accepts: `bound` itself when it is valid, else the edge of the key's range, found
+/// by bisection.
+fn valid_towards(table: &toml::Table, key: &str, value: f64, bound: f64) -> f64 {
+    let valid = |v: f64| {
+        with_numbers(table, std::iter::once((key, v)), "--fit").is_ok_and(|s| s.validate().is_ok())
+    };
+    if valid(bound) {
+        return bound;
+    }
+    let (mut good, mut bad) = (value, bound);
+    for _ in 0..60 {
+        let mid = 0.5 * (good + bad);
+        if valid(mid) { good = mid } else { bad = mid }
+    }
+    good
+}
+
+/// Levenberg-Marquardt iterations after Nelder-Mead, at most.
+const MAX_LM_ITERATIONS: usize = 30;
+
+/// Bounded Levenberg-Marquardt from the physical `values`: steps in the keys scaled to their
+/// bounds, solving `(JᵀJ + λ diag JᵀJ) δ = -Jᵀr` and clamping into the box, `λ` raised on a
+/// step that does not lower the cost and lowered on one that does; until the cost falls by
+/// less than 1e-12 of itself. (The levenberg-marquardt crate would bring a second nalgebra.)
+fn levenberg_marquardt(problem: &Problem, mut values: Vec<f64>) -> Result<Vec<f64>, Error> {
+    let sum_sq = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>();
+    let mut cost = sum_sq(&problem.residuals(&values)?);
+    let mut lambda = 1e-3;
+    let p = values.len();
+    for _ in 0..MAX_LM_ITERATIONS {
+        let r = problem.residuals(&values)?;
+        let j = jacobian(problem, &values)?;
+        let jtj = j.transpose() * &j;
+        let gradient = j.transpose() * nalgebra::DVector::from_vec(r);
+        let x: Vec<f64> = values
+            .iter()
+            .zip(problem.lower.iter().zip(&problem.upper))
+            .map(|(v, (lo, hi))| (v - lo) / (hi - lo))
+            .collect();
+        let mut accepted = None;
+        for _ in 0..12 {
+            let mut a = jtj.clone();
+            for k in 0..p {
+                a[(k, k)] += lambda * jtj[(k, k)].max(f64::MIN_POSITIVE);
+            }
+            let Some(delta) = a.lu().solve(&(-&gradient)) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let trial_x: Vec<f64> = x.iter().zip(delta.iter()).map(|(x, d)| x + d).collect();
+            let trial = problem.physical(&trial_x);
+            match problem.residuals(&trial) {
+                Ok(r) if sum_sq(&r) < cost => {
+                    accepted = Some((trial, sum_sq(&r)));
+                    lambda = (lambda / 3.0).max(1e-12);
+                    break;
+                }
+                _ => lambda *= 4.0,
+            }
+        }
+        let Some((trial, trial_cost)) = accepted else {
+            break;
+        };
+        let decrease = cost - trial_cost;
+        values = trial;
+        cost = trial_cost;
+        if decrease <= 1e-12 * cost {
+            break;
+        }
+    }
+    Ok(values)
+}
+
+/// The most |correlation| between two fitted keys at which each is still determined on its
+/// own: above it the data fix only a combination of them.
+const MAX_CORRELATION: f64 = 0.999;
+
+/// Refuse a fit that did not determine its keys: a key that ended at a bound with no finite
+/// standard error, or two keys correlated beyond [`MAX_CORRELATION`].
+fn refuse_undetermined(keys: &[FittedKey], correlation: &[Vec<f64>]) -> Result<(), Error> {
+    for k in keys {
+        let error_defined = k.standard_error.is_finite() && k.standard_error < k.upper - k.lower;
+        if k.at_bound && !error_defined {
+            return Err(bad(
+                format!("--fit {}", k.key),
+                format!(
+                    "not determined: it ended at a bound ({}) with a standard error of {}; \
+                     widen its bounds or fit fewer keys",
+                    Value(k.value),
+                    Value(k.standard_error)
+                ),
+            ));
+        }
+    }
+    for (a, row) in correlation.iter().enumerate() {
+        for (b, c) in row.iter().enumerate().skip(a + 1) {
+            if c.is_nan() || c.abs() > MAX_CORRELATION {
+                return Err(bad(
+                    format!("--fit {},{}", keys[a].key, keys[b].key),
+                    format!(
+                        "not determined apart: their estimates are correlated by {} (beyond \
+                         {MAX_CORRELATION}), so the record fixes only a combination of them; \
+                         fit one of them or record another channel",
+                        Value(*c)
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Identify `keys` of `base` from `measured` by bounded least squares.
 pub fn fit(base: &Scenario, measured: &Measured, keys: &[FitKey]) -> Result<Fit, Error> {
     if keys.is_empty() {
@@ -298,6 +411,13 @@ pub fn fit(base: &Scenario, measured: &Measured, keys: &[FitKey]) -> Result<Fit,
     for (i, k) in keys.iter().enumerate() {
         if names[..i].contains(&k.key) {
             return Err(bad(format!("--fit {}", k.key), "named twice"));
+        }
+        if k.key == "simulation" || k.key.starts_with("simulation.") {
+            return Err(bad(
+                format!("--fit {}", k.key),
+                "a setting of the integration, not a property of the gear: a drop cannot \
+                 determine it",
+            ));
         }
         let (section, name) = k.key.rsplit_once('.').unwrap_or(("", &k.key));
         let value = section
@@ -323,6 +443,14 @@ pub fn fit(base: &Scenario, measured: &Measured, keys: &[FitKey]) -> Result<Fit,
                 ),
             ));
         }
+        // Default bounds stay within the key's valid range (a polytropic index in 1..2, say).
+        let (lo, hi) = match k.bounds {
+            Some(given) => given,
+            None => (
+                valid_towards(&table, &k.key, value, lo),
+                valid_towards(&table, &k.key, value, hi),
+            ),
+        };
         lower.push(lo);
         upper.push(hi);
         start.push(value.clamp(lo, hi));
@@ -376,6 +504,9 @@ pub fn fit(base: &Scenario, measured: &Measured, keys: &[FitKey]) -> Result<Fit,
         .map(|p| problem.physical(&p.0))
         .ok_or_else(|| bad("--fit", "the optimiser returned no point"))?;
     let iterations = state.get_iter();
+    // Nelder-Mead stalls short of the minimum in a narrow valley: finish it with
+    // Levenberg-Marquardt steps, so that the standard errors below are those of the minimum.
+    let best = levenberg_marquardt(&problem, best)?;
 
     let r = problem.residuals(&best)?;
     let j = jacobian(&problem, &best)?;
@@ -405,13 +536,14 @@ pub fn fit(base: &Scenario, measured: &Measured, keys: &[FitKey]) -> Result<Fit,
             at_bound: (best[k] - problem.lower[k]).min(problem.upper[k] - best[k]) <= 1e-3 * range,
         });
     }
-    let correlation = (0..p)
+    let correlation: Vec<Vec<f64>> = (0..p)
         .map(|a| {
             (0..p)
                 .map(|b| covariance[(a, b)] / (covariance[(a, a)] * covariance[(b, b)]).sqrt())
                 .collect()
         })
         .collect();
+    refuse_undetermined(&fitted, &correlation)?;
     let mut fitted_scenario = problem.scenario(&best)?;
     fitted_scenario.simulation = base.simulation;
     Ok(Fit {

@@ -97,6 +97,8 @@ pub struct Measured {
     pub time: Vec<f64>,
     /// Each channel, with the unit it was given in and its values in SI.
     pub channels: Vec<(Channel, String, Vec<f64>)>,
+    /// The SI value of one unit of each channel as given, in the channels' order.
+    pub factors: Vec<f64>,
 }
 
 /// The most rows a measured file may hold.
@@ -264,6 +266,7 @@ impl Measured {
         }
         Ok(Self {
             time,
+            factors: columns.iter().map(|c| c.3).collect(),
             channels: columns
                 .into_iter()
                 .zip(values)

@@ -26,15 +26,15 @@ use crate::{Error, Scenario, Simulation};
 pub struct ChannelError {
     /// The channel.
     pub channel: Channel,
-    /// The unit it was measured in (its values here are SI).
+    /// The unit it was measured in, and the unit of the values here.
     pub unit: String,
-    /// The largest measured magnitude (SI).
+    /// The largest measured magnitude [`unit`].
     pub measured_peak: f64,
-    /// The largest simulated magnitude at the measured times (SI).
+    /// The largest simulated magnitude at the measured times [`unit`].
     pub simulated_peak: f64,
     /// `(simulated_peak - measured_peak) / measured_peak` [-].
     pub peak_error: f64,
-    /// The RMS of simulated minus measured (SI).
+    /// The RMS of simulated minus measured [`unit`].
     pub rms_error: f64,
     /// The RMS error over the measured peak [-].
     pub rms_relative: f64,
@@ -62,7 +62,8 @@ pub fn errors(measured: &Measured, run: &Simulation) -> Vec<ChannelError> {
     measured
         .channels
         .iter()
-        .map(|(channel, unit, values)| {
+        .zip(&measured.factors)
+        .map(|((channel, unit, values), factor)| {
             let simulated = at_times(&run.samples, *channel, &measured.time);
             let (mp, sp) = (peak(values), peak(&simulated));
             let sum: f64 = simulated
@@ -74,10 +75,10 @@ pub fn errors(measured: &Measured, run: &Simulation) -> Vec<ChannelError> {
             ChannelError {
                 channel: *channel,
                 unit: unit.clone(),
-                measured_peak: mp,
-                simulated_peak: sp,
+                measured_peak: mp / factor,
+                simulated_peak: sp / factor,
                 peak_error: if mp > 0.0 { (sp - mp) / mp } else { f64::NAN },
-                rms_error: rms,
+                rms_error: rms / factor,
                 rms_relative: if mp > 0.0 { rms / mp } else { f64::NAN },
             }
         })

@@ -129,7 +129,7 @@ fn keys_the_channels_cannot_tell_apart_are_an_error_not_a_fit() {
             .contains("not identifiable from the given channels"),
         "{e}"
     );
-    // A key with no effect on a drop: the top stop's breakout load is never reached.
+    // A setting of the integration is refused before it is tried.
     let keys: Vec<FitKey> = ["aircraft.lower_mass", "simulation.max_step=0.01:0.05"]
         .iter()
         .map(|k| k.parse().unwrap())
@@ -193,4 +193,117 @@ fn bad_measured_files_name_the_column_or_line() {
             .to_string(),
         "--unit tyre_force: names no column of the file"
     );
+}
+
+#[test]
+fn settings_of_the_integration_are_not_fitted() {
+    let truth = with(&["simulation.duration=0.4"]);
+    let m = measured(&synthetic_drop(&truth, 0.01, 5));
+    for key in ["simulation.rtol", "simulation.atol", "simulation.max_steps"] {
+        let keys = vec![key.parse::<FitKey>().unwrap()];
+        let e = fit(&truth, &m, &keys).unwrap_err();
+        assert_eq!(e.keys(), [format!("--fit {key}")], "{e}");
+        assert!(
+            e.to_string().contains("a setting of the integration"),
+            "{e}"
+        );
+    }
+}
+
+#[test]
+fn default_bounds_stay_within_the_keys_valid_range() {
+    // Half and twice 1.1 would be 0.55..2.2; the index is valid in 1..2.
+    let truth = with(&["simulation.duration=0.4"]);
+    let m = measured(&synthetic_drop(&truth, 0.01, 9));
+    let keys = vec!["gas.polytropic_index".parse::<FitKey>().unwrap()];
+    let fit = fit(&truth, &m, &keys).unwrap();
+    let k = &fit.keys[0];
+    assert!(k.lower >= 1.0 && k.lower < 1.0 + 1e-12, "{k:?}");
+    assert!(k.upper <= 2.0 && k.upper > 2.0 - 1e-12, "{k:?}");
+}
+
+/// A fit whose keys the record determines only in combination is refused, even where the
+/// start's Jacobian looked fine: the 10 t gear with the field off and both valve lengths.
+#[test]
+fn a_fit_at_a_bound_or_of_correlated_keys_is_refused() {
+    let gear = include_str!("../../../../tests/it/fixtures/ten-tonne-gear.toml");
+    let o: Vec<Override> = ["simulation.duration=0.4", "control={model=\"off\"}"]
+        .iter()
+        .map(|s| s.parse().unwrap())
+        .collect();
+    let truth = Scenario::from_toml_with(gear, &o).unwrap();
+    let m = measured(&synthetic_drop(&truth, 0.01, 3));
+    let keys: Vec<FitKey> = ["valve.inactive_length", "valve.active_length"]
+        .iter()
+        .map(|k| k.parse().unwrap())
+        .collect();
+    let e = fit(&truth, &m, &keys).unwrap_err();
+    assert!(
+        e.to_string().contains("not identifiable") || e.to_string().contains("not determined"),
+        "{e}"
+    );
+}
+
+/// The reported standard errors are the scatter of the estimates: over 50 noise seeds at 1 %,
+/// the standard deviation of each fitted value agrees with the mean reported error to 30 %,
+/// and the estimates centre on the truth.
+#[test]
+fn standard_errors_match_the_scatter_over_noise_seeds() {
+    let truth = with(&["simulation.duration=0.3"]);
+    let keys: Vec<FitKey> = ["gas.polytropic_index=1.0:1.4", "tyre.stiffness"]
+        .iter()
+        .map(|k| k.parse().unwrap())
+        .collect();
+    let seeds = 50;
+    let mut values = vec![Vec::new(); keys.len()];
+    let mut errors = vec![0.0; keys.len()];
+    for seed in 0..seeds {
+        let m = measured(&synthetic_drop(&truth, 0.01, 100 + seed));
+        let fit = fit(&truth, &m, &keys).unwrap();
+        for (k, key) in fit.keys.iter().enumerate() {
+            values[k].push(key.value);
+            errors[k] += key.standard_error / seeds as f64;
+        }
+    }
+    for (k, (v, error)) in values.iter().zip(errors).enumerate() {
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt();
+        assert!(
+            (sd / error - 1.0).abs() <= 0.3,
+            "{}: scatter {sd} against the reported {error}",
+            keys[k].key
+        );
+        let truth = [1.1, 5e5][k];
+        assert!(
+            (mean - truth).abs() <= 3.0 * sd / (v.len() as f64).sqrt() + 1e-9 * truth,
+            "{}: {mean}",
+            keys[k].key
+        );
+    }
+}
+
+/// Each channel is reported in the unit it was read in: a stroke in mm, an acceleration in g.
+#[test]
+fn channels_are_reported_in_the_units_they_were_read_in() {
+    let truth = with(&["simulation.duration=0.4"]);
+    let m = measured(&synthetic_drop(&truth, 0.0, 1));
+    let run = simulate_drop(&truth, &m).unwrap();
+    let e = errors(&m, &run);
+    // The synthetic drop's stroke is in mm: its peak is reported in mm.
+    assert_eq!(e[0].unit, "mm");
+    let stroke_mm = peak(&m.channels[0].2) * 1e3;
+    assert!(
+        (e[0].measured_peak - stroke_mm).abs() <= 1e-9 * stroke_mm,
+        "{:?}",
+        e[0]
+    );
+    let g = Measured::from_csv(
+        "time,upper_acceleration [g]\n0,0\n0.01,1.5\n0.02,2\n",
+        &BTreeMap::new(),
+        9.80665,
+    )
+    .unwrap();
+    let e = errors(&g, &run);
+    assert_eq!(e[0].unit, "g");
+    assert!((e[0].measured_peak - 2.0).abs() < 1e-12, "{:?}", e[0]);
 }
