@@ -11,6 +11,7 @@ use touchdown::certify::{
 };
 
 use crate::output::Output;
+use crate::plot::{Chart, Curve, REFERENCE_CURVE, render};
 use crate::{Failure, gear_plots, pretty, print};
 
 /// The exit status when every case ran and one fails: apart from bad input (2) and a failed
@@ -47,7 +48,9 @@ pub fn certify(path: &Path, out: &Path, no_plots: bool) -> Result<(), Failure> {
         for r in &results {
             let runs = [("landing", &r.landing), ("rig", &r.rig)];
             let title = format!("{} ({})", r.report.name, r.report.rule);
-            for (file, svg) in gear_plots(&[&cert.gear], &title, &runs)? {
+            let mut svgs = gear_plots(&[&cert.gear], &title, &runs)?;
+            svgs.extend(limit_plots(&cert, r, &title)?);
+            for (file, svg) in svgs {
                 let file = format!("{}-{file}", r.report.name);
                 output.write(&file, svg.as_bytes())?;
                 files += 1;
@@ -97,6 +100,125 @@ pub fn certify(path: &Path, out: &Path, no_plots: bool) -> Result<(), Failure> {
             status: FAILED_CASE,
         })
     }
+}
+
+/// A horizontal line at `y` over `times`, drawn as a reference.
+fn level(label: String, y: f64, times: (f64, f64), style: usize) -> Curve {
+    Curve {
+        label,
+        points: vec![(times.0, y), (times.1, y)],
+        run: REFERENCE_CURVE,
+        style,
+        markers: Vec::new(),
+    }
+}
+
+/// The plots that hold a case against its limits: the inertia load factor from the drop
+/// mass's deceleration over time with the limit and ultimate factors, and the stroke with the
+/// stroke margin and the full stroke, each for the landing and the rig.
+fn limit_plots(
+    cert: &Certification,
+    result: &CaseResult,
+    title: &str,
+) -> Result<Vec<(String, String)>, Failure> {
+    let r = &result.report;
+    let g = cert.gear.aircraft.gravity;
+    let lower = cert.gear.aircraft.lower_mass;
+    let weight = r.gear_mass * g;
+    // n(t) = F_s / W_u + L on the landing, (F_s / W_u) W_e / W + L on the rig.
+    let runs = [
+        (
+            "landing",
+            &result.landing,
+            (r.gear_mass - lower) * g,
+            1.0,
+            r.lift_ratio,
+        ),
+        (
+            "rig",
+            &result.rig,
+            (r.effective_mass - lower) * g,
+            r.effective_mass * g / weight,
+            r.rig_lift_ratio,
+        ),
+    ];
+    let end = runs
+        .iter()
+        .filter_map(|(_, run, ..)| run.samples.last().map(|s| s.time))
+        .fold(0.0_f64, f64::max);
+    let span = (0.0, end);
+    let mut n_curves: Vec<Curve> = runs
+        .iter()
+        .enumerate()
+        .map(|(i, (label, run, upper_weight, scale, lift))| Curve {
+            label: format!("n, {label}"),
+            points: run
+                .samples
+                .iter()
+                .map(|s| (s.time, s.strut_force / upper_weight * scale + lift))
+                .collect(),
+            run: i,
+            style: 0,
+            markers: Vec::new(),
+        })
+        .collect();
+    let limits = &cert.spec.limits;
+    n_curves.push(level(
+        format!("limit {}", limits.limit_load_factor),
+        limits.limit_load_factor,
+        span,
+        1,
+    ));
+    n_curves.push(level(
+        format!("ultimate {}", cert.ultimate_load_factor()),
+        cert.ultimate_load_factor(),
+        span,
+        2,
+    ));
+    let stroke = cert.gear.gas.stroke;
+    let mut s_curves: Vec<Curve> = runs
+        .iter()
+        .enumerate()
+        .map(|(i, (label, run, ..))| Curve {
+            label: format!("stroke, {label}"),
+            points: run.samples.iter().map(|s| (s.time, s.stroke)).collect(),
+            run: i,
+            style: 0,
+            markers: Vec::new(),
+        })
+        .collect();
+    s_curves.push(level(
+        format!("stroke less the margin {} m", limits.stroke_margin),
+        stroke - limits.stroke_margin,
+        span,
+        1,
+    ));
+    s_curves.push(level(format!("full stroke {stroke} m"), stroke, span, 2));
+    let chart = |file: &str, what: &str, y_label: &str, curves: Vec<Curve>| {
+        render(&Chart {
+            title: format!("{title}: {what}"),
+            x_label: "time [s]",
+            y_label,
+            curves,
+            events: false,
+        })
+        .map(|svg| (file.to_string(), svg))
+        .map_err(|e| Failure::failed(format!("plot {file}: {e}")))
+    };
+    Ok(vec![
+        chart(
+            "load-factor.svg",
+            "inertia load factor from the drop mass",
+            "n [-]",
+            n_curves,
+        )?,
+        chart(
+            "stroke.svg",
+            "stroke against its margin",
+            "stroke [m]",
+            s_curves,
+        )?,
+    ])
 }
 
 fn rules_title(rules: Rules) -> &'static str {
@@ -276,13 +398,19 @@ fn markdown(
                 let _ = writeln!(md, "- {reason}");
             }
         }
-        for (what, run) in [("landing", &result.landing), ("rig", &result.rig)] {
+        for (what, run, lift) in [
+            ("landing", &result.landing, r.lift_ratio),
+            ("rig", &result.rig, 0.0),
+        ] {
             if run.samples.last().is_some_and(|s| !s.on_ground) {
-                let _ = writeln!(
-                    md,
-                    "- The {what} ends with the wheel in the air: its duration cuts off the \
-                     second impact (raise `simulation.duration` to see it)."
-                );
+                let why = if lift >= 1.0 {
+                    "with lift equal to the weight the aircraft does not come down again, so \
+                     there is no second impact to see"
+                } else {
+                    "its duration cuts off the second impact (raise `simulation.duration` to \
+                     see it)"
+                };
+                let _ = writeln!(md, "- The {what} ends with the wheel in the air: {why}.");
             }
         }
         for file in plotted.iter().filter(|f| {

@@ -305,8 +305,12 @@ fn run(path: Option<&Path>, common: &Common) -> Result<(), Failure> {
     let out = common.out.as_path();
     let (scenario, name) = load(path, &common.overrides()?)?;
     let output = Output::open(out)?;
-    let mut sim = touchdown::simulate(&scenario)?;
-    let summary = report::summary(&sim, &name, &scenario);
+    let (settings, gear) = scenario.build()?;
+    // A failed solve still writes what it had, for diagnosis, then exits 1.
+    let (mut sim, failure) = touchdown::dynamics::simulate_to_failure(&gear, &settings);
+    let failure = failure.map(|e| Failure::from(touchdown::Error::from(e)));
+    let error = failure.as_ref().map(|f| f.message.as_str());
+    let summary = report::summary_of(&sim, &name, &scenario, error);
     output.write("summary.json", pretty(&summary)?.as_bytes())?;
     write_history(&output, "history.csv", &mut sim)?;
     let plots = if common.no_plots {
@@ -319,6 +323,16 @@ fn run(path: Option<&Path>, common: &Common) -> Result<(), Failure> {
     }
     let files = plots.len() + 2;
     output.commit()?;
+    if let Some(failure) = failure {
+        return Err(Failure {
+            message: format!(
+                "{} (the landing up to the failure is in {})",
+                failure.message,
+                out.display()
+            ),
+            ..failure
+        });
+    }
     let header = vec![
         "metric".to_string(),
         "value".to_string(),

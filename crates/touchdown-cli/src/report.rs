@@ -4,7 +4,7 @@
 use serde_json::{Value, json};
 use touchdown::Simulation;
 use touchdown::dynamics::Metrics;
-pub use touchdown::report::{HISTORY_COLUMNS, metric_rows, rebound_speed, summary};
+pub use touchdown::report::{HISTORY_COLUMNS, metric_rows, rebound_speed, summary, summary_of};
 
 /// Relative change from `a` to `b` [%].
 pub fn change(a: Option<f64>, b: Option<f64>) -> Option<f64> {

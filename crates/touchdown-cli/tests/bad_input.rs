@@ -268,7 +268,17 @@ fn a_run_that_hits_its_step_bound_ends_within_seconds() {
         stderr.starts_with("touchdown: simulation failed: gave up after 100000 steps at t = "),
         "{stderr}"
     );
-    assert!(!dir.join("o").exists());
+    // What it had is written, for diagnosis: the summary says it failed and why, and the
+    // history runs up to the failure.
+    let summary = common::read_json(&dir.join("o/summary.json"));
+    assert_eq!(summary["status"], "failed");
+    let error = summary["error"].as_str().unwrap();
+    assert!(
+        error.starts_with("simulation failed: gave up after 100000 steps"),
+        "{error}"
+    );
+    let history = std::fs::read_to_string(dir.join("o/history.csv")).unwrap();
+    assert!(history.lines().count() > 2, "{history}");
     let _ = std::fs::remove_dir_all(dir);
 }
 

@@ -48,6 +48,8 @@ fn the_shipped_cs25_file_passes_and_reports_every_case() {
             "strut_force_peak",
             "tyre_force_max",
             "ground_load_factor",
+            "n_j_mass",
+            "n_j_ground",
             "n_j",
             "n",
             "bottomed",
@@ -56,10 +58,38 @@ fn the_shipped_cs25_file_passes_and_reports_every_case() {
         ] {
             assert!(!c[key].is_null(), "{key} missing");
         }
+        for run in ["landing", "rig"] {
+            for key in ["n_mass", "n_ground", "n", "ground_load_factor"] {
+                assert!(c[run][key].is_number(), "{run}.{key} missing");
+            }
+            assert!(c[run]["impacts"].is_array(), "{run}.impacts missing");
+        }
         let name = c["name"].as_str().unwrap();
-        assert!(out.join(format!("{name}-forces.svg")).is_file());
+        let md = std::fs::read_to_string(out.join("certify.md")).unwrap();
+        // Every plot is written and linked, the limits' among them.
+        for plot in [
+            "forces",
+            "load-stroke",
+            "displacements",
+            "velocities",
+            "load-factor",
+            "stroke",
+        ] {
+            let file = format!("{name}-{plot}.svg");
+            assert!(out.join(&file).is_file(), "{file}");
+            assert!(
+                md.contains(&format!("![{file}]({file})")),
+                "{file} not linked"
+            );
+        }
     }
+    let svg = std::fs::read_to_string(out.join("reserve-energy-load-factor.svg")).unwrap();
+    assert!(
+        svg.contains("ultimate 5.25") && svg.contains("limit 3.5"),
+        "{svg}"
+    );
     let md = std::fs::read_to_string(out.join("certify.md")).unwrap();
+    assert!(md.contains("this project's reading"), "{md}");
     assert!(md.contains("3.048 m/s (10.00 ft/s)"), "{md}");
     assert!(md.contains("## The landing against the rig"));
 }

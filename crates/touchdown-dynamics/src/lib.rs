@@ -66,7 +66,7 @@ mod simulate;
 pub use findings::{HARD_TOP_OUT_SPEED, Impact, RESIDUAL_WARNING, Stop, Warning, WarningKind};
 pub use gear::{Aircraft, Direction, Evaluation, Forces, Gear, Mode, State, Stops};
 pub use settings::{Settings, SolveError};
-pub use simulate::simulate;
+pub use simulate::{simulate, simulate_to_failure};
 
 /// A switch of the hybrid system.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -77,8 +77,20 @@ pub fn metrics(m: &Metrics) -> serde_json::Map<String, Value> {
 /// `summary.json` of one run: the metrics at top level, then the energy account, the events
 /// and the solver's counts.
 pub fn summary(run: &Simulation, name: &str, scenario: &Scenario) -> Value {
+    summary_of(run, name, scenario, None)
+}
+
+/// [`summary`] of a landing that may have failed: `status` is `"failed"` and `error` says why
+/// when `error` is given (the metrics, events and history are then the landing's up to the
+/// failure), else `"ok"` and empty.
+pub fn summary_of(run: &Simulation, name: &str, scenario: &Scenario, error: Option<&str>) -> Value {
     let mut object = serde_json::Map::new();
     object.insert("scenario".into(), json!(name));
+    object.insert(
+        "status".into(),
+        json!(if error.is_some() { "failed" } else { "ok" }),
+    );
+    object.insert("error".into(), json!(error.unwrap_or("")));
     object.extend(metrics(&run.metrics));
     let impacts: Vec<Value> = run
         .impacts

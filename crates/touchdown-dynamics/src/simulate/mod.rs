@@ -103,8 +103,39 @@ where
     C: Control,
     F: Friction,
 {
-    settings.validate()?;
-    Driver::new(gear, settings).run()
+    match simulate_to_failure(gear, settings) {
+        (run, None) => Ok(run),
+        (_, Some(error)) => Err(error),
+    }
+}
+
+/// Simulate one landing from first contact, keeping what a failed solve had: the landing up
+/// to the failure (its history, events and metrics so far) and the error, so that it can be
+/// diagnosed. Invalid settings fail before the start, with an empty landing.
+pub fn simulate_to_failure<G, D, T, L, C, F>(
+    gear: &Gear<G, D, T, L, C, F>,
+    settings: &Settings,
+) -> (Simulation, Option<SolveError>)
+where
+    G: GasSpring,
+    D: Damper,
+    T: Tyre,
+    L: Lift,
+    C: Control,
+    F: Friction,
+{
+    if let Err(error) = settings.validate() {
+        // No driver on settings it cannot use (a history of NaN samples, say).
+        let mut empty = *settings;
+        empty.duration = 1.0;
+        empty.output_interval = 1.0;
+        let mut run = Driver::new(gear, &empty).finish();
+        run.samples.clear();
+        return (run, Some(error));
+    }
+    let mut driver = Driver::new(gear, settings);
+    let error = driver.integrate().err();
+    (driver.finish(), error)
 }
 
 struct Driver<'a, G, D, T, L, C, F> {
@@ -159,6 +190,8 @@ struct Driver<'a, G, D, T, L, C, F> {
     stick_margin: f64,
     /// The largest |ṡ| at a step end of the stroking phase under way [m/s].
     phase_rate_max: f64,
+    /// Accepted steps of the stroking phase under way.
+    phase_steps: usize,
     /// The stick about to be applied is of a strut that crept to rest.
     creeping: bool,
 }
@@ -236,6 +269,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             in_stop: None,
             stick_margin: 0.0,
             phase_rate_max: 0.0,
+            phase_steps: 0,
             creeping: false,
         }
     }
@@ -274,7 +308,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         (full, ev)
     }
 
-    fn run(mut self) -> Result<Simulation, SolveError> {
+    /// Integrate the landing to its end; an error leaves the driver where it failed.
+    fn integrate(&mut self) -> Result<(), SolveError> {
         if self.period.is_some() {
             // The coil is off before first contact; the first command is issued at t = 0.
             let m = self.gear.measurement(0.0, &Self::mech(&self.y));
@@ -338,6 +373,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 None => {
                     self.finish_step(&trial, &phase.f0, &phase.ev, &ev1);
                     self.phase_rate_max = self.phase_rate_max.max(trial.y1.stroke_rate().abs());
+                    self.phase_steps += 1;
                     if self.creeping_to_rest(y0.stroke_rate()) {
                         self.creeping = true;
                         self.transition(Guard::RateZero, &ev1)?;
@@ -393,7 +429,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         if self.mode == Mode::Stroking(Direction::Compression) || self.tracker.paused.is_some() {
             self.end_first_stroke();
         }
-        Ok(self.finish())
+        Ok(())
     }
 
     /// Start a phase at the current point: its right-hand side, the point observed for the

@@ -10,6 +10,11 @@ use crate::gear::{Direction, Evaluation, Mode};
 use crate::settings::SolveError;
 use crate::{Event, EventKind};
 
+/// Accepted steps after which a stroking phase whose rate never rose above its resolution
+/// counts as at rest: a strut leaving rest resolves its rate within a few steps, one creeping
+/// along its stick band's edge at an unresolved rate takes ever smaller steps forever.
+const UNRESOLVED_STEPS: usize = 1000;
+
 impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     Driver<'_, G, D, T, L, C, F>
 {
@@ -64,13 +69,13 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                     if compressing && dir == Direction::Extension {
                         self.end_first_stroke();
                     }
-                    let rate_max = self.phase_rate_max;
+                    let (rate_max, steps) = (self.phase_rate_max, self.phase_steps);
                     self.set_mode(Mode::Stroking(dir));
                     if Mode::Stroking(dir) != was {
                         self.push_event(EventKind::Reversal(dir), &e)?;
                     } else {
                         // The same stroke goes on.
-                        self.phase_rate_max = rate_max;
+                        (self.phase_rate_max, self.phase_steps) = (rate_max, steps);
                     }
                 }
             }
@@ -156,6 +161,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     pub(super) fn set_mode(&mut self, mode: Mode) {
         self.stick_margin = 0.0;
         self.phase_rate_max = 0.0;
+        self.phase_steps = 0;
         self.friction_work = self.friction_work_at(&self.y);
         self.friction_phase = (!mode.is_locked()).then(|| {
             let s = self.y.stroke();
@@ -196,7 +202,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     }
 
     /// A stroking strut creeping to rest at the edge of its stick band (its rate fell from
-    /// above ten times its resolution and is still falling): where a load the stroke itself
+    /// above ten times its resolution and is still falling, or has stayed below its resolution
+    /// for [`UNRESOLVED_STEPS`] steps): where a load the stroke itself
     /// relieves (a spring, an elastic stop) drives the strut against a viscoplastic valve, the
     /// rate falls only as `1/t²` and never reaches zero, and the valve's slope at `ṡ → 0`
     /// (Buckingham's law: infinite) shrinks the steps with it. Once the rate is below what the
@@ -214,7 +221,9 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         let rate = direction.sign() * y.stroke_rate();
         let fell =
             rate < direction.sign() * previous_rate && self.phase_rate_max > 10.0 * resolution;
-        if rate > resolution || !fell {
+        // Or never resolved at all, over more steps than any start from rest takes.
+        let never_moved = self.phase_steps >= UNRESOLVED_STEPS && self.phase_rate_max <= resolution;
+        if rate > resolution || !(fell || never_moved) {
             return false;
         }
         let e = self.evaluate(Mode::Stuck, self.t, y);
