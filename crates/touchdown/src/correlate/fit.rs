@@ -108,8 +108,9 @@ pub struct Fit {
     pub scenario: Scenario,
 }
 
-/// The most Nelder-Mead iterations.
-const MAX_ITERATIONS: u64 = 400;
+/// The most Nelder-Mead iterations: it brings the fit near the minimum, Levenberg-Marquardt
+/// finishes it.
+const MAX_ITERATIONS: u64 = 80;
 
 /// The step of the central differences of the Jacobian, as a fraction of each key's bound
 /// range.
@@ -479,7 +480,8 @@ pub fn fit(base: &Scenario, measured: &Measured, keys: &[FitKey]) -> Result<Fit,
     let r_start = problem.residuals(&start)?;
     check_identifiable(&names, &jacobian(&problem, &start)?, "at the start")?;
 
-    // A simplex around the start: a tenth of each range along each axis, inward.
+    // A simplex around the start: a tenth of each range along each axis, inward. It only
+    // needs to bring the fit near the minimum: Levenberg-Marquardt finishes it.
     let x0: Vec<f64> = start
         .iter()
         .zip(problem.lower.iter().zip(&problem.upper))
@@ -492,7 +494,7 @@ pub fn fit(base: &Scenario, measured: &Measured, keys: &[FitKey]) -> Result<Fit,
         simplex.push(Point(p));
     }
     let solver = NelderMead::new(simplex)
-        .with_sd_tolerance(1e-12)
+        .with_sd_tolerance(1e-8)
         .map_err(|e| bad("--fit", e.to_string()))?;
     let result = Executor::new(Cost(&problem), solver)
         .configure(|state| state.max_iters(MAX_ITERATIONS))
