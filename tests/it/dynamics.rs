@@ -676,13 +676,18 @@ fn a_strut_creeping_to_its_stick_band_comes_to_rest() {
     assert!(run.samples.last().unwrap().mode == Mode::Stuck);
 }
 
-/// A strut hovering at its stick band's edge at a rate it never resolves (fixture's header)
-/// is at rest: the landing ends in a few thousand steps, where it once gave up after 500 000.
+/// A strut hovering at its stick band's edge at a rate it never resolves (the fixtures'
+/// headers) is at rest: each landing ends in a few thousand steps, where each once gave up
+/// after 500 000.
 #[test]
 fn a_strut_at_its_band_edge_at_an_unresolved_rate_comes_to_rest() {
-    let s = touchdown::Scenario::from_toml(include_str!("fixtures/creeping-at-the-band-edge.toml"))
-        .unwrap();
-    let run = touchdown::simulate(&s).unwrap();
-    assert!(run.steps < 20_000, "{} steps", run.steps);
-    assert!(run.metrics.energy_residual_max < 1e-6, "{:?}", run.energy);
+    for text in [
+        include_str!("fixtures/creeping-at-the-band-edge.toml"),
+        include_str!("fixtures/zeros-at-the-band-edge.toml"),
+    ] {
+        let s = touchdown::Scenario::from_toml(text).unwrap();
+        let run = touchdown::simulate(&s).unwrap();
+        assert!(run.steps < 20_000, "{} steps", run.steps);
+        assert!(run.metrics.energy_residual_max < 1e-6, "{:?}", run.energy);
+    }
 }

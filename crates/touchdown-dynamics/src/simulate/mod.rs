@@ -417,6 +417,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                     };
                     self.t = t_event;
                     self.y = y_event;
+                    self.phase_rate_max = self.phase_rate_max.max(y_event.stroke_rate().abs());
+                    self.phase_steps += 1;
                     self.transition(guard, &ev_event)?;
                     phase = self.begin_phase(true);
                     // Restart prudently: the new field may be far stiffer than the old one.

@@ -10,8 +10,8 @@ use crate::gear::{Direction, Evaluation, Mode};
 use crate::settings::SolveError;
 use crate::{Event, EventKind};
 
-/// Accepted steps after which a stroking phase whose rate never rose above its resolution
-/// counts as at rest: a strut leaving rest resolves its rate within a few steps, one creeping
+/// Accepted steps after which a stroking phase whose rate never rose above ten times its
+/// resolution, and is below it, counts as at rest: a strut leaving rest resolves its rate within a few steps, one creeping
 /// along its stick band's edge at an unresolved rate takes ever smaller steps forever.
 const UNRESOLVED_STEPS: usize = 1000;
 
@@ -40,7 +40,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 let was = self.mode;
                 // A strut that crept to rest sticks within the band widened by the load its
                 // unresolved rate leaves undetermined; at a located zero the band is the band.
-                let margin = if std::mem::take(&mut self.creeping) {
+                let creeping = std::mem::take(&mut self.creeping);
+                let margin = if creeping || self.never_resolved() {
                     let direction = match was {
                         Mode::Stroking(d) => d,
                         _ => Direction::Compression,
@@ -202,7 +203,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     }
 
     /// A stroking strut creeping to rest at the edge of its stick band (its rate fell from
-    /// above ten times its resolution and is still falling, or has stayed below its resolution
+    /// above ten times its resolution and is still falling, or has stayed below ten times it
     /// for [`UNRESOLVED_STEPS`] steps): where a load the stroke itself
     /// relieves (a spring, an elastic stop) drives the strut against a viscoplastic valve, the
     /// rate falls only as `1/t²` and never reaches zero, and the valve's slope at `ṡ → 0`
@@ -221,15 +222,22 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         let rate = direction.sign() * y.stroke_rate();
         let fell =
             rate < direction.sign() * previous_rate && self.phase_rate_max > 10.0 * resolution;
-        // Or never resolved at all, over more steps than any start from rest takes.
-        let never_moved = self.phase_steps >= UNRESOLVED_STEPS && self.phase_rate_max <= resolution;
-        if rate > resolution || !(fell || never_moved) {
+        if rate > resolution || !(fell || self.never_resolved()) {
             return false;
         }
         let e = self.evaluate(Mode::Stuck, self.t, y);
         let load = e.forces.locking - e.forces.elastic;
         self.unresolved_margin(direction, e.yield_stress)
             .is_some_and(|margin| load.abs() <= e.forces.breakaway + margin)
+    }
+
+    /// The stroking phase under way never clearly resolved its rate (never above ten times its
+    /// resolution), over more steps than any start from rest takes: a strut hovering at its
+    /// stick band's edge. Its zeros of the rate are decided on the band widened as for a creep.
+    fn never_resolved(&self) -> bool {
+        let y = &self.y;
+        let resolution = self.settings.atol + self.settings.rtol * y[V_U].abs().max(y[V_L].abs());
+        self.phase_steps >= UNRESOLVED_STEPS && self.phase_rate_max <= 10.0 * resolution
     }
 
     /// Twice the valve force [N] that a rate below its resolution leaves undetermined, beyond
