@@ -324,14 +324,9 @@ fn run(path: Option<&Path>, common: &Common) -> Result<(), Failure> {
     let files = plots.len() + 2;
     output.commit()?;
     if let Some(failure) = failure {
-        return Err(Failure {
-            message: format!(
-                "{} (the landing up to the failure is in {})",
-                failure.message,
-                out.display()
-            ),
-            ..failure
-        });
+        // The message is the solve's, as the Python package raises it; summary.json's status
+        // says the output holds the landing up to the failure.
+        return Err(failure);
     }
     let header = vec![
         "metric".to_string(),
