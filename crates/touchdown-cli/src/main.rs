@@ -307,7 +307,8 @@ fn run(path: Option<&Path>, common: &Common) -> Result<(), Failure> {
     let output = Output::open(out)?;
     let (settings, gear) = scenario.build()?;
     // A failed solve still writes what it had, for diagnosis, then exits 1.
-    let (mut sim, failure) = touchdown::dynamics::simulate_to_failure(&gear, &settings);
+    let (mut sim, failure) = touchdown::dynamics::simulate_to_failure(&gear, &settings)
+        .map_err(touchdown::Error::from)?;
     let failure = failure.map(|e| Failure::from(touchdown::Error::from(e)));
     let error = failure.as_ref().map(|f| f.message.as_str());
     let summary = report::summary_of(&sim, &name, &scenario, error);

@@ -103,7 +103,7 @@ where
     C: Control,
     F: Friction,
 {
-    match simulate_to_failure(gear, settings) {
+    match simulate_to_failure(gear, settings)? {
         (run, None) => Ok(run),
         (_, Some(error)) => Err(error),
     }
@@ -111,11 +111,11 @@ where
 
 /// Simulate one landing from first contact, keeping what a failed solve had: the landing up
 /// to the failure (its history, events and metrics so far) and the error, so that it can be
-/// diagnosed. Invalid settings fail before the start, with an empty landing.
+/// diagnosed. Invalid settings fail before the start.
 pub fn simulate_to_failure<G, D, T, L, C, F>(
     gear: &Gear<G, D, T, L, C, F>,
     settings: &Settings,
-) -> (Simulation, Option<SolveError>)
+) -> Result<(Simulation, Option<SolveError>), SolveError>
 where
     G: GasSpring,
     D: Damper,
@@ -124,18 +124,10 @@ where
     C: Control,
     F: Friction,
 {
-    if let Err(error) = settings.validate() {
-        // No driver on settings it cannot use (a history of NaN samples, say).
-        let mut empty = *settings;
-        empty.duration = 1.0;
-        empty.output_interval = 1.0;
-        let mut run = Driver::new(gear, &empty).finish();
-        run.samples.clear();
-        return (run, Some(error));
-    }
+    settings.validate()?;
     let mut driver = Driver::new(gear, settings);
     let error = driver.integrate().err();
-    (driver.finish(), error)
+    Ok((driver.finish(), error))
 }
 
 struct Driver<'a, G, D, T, L, C, F> {

@@ -217,8 +217,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         let Mode::Stroking(direction) = self.mode else {
             return false;
         };
-        let (y, settings) = (&self.y, self.settings);
-        let resolution = settings.atol + settings.rtol * y[V_U].abs().max(y[V_L].abs());
+        let y = &self.y;
+        let resolution = self.rate_resolution();
         let rate = direction.sign() * y.stroke_rate();
         let fell =
             rate < direction.sign() * previous_rate && self.phase_rate_max > 10.0 * resolution;
@@ -231,12 +231,18 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             .is_some_and(|margin| load.abs() <= e.forces.breakaway + margin)
     }
 
+    /// The stroke rate the integration resolves at the current point [m/s]: the velocities'
+    /// error bound, `atol + rtol max(|ẋ_u|, |ẋ_l|)`.
+    fn rate_resolution(&self) -> f64 {
+        let y = &self.y;
+        self.settings.atol + self.settings.rtol * y[V_U].abs().max(y[V_L].abs())
+    }
+
     /// The stroking phase under way never clearly resolved its rate (never above ten times its
     /// resolution), over more steps than any start from rest takes: a strut hovering at its
     /// stick band's edge. Its zeros of the rate are decided on the band widened as for a creep.
     fn never_resolved(&self) -> bool {
-        let y = &self.y;
-        let resolution = self.settings.atol + self.settings.rtol * y[V_U].abs().max(y[V_L].abs());
+        let resolution = self.rate_resolution();
         self.phase_steps >= UNRESOLVED_STEPS && self.phase_rate_max <= 10.0 * resolution
     }
 
@@ -245,8 +251,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// force tolerance: how far the stick band widens for a strut put at rest at that
     /// resolution. `None` for a valve without a yield force (nothing to stick on).
     fn unresolved_margin(&self, direction: Direction, tau: f64) -> Option<f64> {
-        let (y, settings) = (&self.y, self.settings);
-        let resolution = settings.atol + settings.rtol * y[V_U].abs().max(y[V_L].abs());
+        let (y, resolution) = (&self.y, self.rate_resolution());
         let damper = self.gear.damper();
         let valve_breakaway = damper.breakaway_force(tau);
         if valve_breakaway <= 0.0 {
