@@ -4,7 +4,7 @@
 use serde_json::{Value, json};
 use touchdown::Simulation;
 use touchdown::dynamics::Metrics;
-pub use touchdown::report::{HISTORY_COLUMNS, metric_rows, rebound_speed, summary, summary_of};
+pub use touchdown::report::{metric_rows, rebound_speed, summary, summary_of};
 
 /// Relative change from `a` to `b` [%].
 pub fn change(a: Option<f64>, b: Option<f64>) -> Option<f64> {
@@ -25,17 +25,22 @@ pub fn changes(base: &Metrics, run: &Metrics) -> Value {
     Value::Object(object)
 }
 
-/// Write the history as CSV to `out`: a header of [`HISTORY_COLUMNS`], then every sample.
+/// Write the history as CSV to `out`: a header of the run's columns
+/// ([`touchdown::report::history_columns`]), then every sample.
 pub fn write_history(run: &Simulation, out: impl std::io::Write) -> std::io::Result<()> {
     let mut w = csv::Writer::from_writer(out);
-    w.write_record(HISTORY_COLUMNS.iter().map(|c| c.0))?;
+    w.write_record(touchdown::report::history_columns(run).iter().map(|c| c.0))?;
     for s in &run.samples {
         let numbers = touchdown::report::sample_numbers(s);
-        for v in numbers {
+        let drag = touchdown::report::drag_numbers(s);
+        for v in numbers.iter().chain(drag.iter().flatten()) {
             w.write_field(format!("{v:e}"))?;
         }
         w.write_field(s.mode.name())?;
         w.write_field(if s.on_ground { "true" } else { "false" })?;
+        if let Some(d) = &s.drag {
+            w.write_field(d.grip.name())?;
+        }
         w.write_field(s.row.event_name())?;
         w.write_record(None::<&[u8]>)?;
     }

@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use serde_json::json;
 use touchdown::Study;
 use touchdown::dynamics::Metrics;
-use touchdown::report::{Cell, METRIC_COLUMNS, metric_cells};
+use touchdown::report::{Cell, metric_cells};
 
 use crate::output::Output;
 use crate::{Failure, pretty, print};
@@ -28,7 +28,7 @@ const MOST_PLOTTED: u64 = 100_000;
 fn header(study: &Study) -> String {
     let mut cells = vec!["index".to_string()];
     cells.extend(study.keys().iter().map(|k| k.to_string()));
-    cells.extend(METRIC_COLUMNS.iter().map(|c| c.to_string()));
+    cells.extend(study.metric_columns().iter().map(|c| c.to_string()));
     cells.push("status".into());
     cells.push("error".into());
     cells.join(",") + "\n"
@@ -44,7 +44,7 @@ fn row(study: &Study, index: u64) -> String {
     let mut cells = vec![index.to_string()];
     cells.extend(study.point(index).into_iter().map(number));
     let metrics = |m: &Metrics| {
-        metric_cells(m).map(|cell| match cell {
+        metric_cells(m).into_iter().map(|cell| match cell {
             Cell::Number(v) => v.map(number).unwrap_or_default(),
             Cell::Flag(flag) => flag.to_string(),
         })
@@ -56,7 +56,10 @@ fn row(study: &Study, index: u64) -> String {
             cells.push(String::new());
         }
         Err(e) => {
-            cells.extend(std::iter::repeat_n(String::new(), METRIC_COLUMNS.len()));
+            cells.extend(std::iter::repeat_n(
+                String::new(),
+                study.metric_columns().len(),
+            ));
             cells.push("failed".into());
             // A CSV field: quoted, quotes doubled, on one line.
             let message = touchdown::report::one_line(&e).replace('"', "\"\"");

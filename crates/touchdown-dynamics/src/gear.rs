@@ -1,7 +1,7 @@
 //! The gear: the two masses, the strut's parts, the tyre, the lift and the control law, and
 //! the right-hand side of its equations of motion in each mode.
 
-use crate::Stop;
+use crate::{SpinUp, Stop};
 use nalgebra::SVector;
 use touchdown_core::{
     Control, Damper, Friction, GasSpring, Lift, Measurement, NoFriction, ParamError, Tyre,
@@ -268,6 +268,7 @@ pub struct Gear<G, D, T, L, C, F = NoFriction> {
     control: C,
     friction: F,
     stops: Stops,
+    spin_up: Option<SpinUp>,
     /// `1/m_u`, `1/m_l`, `1/(m_u + m_l)`: the right-hand side multiplies (a division's
     /// latency, several per evaluation, is most of what the arithmetic costs).
     inverse_masses: [f64; 3],
@@ -290,6 +291,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control> Gear<G, D, T, L, C> 
             control,
             friction: NoFriction,
             stops: Stops::Rigid,
+            spin_up: None,
             inverse_masses,
         }
     }
@@ -307,6 +309,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
             control: self.control,
             friction,
             stops: self.stops,
+            spin_up: self.spin_up,
             inverse_masses: self.inverse_masses,
         }
     }
@@ -319,6 +322,17 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
     /// The stops.
     pub fn stops(&self) -> &Stops {
         &self.stops
+    }
+
+    /// The same gear with the wheel's spin-up and the gear's fore-aft motion (`None`: vertical
+    /// loads only).
+    pub fn with_spin_up(self, spin_up: Option<SpinUp>) -> Self {
+        Self { spin_up, ..self }
+    }
+
+    /// The wheel's spin-up and the gear's fore-aft motion, if modelled.
+    pub fn spin_up(&self) -> Option<&SpinUp> {
+        self.spin_up.as_ref()
     }
 
     /// The strut friction.

@@ -62,11 +62,13 @@ mod gear;
 pub mod rk;
 mod settings;
 mod simulate;
+mod spin_up;
 
 pub use findings::{HARD_TOP_OUT_SPEED, Impact, RESIDUAL_WARNING, Stop, Warning, WarningKind};
 pub use gear::{Aircraft, Direction, Evaluation, Forces, Gear, Mode, State, Stops};
 pub use settings::{Settings, SolveError};
 pub use simulate::{simulate, simulate_to_failure};
+pub use spin_up::{Drag, ForeAftEnergy, Grip, Spin, SpinUp, SpinUpMetrics};
 
 /// A switch of the hybrid system.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -102,6 +104,19 @@ pub enum EventKind {
     PeakTyreForce,
     /// Not a switch: where the max stroke is first reached (`stroke_max`).
     MaxStroke,
+    /// The wheel's rim reached ground speed (`v_s = 0`): the tyre rolls, or slides the other way.
+    SpinUp,
+    /// The tyre starts to slide: a rolling tyre's drag reached `μ_s N`, or a spun-up tyre
+    /// cannot roll.
+    Skid,
+    /// Not a switch: the largest aft drag (`drag_force_max`).
+    PeakDragForce,
+    /// Not a switch: the largest forward drag (`springback_force_max`).
+    PeakSpringbackForce,
+    /// Not a switch: the largest aft deflection of the axle (`axle_deflection_max`).
+    MaxAxleDeflection,
+    /// Not a switch: the most forward deflection of the axle (`axle_deflection_min`).
+    MinAxleDeflection,
 }
 
 impl EventKind {
@@ -124,6 +139,12 @@ impl EventKind {
             Self::PeakStrutForce => "peak-strut-force",
             Self::PeakTyreForce => "peak-tyre-force",
             Self::MaxStroke => "max-stroke",
+            Self::SpinUp => "spin-up",
+            Self::Skid => "skid",
+            Self::PeakDragForce => "peak-drag-force",
+            Self::PeakSpringbackForce => "peak-springback-force",
+            Self::MaxAxleDeflection => "max-axle-deflection",
+            Self::MinAxleDeflection => "min-axle-deflection",
         }
     }
 }
@@ -185,6 +206,8 @@ pub struct Sample {
     pub mode: Mode,
     /// Whether the tyre carries load.
     pub on_ground: bool,
+    /// The wheel's spin and the axle's fore-aft motion, for a gear with spin-up.
+    pub drag: Option<Drag>,
     /// What the row is: a sample at the output interval, an event, or the state just
     /// before an impact at a stop.
     pub row: Row,
@@ -246,6 +269,8 @@ pub struct Metrics {
     pub bottomed: bool,
     /// Whether the strut extended onto its top stop after breaking out.
     pub topped_out: bool,
+    /// Spin-up and springback, for a gear with spin-up.
+    pub spin_up: Option<SpinUpMetrics>,
 }
 
 impl Metrics {
@@ -311,7 +336,11 @@ pub struct EnergyAccount {
     /// Energy dissipated in elastic stops: their damping, and what their spring held when the
     /// strut left them.
     pub stop_dissipation: f64,
-    /// Imbalance over the energy scale `max(½ M v0², W S_tot)` [-].
+    /// Where the drag's work went, for a gear with spin-up.
+    pub fore_aft: Option<ForeAftEnergy>,
+    /// Imbalance over the energy scale `max(½ M v0², W S_tot)` [-], plus, with spin-up, the
+    /// fore-aft account's over its own scale (the wheel's energy at ground speed, or the
+    /// vertical scale if larger).
     pub residual: f64,
 }
 

@@ -77,6 +77,14 @@ impl<const N: usize> Step<N> {
         r1 + (r2 + (r3 + (r4 + r5 * s) * theta) * s) * theta
     }
 
+    /// Component `i` of the dense output at `t0 + θ h`: one polynomial of [`Step::interpolate`].
+    #[inline]
+    pub fn interpolate_component(&self, theta: f64, i: usize) -> f64 {
+        let [r1, r2, r3, r4, r5] = &self.dense;
+        let s = 1.0 - theta;
+        r1[i] + (r2[i] + (r3[i] + (r4[i] + r5[i] * s) * theta) * s) * theta
+    }
+
     /// Dense output at time `t` [s] within the step.
     pub fn at(&self, t: f64) -> SVector<f64, N> {
         let theta = if self.h == 0.0 {

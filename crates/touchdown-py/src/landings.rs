@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rayon::prelude::*;
 use touchdown::dynamics::Metrics;
-use touchdown::report::{Cell, FLAG_COLUMNS, METRIC_COLUMNS, metric_cells, one_line};
+use touchdown::report::{Cell, FLAG_COLUMNS, metric_cells, one_line};
 
 /// Landings run between two checks for signals: the first block, and the most. A block doubles
 /// while one takes less than half of [`BLOCK_TIME`], so blocks stay within about that time and
@@ -102,7 +102,14 @@ impl Row {
 /// The rows as a dict of columns, in the order of `results.csv`: `index`, each of `keys`,
 /// every metric, `status`, `error`. Numbers are NumPy arrays (NaN where a landing has none or
 /// failed), flags lists of bool (None for a failed landing), text lists of str.
-pub fn columns<'py>(py: Python<'py>, keys: &[&str], rows: &[Row]) -> PyResult<Bound<'py, PyDict>> {
+/// `metrics` names the metric columns ([`touchdown::report::metric_columns`]); a landing
+/// without a column's metric (no spin-up) holds NaN there.
+pub fn columns<'py>(
+    py: Python<'py>,
+    keys: &[&str],
+    metrics: &[&str],
+    rows: &[Row],
+) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
     let index: Vec<i64> = rows.iter().map(|r| r.index as i64).collect();
     out.set_item("index", PyArray1::from_vec(py, index))?;
@@ -110,16 +117,16 @@ pub fn columns<'py>(py: Python<'py>, keys: &[&str], rows: &[Row]) -> PyResult<Bo
         let values: Vec<f64> = rows.iter().map(|r| r.point[i]).collect();
         out.set_item(*key, PyArray1::from_vec(py, values))?;
     }
-    let cells: Vec<Option<[Cell; 13]>> = rows
+    let cells: Vec<Option<Vec<Cell>>> = rows
         .iter()
         .map(|r| r.outcome.as_ref().ok().map(metric_cells))
         .collect();
-    for (i, name) in METRIC_COLUMNS.iter().enumerate() {
+    for (i, name) in metrics.iter().enumerate() {
         if FLAG_COLUMNS.contains(name) {
             let list = PyList::empty(py);
             for c in &cells {
-                match c.map(|c| c[i]) {
-                    Some(Cell::Flag(b)) => list.append(b)?,
+                match c.as_ref().and_then(|c| c.get(i)) {
+                    Some(Cell::Flag(b)) => list.append(*b)?,
                     _ => list.append(py.None())?,
                 }
             }
@@ -127,8 +134,8 @@ pub fn columns<'py>(py: Python<'py>, keys: &[&str], rows: &[Row]) -> PyResult<Bo
         } else {
             let values: Vec<f64> = cells
                 .iter()
-                .map(|c| match c.map(|c| c[i]) {
-                    Some(Cell::Number(Some(v))) => v,
+                .map(|c| match c.as_ref().and_then(|c| c.get(i)) {
+                    Some(Cell::Number(Some(v))) => *v,
                     _ => f64::NAN,
                 })
                 .collect();

@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyList};
 use touchdown::Simulation;
-use touchdown::report::{HISTORY_COLUMNS, sample_numbers, summary};
+use touchdown::report::{DRAG_COLUMNS, HISTORY_COLUMNS, drag_numbers, sample_numbers, summary};
 
 use crate::convert::json_to_python;
 use crate::errors::to_py;
@@ -105,6 +105,24 @@ fn history_columns<'py>(py: Python<'py>, sim: &Simulation) -> PyResult<Bound<'py
     for ((name, _, _), column) in HISTORY_COLUMNS.iter().zip(numbers) {
         out.set_item(*name, PyArray1::from_vec(py, column))?;
     }
+    if sim.metrics.spin_up.is_some() {
+        // A gear with spin-up: its fore-aft columns, as history.csv has them.
+        let mut drag: Vec<Vec<f64>> = (0..5).map(|_| Vec::with_capacity(samples.len())).collect();
+        for s in samples {
+            let values = drag_numbers(s).unwrap_or([f64::NAN; 5]);
+            for (column, v) in drag.iter_mut().zip(values) {
+                column.push(v);
+            }
+        }
+        for ((name, _, _), column) in DRAG_COLUMNS.iter().zip(drag) {
+            out.set_item(*name, PyArray1::from_vec(py, column))?;
+        }
+        let grips: Vec<&str> = samples
+            .iter()
+            .map(|s| s.drag.map_or("", |d| d.grip.name()))
+            .collect();
+        out.set_item("grip", PyList::new(py, grips)?)?;
+    }
     let modes: Vec<&str> = samples.iter().map(|s| s.mode.name()).collect();
     out.set_item("mode", PyList::new(py, modes)?)?;
     let on_ground: Vec<bool> = samples.iter().map(|s| s.on_ground).collect();
@@ -138,11 +156,12 @@ pub fn run_many<'py>(
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let all: Vec<touchdown::Scenario> = scenarios.iter().map(|s| s.scenario.clone()).collect();
+    let metrics = touchdown::report::metric_columns(all.iter().any(|s| s.spin_up.is_some()));
     let rows = in_blocks(py, 0..all.len() as u64, threads, |i| {
         let scenario = all[i as usize].clone();
         Row::of(i, Vec::new(), touchdown::simulate_metrics(scenario))
     })?;
-    columns(py, &[], &rows)
+    columns(py, &[], &metrics, &rows)
 }
 
 /// Seconds each of `repeats` calls of the Rust `touchdown::simulate` takes on `scenario`,

@@ -104,7 +104,7 @@ impl PyStudy {
         let rows = in_blocks(py, range, threads, |i| {
             Row::of(i, study.point(i), study.run(i))
         })?;
-        columns(py, &study.keys(), &rows)
+        columns(py, &study.keys(), &study.metric_columns(), &rows)
     }
 
     fn __repr__(&self) -> String {

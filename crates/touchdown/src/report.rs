@@ -8,8 +8,9 @@ use touchdown_dynamics::Metrics;
 use crate::{Scenario, Simulation};
 
 /// The metrics as `(key, label, unit, value)` rows, in the order tables show them.
+/// With spin-up, its six metrics follow.
 pub fn metric_rows(m: &Metrics) -> Vec<(&'static str, &'static str, &'static str, Option<f64>)> {
-    vec![
+    let mut rows = vec![
         ("stroke_max", "max stroke", "m", Some(m.stroke_max)),
         (
             "time_of_stroke_max",
@@ -54,7 +55,43 @@ pub fn metric_rows(m: &Metrics) -> Vec<(&'static str, &'static str, &'static str
             "-",
             Some(m.ground_load_factor),
         ),
-    ]
+    ];
+    if let Some(w) = &m.spin_up {
+        rows.extend([
+            (
+                "drag_force_max",
+                "peak drag (spin-up), aft",
+                "N",
+                Some(w.drag_force_max),
+            ),
+            (
+                "springback_force_max",
+                "peak forward drag (springback)",
+                "N",
+                Some(w.springback_force_max),
+            ),
+            ("spin_up_time", "time to spin-up", "s", w.spin_up_time),
+            (
+                "vertical_force_at_drag_max",
+                "tyre force at peak drag",
+                "N",
+                Some(w.vertical_force_at_drag_max),
+            ),
+            (
+                "axle_deflection_max",
+                "max axle deflection, aft",
+                "m",
+                Some(w.axle_deflection_max),
+            ),
+            (
+                "axle_deflection_min",
+                "min axle deflection (forward < 0)",
+                "m",
+                Some(w.axle_deflection_min),
+            ),
+        ]);
+    }
+    rows
 }
 
 /// The largest upward speed of the sprung mass after touch-down [m/s] (0 if it never rises).
@@ -128,6 +165,19 @@ pub fn summary_of(run: &Simulation, name: &str, scenario: &Scenario, error: Opti
             "residual_max": run.metrics.energy_residual_max,
         }),
     );
+    if let (Some(w), Some(Value::Object(energy))) = (&e.fore_aft, object.get_mut("energy")) {
+        for (key, value) in [
+            ("drag_work", w.drag_work),
+            ("slip_loss", w.slip_loss),
+            ("initial_wheel_kinetic", w.initial_wheel_kinetic),
+            ("wheel_kinetic", w.wheel_kinetic),
+            ("fore_aft_kinetic", w.fore_aft_kinetic),
+            ("fore_aft_stored", w.fore_aft_stored),
+            ("fore_aft_dissipation", w.fore_aft_dissipation),
+        ] {
+            energy.insert(key.into(), json!(value));
+        }
+    }
     object.insert("events".into(), events(run));
     object.insert(
         "solver".into(),
@@ -139,7 +189,7 @@ pub fn summary_of(run: &Simulation, name: &str, scenario: &Scenario, error: Opti
         "parameters".into(),
         serde_json::to_value(scenario).unwrap_or(Value::Null),
     );
-    let columns: Vec<Value> = HISTORY_COLUMNS
+    let columns: Vec<Value> = history_columns(run)
         .iter()
         .map(|(name, unit, meaning)| json!({ "name": name, "unit": unit, "meaning": meaning }))
         .collect();
@@ -197,6 +247,57 @@ pub const HISTORY_COLUMNS: [(&str, &str, &str); 19] = [
         "the event at this row (a kind of summary.json's events), empty for a sample and for the state just before an impact",
     ),
 ];
+
+/// The history's columns of a gear with spin-up, after the 16 numbers of [`HISTORY_COLUMNS`]
+/// (numbers, then the grip's name after `on_ground`).
+pub const DRAG_COLUMNS: [(&str, &str, &str); 6] = [
+    (
+        "drag_force",
+        "N",
+        "F_x, the ground's drag on the axle, aft positive",
+    ),
+    ("wheel_speed", "rad/s", "ω, the wheel's speed"),
+    (
+        "slip_velocity",
+        "m/s",
+        "v_s = V_H - ẋ - ω r_e, the tyre's slip over the runway (positive: the wheel too slow)",
+    ),
+    (
+        "axle_deflection",
+        "m",
+        "x, the axle's fore-aft deflection, aft positive",
+    ),
+    ("axle_velocity", "m/s", "ẋ, aft positive"),
+    (
+        "grip",
+        "-",
+        "the tyre on the runway: airborne, sliding, rolling",
+    ),
+];
+
+/// The columns of this run's `history.csv`: [`HISTORY_COLUMNS`], with a gear with spin-up's
+/// [`DRAG_COLUMNS`] among them (the numbers after the 16th, the grip after `on_ground`).
+pub fn history_columns(run: &Simulation) -> Vec<(&'static str, &'static str, &'static str)> {
+    let mut columns = HISTORY_COLUMNS.to_vec();
+    if run.metrics.spin_up.is_some() {
+        columns.splice(16..16, DRAG_COLUMNS[..5].iter().copied());
+        columns.insert(23, DRAG_COLUMNS[5]);
+    }
+    columns
+}
+
+/// A row's fore-aft numbers, in the order of [`DRAG_COLUMNS`], for a gear with spin-up.
+pub fn drag_numbers(s: &touchdown_dynamics::Sample) -> Option<[f64; 5]> {
+    s.drag.map(|d| {
+        [
+            d.drag_force,
+            d.wheel_speed,
+            d.slip_velocity,
+            d.axle_deflection,
+            d.axle_velocity,
+        ]
+    })
+}
 
 /// A sample's numbers, in the order of the first 16 of [`HISTORY_COLUMNS`] (then come the
 /// mode, whether the tyre is on the ground, and the event).
@@ -278,6 +379,25 @@ pub const METRIC_COLUMNS: [&str; 13] = [
     "topped_out",
 ];
 
+/// The metric columns of a gear with spin-up, after [`METRIC_COLUMNS`].
+pub const SPIN_UP_COLUMNS: [&str; 6] = [
+    "drag_force_max",
+    "springback_force_max",
+    "spin_up_time",
+    "vertical_force_at_drag_max",
+    "axle_deflection_max",
+    "axle_deflection_min",
+];
+
+/// The metric columns of a study whose gear has spin-up (`spin_up`) or not.
+pub fn metric_columns(spin_up: bool) -> Vec<&'static str> {
+    let mut columns = METRIC_COLUMNS.to_vec();
+    if spin_up {
+        columns.extend(SPIN_UP_COLUMNS);
+    }
+    columns
+}
+
 /// The columns of [`METRIC_COLUMNS`] that hold flags ([`Cell::Flag`]); the rest hold numbers.
 pub const FLAG_COLUMNS: [&str; 2] = ["bottomed", "topped_out"];
 
@@ -291,10 +411,10 @@ pub enum Cell {
     Flag(bool),
 }
 
-/// The cells of [`METRIC_COLUMNS`], in their order.
-pub fn metric_cells(m: &Metrics) -> [Cell; 13] {
+/// The cells of [`metric_columns`], in their order: with spin-up, its six follow.
+pub fn metric_cells(m: &Metrics) -> Vec<Cell> {
     use Cell::{Flag, Number};
-    [
+    let mut cells = vec![
         Number(Some(m.stroke_max)),
         Number(Some(m.time_of_stroke_max)),
         Number(Some(m.strut_force_max)),
@@ -308,7 +428,18 @@ pub fn metric_cells(m: &Metrics) -> [Cell; 13] {
         Number(Some(m.energy_residual_max)),
         Flag(m.bottomed),
         Flag(m.topped_out),
-    ]
+    ];
+    if let Some(w) = &m.spin_up {
+        cells.extend([
+            Number(Some(w.drag_force_max)),
+            Number(Some(w.springback_force_max)),
+            Number(w.spin_up_time),
+            Number(Some(w.vertical_force_at_drag_max)),
+            Number(Some(w.axle_deflection_max)),
+            Number(Some(w.axle_deflection_min)),
+        ]);
+    }
+    cells
 }
 
 #[cfg(test)]

@@ -99,6 +99,8 @@ pub struct Study {
     points: u64,
     /// SHA-256 of the study and of the base scenario, in hex.
     hash: String,
+    /// Whether the base gear models spin-up (its rows then hold its metrics too).
+    spin_up: bool,
 }
 
 fn bad(key: impl Into<String>, message: impl Into<String>) -> Error {
@@ -157,7 +159,10 @@ impl Study {
     /// not read again. What a study sent to another machine is rebuilt from
     /// ([`Study::spec_toml`], [`Study::base_text`]); it has the same points and hash.
     pub fn from_parts(spec: StudySpec, base_text: String) -> Result<Self, Error> {
-        Scenario::from_toml(&base_text).map_err(|e| bad("scenario", e.to_string()))?;
+        let spin_up = Scenario::from_toml(&base_text)
+            .map_err(|e| bad("scenario", e.to_string()))?
+            .spin_up
+            .is_some();
         let base: toml::Table = from_toml(&base_text)?;
         if spec.axes.is_empty() {
             return Err(bad("axis", "a study needs at least one [[axis]]"));
@@ -235,7 +240,13 @@ impl Study {
             values,
             points,
             hash,
+            spin_up,
         })
+    }
+
+    /// The metric columns of its rows ([`crate::report::metric_columns`]).
+    pub fn metric_columns(&self) -> Vec<&'static str> {
+        crate::report::metric_columns(self.spin_up)
     }
 
     /// The number of landings.

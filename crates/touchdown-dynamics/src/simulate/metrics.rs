@@ -99,8 +99,9 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         y: Full,
         ev: Evaluation,
     ) -> impl Fn() -> Sample + use<G, D, T, L, C, F> {
-        let (mode, on_ground, hold) = (self.mode, self.on_ground, self.hold);
-        move || super::record::row(t, &y, &ev, mode, on_ground, hold, Row::Sample)
+        let discrete = self.discrete();
+        let drag = self.drag_at(t, ev.forces.tyre);
+        move || super::record::row(t, &y, &ev, discrete, drag, Row::Sample)
     }
 
     /// `∫F_s ds` from touch-down to the state `y` [J], with every force of the strut: the gas

@@ -7,12 +7,14 @@
 //! account) and [`metrics`] (extrema and the first compression stroke). A new force element
 //! belongs in the gear's right-hand side (and its stick band), not here.
 
+mod fore_aft;
 mod guards;
 mod max_stroke;
 mod metrics;
 mod record;
 mod schedule;
 mod transitions;
+mod wheel;
 
 use nalgebra::SVector;
 use touchdown_core::{Control, Damper, Friction, GasSpring, Hold, Lift, Tyre};
@@ -186,6 +188,8 @@ struct Driver<'a, G, D, T, L, C, F> {
     phase_steps: usize,
     /// The stick about to be applied is of a strut that crept to rest.
     creeping: bool,
+    /// The wheel's spin and the axle's fore-aft motion, for a gear with spin-up.
+    fore_aft: Option<fore_aft::ForeAft>,
 }
 
 impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
@@ -263,7 +267,27 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             phase_rate_max: 0.0,
             phase_steps: 0,
             creeping: false,
+            fore_aft: gear.spin_up().map(|model| {
+                fore_aft::ForeAft::new(
+                    *model,
+                    settings.rtol,
+                    settings.atol,
+                    a.total_weight(),
+                    energy_scale,
+                    settings.max_events,
+                )
+            }),
         }
+    }
+
+    /// Steps taken, rejected and stops made, the fore-aft integration's included: what
+    /// `Settings::max_steps` bounds.
+    fn work(&self) -> usize {
+        let wheel = self
+            .fore_aft
+            .as_ref()
+            .map_or(0, |fa| fa.steps + fa.rejected);
+        self.steps + self.rejected + self.stops + wheel
     }
 
     fn mech(y: &Full) -> State {
@@ -314,6 +338,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         let ev0 = self.evaluate(self.mode, 0.0, &self.y);
         self.push_event(EventKind::Touchdown, &ev0)?;
         self.settle()?;
+        self.settle_grip()?;
         let duration = self.settings.duration;
         let mut h = (1.0e-4_f64).min(duration).min(self.settings.max_step);
         let mut control = rk::Controller::default();
@@ -321,10 +346,10 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         while self.t < duration {
             // Stops at sample instants count too: samples closer than the time resolves
             // would otherwise loop without stepping.
-            if self.steps + self.rejected + self.stops >= self.settings.max_steps {
+            if self.work() >= self.settings.max_steps {
                 return Err(SolveError::TooManySteps {
                     time: self.t,
-                    steps: self.steps + self.rejected + self.stops,
+                    steps: self.work(),
                 });
             }
             let limit = self.next_stop();
@@ -363,7 +388,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             let new_guards = self.guards(self.mode, self.on_ground, &trial.y1, &ev1);
             match self.earliest_crossing(&trial, &phase.guards, &new_guards, &phase.offsets) {
                 None => {
-                    self.finish_step(&trial, &phase.f0, &phase.ev, &ev1);
+                    self.finish_step(&trial, &phase.f0, &phase.ev, &ev1)?;
                     self.phase_rate_max = self.phase_rate_max.max(trial.y1.stroke_rate().abs());
                     self.phase_steps += 1;
                     if self.creeping_to_rest(y0.stroke_rate()) {
@@ -402,7 +427,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                     }
                     let (y_event, ev_event) = if t_event > t0 {
                         let e = self.evaluate(self.mode, cut.t1(), &cut.y1);
-                        self.finish_step(&cut, &f_start, &ev_start, &e);
+                        self.finish_step(&cut, &f_start, &ev_start, &e)?;
                         (cut.y1, e)
                     } else {
                         (y0, ev_start)
@@ -487,7 +512,12 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             strut_force_peak: t.strut_force_peak.max(t.strut_force_max),
             bottomed: self.events.iter().any(|e| e.kind == EventKind::Bottoming),
             topped_out: self.events.iter().any(|e| e.kind == EventKind::TopOut),
+            spin_up: self.fore_aft.as_ref().map(|fa| fa.metrics()),
         };
+        let (wheel_steps, wheel_rejected, wheel_evaluations) = self
+            .fore_aft
+            .as_ref()
+            .map_or((0, 0, 0), |fa| (fa.steps, fa.rejected, fa.evaluations));
         let warnings = findings::warnings(
             &metrics,
             &self.events,
@@ -499,9 +529,9 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             events: self.events,
             metrics,
             energy,
-            steps: self.steps,
-            rejected_steps: self.rejected,
-            evaluations: self.evaluations,
+            steps: self.steps + wheel_steps,
+            rejected_steps: self.rejected + wheel_rejected,
+            evaluations: self.evaluations + wheel_evaluations,
             impacts: self.impacts,
             warnings,
         }

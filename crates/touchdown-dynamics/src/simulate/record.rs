@@ -8,20 +8,35 @@ use super::{
 use crate::gear::Evaluation;
 use crate::gear::Mode;
 use crate::rk;
+use crate::settings::SolveError;
+use crate::spin_up::Drag;
 use crate::{EnergyAccount, Event, Row, Sample};
 use touchdown_core::Hold;
 
-/// The history row of `(t, y)` with evaluation `ev`, in `mode`, with the tyre on the ground or
-/// not and a sampled controller's `hold`.
+/// The discrete state a history row shows beside the motion: the strut's mode, the tyre on
+/// the ground or not, and a sampled controller's hold.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Discrete {
+    pub(super) mode: Mode,
+    pub(super) on_ground: bool,
+    pub(super) hold: Option<Hold>,
+}
+
+/// The history row of `(t, y)` with evaluation `ev` in the discrete state `d`, with the
+/// fore-aft state `drag` of a gear with spin-up.
 pub(super) fn row(
     t: f64,
     y: &Full,
     ev: &Evaluation,
-    mode: Mode,
-    on_ground: bool,
-    hold: Option<Hold>,
+    d: Discrete,
+    drag: Option<Drag>,
     row: Row,
 ) -> Sample {
+    let Discrete {
+        mode,
+        on_ground,
+        hold,
+    } = d;
     Sample {
         time: t,
         upper_displacement: y[X_U],
@@ -41,6 +56,7 @@ pub(super) fn row(
         commanded_yield_stress: hold.map_or(ev.yield_stress, |h| h.command),
         mode,
         on_ground,
+        drag,
         row,
     }
 }
@@ -56,11 +72,17 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         f0: &Full,
         ev0: &Evaluation,
         ev1: &Evaluation,
-    ) {
+    ) -> Result<(), SolveError> {
+        // The wheel first: every row of the piece shows its state.
+        let grip_events = self.advance_wheel(step)?;
+        let mut grip_events = grip_events.iter().peekable();
         self.observe_extrema(step, f0, ev0, ev1);
         let dt = self.settings.output_interval;
         loop {
             let t_out = self.next_output as f64 * dt;
+            while let Some(e) = grip_events.next_if(|e| e.time <= t_out) {
+                self.record_grip_event(step, e)?;
+            }
             if t_out > step.t1() || t_out > self.settings.duration * (1.0 + 1e-12) {
                 break;
             }
@@ -76,11 +98,15 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             }
             self.next_output += 1;
         }
+        for e in grip_events {
+            self.record_grip_event(step, e)?;
+        }
         self.t = step.t1();
         self.y = step.y1;
         self.check_energy(&step.y1);
         let y1 = self.y;
         self.observe(self.t, &y1, ev1);
+        Ok(())
     }
 
     /// Add rows to the history: a sample, the state before an impact, or one row for each
@@ -108,14 +134,35 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     }
 
     pub(super) fn push_row(&mut self, t: f64, y: &Full, ev: &Evaluation, kind: Row) {
-        let sample = row(t, y, ev, self.mode, self.on_ground, self.hold, kind);
+        let drag = self.drag_at(t, ev.forces.tyre);
+        let sample = row(t, y, ev, self.discrete(), drag, kind);
+        self.push_sample(sample);
+    }
+
+    /// The discrete state now, as a row shows it.
+    pub(super) fn discrete(&self) -> Discrete {
+        Discrete {
+            mode: self.mode,
+            on_ground: self.on_ground,
+            hold: self.hold,
+        }
+    }
+
+    /// Append a row to the history; its drag bounds the fore-aft extrema.
+    pub(super) fn push_sample(&mut self, sample: Sample) {
+        if let Some(fa) = self.fore_aft.as_mut() {
+            fa.observe_row(&sample);
+        }
         self.samples.push(sample);
     }
 
     /// Write the rows of the extrema into the history and their events into the events,
     /// each after the rows and events at its instant.
     pub(super) fn insert_extremum_rows(&mut self) {
-        for (kind, mut sample) in self.tracker.peak_rows() {
+        let mut rows = self.tracker.peak_rows();
+        rows.extend(self.wheel_extremum_rows());
+        rows.sort_by(|a, b| a.1.time.total_cmp(&b.1.time));
+        for (kind, mut sample) in rows {
             sample.row = Row::Event(kind);
             let at = self.samples.partition_point(|s| s.time <= sample.time);
             self.samples.insert(at, sample);
@@ -164,6 +211,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             + friction_work
             + y[STOP_WORK];
         let scale = initial.max(a.total_weight() * self.gear.stroke_limit());
+        let fore_aft = self.fore_aft.as_ref();
         EnergyAccount {
             initial_kinetic: initial,
             kinetic,
@@ -178,7 +226,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             friction_work,
             stop_stored,
             stop_dissipation: y[STOP_WORK] - stop_stored,
-            residual: (total - initial) / scale,
+            fore_aft: fore_aft.map(|fa| fa.energy()),
+            residual: (total - initial) / scale + fore_aft.map_or(0.0, |fa| fa.residual()),
         }
     }
 }

@@ -154,7 +154,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             self.settle()
         };
         self.refresh_segments();
-        settled
+        settled?;
+        self.settle_grip()
     }
 
     /// Enter `mode`, closing the friction's account of the stroking phase it ends (its work
@@ -343,29 +344,42 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         kind: EventKind,
         ev: &Evaluation,
     ) -> Result<(), SolveError> {
+        let (t, y) = (self.t, self.y);
+        self.push_event_at(kind, t, &y, ev)
+    }
+
+    /// [`Driver::push_event`] at the point `(t, y)` of the piece under way (a switch of the
+    /// wheel's grip inside it).
+    pub(super) fn push_event_at(
+        &mut self,
+        kind: EventKind,
+        t: f64,
+        y: &Full,
+        ev: &Evaluation,
+    ) -> Result<(), SolveError> {
         let window = BURST_WINDOW * self.settings.duration;
-        if self.t - self.burst.0 <= window && !self.events.is_empty() {
+        if t - self.burst.0 <= window && !self.events.is_empty() {
             self.burst.1 += 1;
             if self.burst.1 > BURST_LIMIT {
                 return Err(SolveError::EventChatter {
-                    time: self.t,
+                    time: t,
                     events: self.burst.1,
                 });
             }
         } else {
-            self.burst = (self.t, 1);
+            self.burst = (t, 1);
         }
         if self.events.len() >= self.settings.max_events {
             return Err(SolveError::TooManyEvents {
-                time: self.t,
+                time: t,
                 events: self.events.len(),
             });
         }
         self.events.push(Event {
-            time: self.t,
+            time: t,
             kind,
-            stroke: self.y.stroke(),
-            stroke_rate: self.y.stroke_rate(),
+            stroke: y.stroke(),
+            stroke_rate: y.stroke_rate(),
             strut_force: ev.forces.strut,
             tyre_force: ev.forces.tyre,
         });

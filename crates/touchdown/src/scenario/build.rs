@@ -4,7 +4,7 @@
 
 use touchdown_control::{Actuated, Actuator, Constant, ForceTarget, Hook, Off};
 use touchdown_core::{Control, Damper, Lift, ParamError, Rheology, Tyre};
-use touchdown_dynamics::{Aircraft, Gear, Settings, Stops};
+use touchdown_dynamics::{Aircraft, Gear, Settings, SpinUp, Stops};
 use touchdown_friction::Coulomb;
 use touchdown_gas::Polytropic;
 use touchdown_lift::{ConstantLift, TableLift, TanhLift};
@@ -100,9 +100,27 @@ pub(super) fn gear(s: &Scenario) -> Result<DynGear, Error> {
             Stops::elastic(stiffness, damping).map_err(refused("stops"))?
         }
     };
+    let spin_up = match s.spin_up {
+        None => None,
+        Some(w) => Some(
+            SpinUp::new(
+                w.forward_speed,
+                w.friction,
+                w.static_friction.unwrap_or(w.friction),
+                w.wheel_inertia,
+                w.rolling_radius,
+                w.pre_rotation,
+                w.fore_aft_stiffness,
+                w.fore_aft_damping,
+                w.fore_aft_mass.unwrap_or(s.aircraft.lower_mass),
+            )
+            .map_err(refused("spin_up"))?,
+        ),
+    };
     Ok(Gear::new(aircraft, gas, damper, tyre, lift, control)
         .with_friction(friction)
-        .with_stops(stops))
+        .with_stops(stops)
+        .with_spin_up(spin_up))
 }
 
 fn gas_spring(s: &Scenario) -> Result<Polytropic, Error> {

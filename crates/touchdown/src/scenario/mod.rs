@@ -80,6 +80,9 @@ pub struct Scenario {
     pub friction: Option<FrictionSpec>,
     /// `[tyre]`.
     pub tyre: TyreSpec,
+    /// `[spin_up]`; absent: vertical loads only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spin_up: Option<SpinUpSpec>,
     /// `[simulation]`.
     #[serde(default)]
     pub simulation: SimulationSpec,
@@ -101,9 +104,20 @@ impl Scenario {
     /// Parse a scenario from TOML text and check every value: unknown, missing and
     /// misplaced keys quote their line; every value out of range is reported under its key.
     pub fn from_toml(text: &str) -> Result<Self, Error> {
-        let scenario = parse::scenario(text)?;
+        let mut scenario = parse::scenario(text)?;
+        scenario.fill_defaults();
         scenario.validate()?;
         Ok(scenario)
+    }
+
+    /// Fill in the defaults that other keys give: `spin_up.static_friction` (the sliding
+    /// friction) and `spin_up.fore_aft_mass` (the lower mass), so that the scenario states
+    /// every value the run uses.
+    fn fill_defaults(&mut self) {
+        if let Some(w) = &mut self.spin_up {
+            w.static_friction.get_or_insert(w.friction);
+            w.fore_aft_mass.get_or_insert(self.aircraft.lower_mass);
+        }
     }
 
     /// Read and parse a scenario file (a regular file of at most [`MAX_FILE_BYTES`]).
@@ -126,7 +140,8 @@ impl Scenario {
         for o in overrides {
             o.apply(&mut table)?;
         }
-        let scenario = parse::scenario_of_table(table)?;
+        let mut scenario = parse::scenario_of_table(table)?;
+        scenario.fill_defaults();
         scenario.validate()?;
         Ok(scenario)
     }

@@ -397,6 +397,34 @@ impl Default for StopsSpec {
     }
 }
 
+/// `[spin_up]`: the wheel's spin-up and the gear's fore-aft motion at the axle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpinUpSpec {
+    /// V_H, the ground speed at touch-down, held constant [m/s].
+    pub forward_speed: f64,
+    /// μ of the sliding tyre on the runway [-].
+    pub friction: f64,
+    /// μ_s >= μ, the most a rolling tyre holds [-]; absent: `friction`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub static_friction: Option<f64>,
+    /// I_w of the wheel(s), tyre(s) and brake rotor about the axle [kg m²].
+    pub wheel_inertia: f64,
+    /// r_e, the rolling radius [m].
+    pub rolling_radius: f64,
+    /// V_c, the tyre's peripheral speed at contact [m/s].
+    #[serde(default)]
+    pub pre_rotation: f64,
+    /// k_x, the gear's fore-aft stiffness at the axle [N/m].
+    pub fore_aft_stiffness: f64,
+    /// c_x, its damping [N s/m].
+    #[serde(default)]
+    pub fore_aft_damping: f64,
+    /// m_x, the mass moving fore-aft with the axle [kg]; absent: `aircraft.lower_mass`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fore_aft_mass: Option<f64>,
+}
+
 /// `[tyre]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "model", rename_all = "kebab-case", deny_unknown_fields)]

@@ -7,7 +7,8 @@ use super::check::{
     Checker, Problems, Value, between, finite_non_negative, non_negative, positive,
 };
 use super::sections::{
-    ActuatorSpec, ControlSpec, FluidSpec, FrictionSpec, LiftSpec, StopsSpec, TyreSpec, ValveSpec,
+    ActuatorSpec, ControlSpec, FluidSpec, FrictionSpec, LiftSpec, SpinUpSpec, StopsSpec, TyreSpec,
+    ValveSpec,
 };
 
 /// The most history samples, or controller samples, one run may ask for.
@@ -50,8 +51,58 @@ pub fn validate(s: &Scenario) -> Result<(), Problems> {
         c.range("stops.damping", damping, non_negative(1e9));
     }
     tyre(&mut c, &s.tyre);
+    if let Some(w) = &s.spin_up {
+        spin_up(&mut c, w);
+    }
     simulation(&mut c, s);
     c.finish()
+}
+
+/// The ranges of `[spin_up]`: any wheel from a drone's to an airliner's bogie.
+fn spin_up(c: &mut Checker, w: &SpinUpSpec) {
+    c.range(
+        "spin_up.forward_speed",
+        w.forward_speed,
+        non_negative(200.0),
+    );
+    let friction = c.range("spin_up.friction", w.friction, non_negative(2.0));
+    if let Some(mu_s) = w.static_friction
+        && c.range("spin_up.static_friction", mu_s, non_negative(2.0))
+        && friction
+    {
+        c.relate(
+            "spin_up.static_friction",
+            &["spin_up.friction"],
+            mu_s >= w.friction,
+            || {
+                format!(
+                    "{} is below spin_up.friction = {}: a rolling tyre holds at least what a sliding one does",
+                    Value(mu_s),
+                    Value(w.friction)
+                )
+            },
+        );
+    }
+    c.range("spin_up.wheel_inertia", w.wheel_inertia, between(1e-6, 1e5));
+    c.range(
+        "spin_up.rolling_radius",
+        w.rolling_radius,
+        between(1e-3, 5.0),
+    );
+    c.range("spin_up.pre_rotation", w.pre_rotation, non_negative(200.0));
+    c.range(
+        "spin_up.fore_aft_stiffness",
+        w.fore_aft_stiffness,
+        between(1.0, 1e10),
+    );
+    c.range(
+        "spin_up.fore_aft_damping",
+        w.fore_aft_damping,
+        non_negative(1e8),
+    );
+    if let Some(m) = w.fore_aft_mass {
+        c.range("spin_up.fore_aft_mass", m, between(1e-3, 1e6));
+    }
 }
 
 fn aircraft(c: &mut Checker, s: &Scenario) {

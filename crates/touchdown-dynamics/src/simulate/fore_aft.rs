@@ -1,0 +1,587 @@
+//! The wheel's spin and the axle's fore-aft motion (`crate::spin_up`), integrated piece by
+//! piece along the vertical motion.
+//!
+//! The drag does not load the vertical model, so the fore-aft motion is driven by it alone:
+//! the normal load `N(t)` is the tyre force on the vertical step's dense output. Each accepted
+//! piece of the vertical motion (a step, or a step cut at a switch) is crossed by one or more
+//! Dormand-Prince sub-steps of the fore-aft state that never cross its ends, so every jump of
+//! the normal load (a lift-off, an impact) falls between sub-steps. Inside a piece the grip's
+//! switches are located like the strut's: spin-up (`v_s` reaching zero) and skid (the rolling
+//! tyre's drag reaching `μ_s N`), each on the dense output, the sub-step redone up to it.
+
+use nalgebra::SVector;
+
+use super::guards::{EVENT_THETA_TOL, PEAK_THETA_TOL, locate};
+use crate::rk;
+use crate::settings::SolveError;
+use crate::spin_up::{Drag, ForeAftEnergy, Grip, Spin, SpinUp, SpinUpMetrics};
+use crate::{EventKind, Sample};
+
+/// The fore-aft state: `[x, ẋ, ω]` and the integrals `∫F_x V_H dt`, `∫F_x v_s dt`, `∫c_x ẋ² dt`.
+pub(super) type Axle = SVector<f64, 6>;
+
+const X: usize = 0;
+const V: usize = 1;
+const OMEGA: usize = 2;
+const DRAG_WORK: usize = 3;
+const SLIP_LOSS: usize = 4;
+const DAMPING_WORK: usize = 5;
+
+/// Interior fractions of a sub-step where the grip's guard is also checked on the dense
+/// output, so that a dip below zero and back within one sub-step is caught.
+const INTERIOR: [f64; 3] = [0.25, 0.5, 0.75];
+
+/// One extremum of the drag or the deflection: its value, where, and the fore-aft state there.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Extremum {
+    pub(super) value: f64,
+    pub(super) time: f64,
+    pub(super) drag: Drag,
+    /// The tyre's normal load there [N].
+    pub(super) normal: f64,
+    /// Its history row; `None` until the vertical driver, which holds the vertical state
+    /// there, makes it.
+    pub(super) row: Option<Sample>,
+}
+
+/// The extrema the summary reports, by slot: max drag, min drag, max deflection, min deflection.
+pub(super) const EXTREMA: usize = 4;
+
+/// The event kinds of the extremum rows, by slot.
+pub(super) const EXTREMUM_KINDS: [EventKind; EXTREMA] = [
+    EventKind::PeakDragForce,
+    EventKind::PeakSpringbackForce,
+    EventKind::MaxAxleDeflection,
+    EventKind::MinAxleDeflection,
+];
+
+/// A switch of the grip inside a piece: when, what, and the state after it.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct GripEvent {
+    pub(super) time: f64,
+    pub(super) kind: EventKind,
+    pub(super) drag: Drag,
+}
+
+/// The fore-aft integration: its state, its step control and what it has found.
+#[derive(Debug, Clone)]
+pub(super) struct ForeAft {
+    model: SpinUp,
+    grip: Grip,
+    t: f64,
+    z: Axle,
+    h: f64,
+    control: rk::Controller,
+    rtol: f64,
+    atol: Axle,
+    /// The grip's guard has risen clear of its slack since the grip began: only then does a
+    /// fall to zero count.
+    armed: bool,
+    /// The accepted sub-steps of the piece under way, with their grip.
+    pieces: Vec<(Grip, rk::Step<6>)>,
+    /// The grip's switches in the piece under way.
+    pub(super) events: Vec<GripEvent>,
+    pub(super) extrema: [Option<Extremum>; EXTREMA],
+    spin_up_time: Option<f64>,
+    pub(super) steps: usize,
+    pub(super) rejected: usize,
+    pub(super) evaluations: usize,
+    /// The normal load's rate [N/s] at the end of the last sliding sub-step, reused as the
+    /// next one's start.
+    normal_rate: Option<(f64, f64)>,
+    /// Grip switches so far, bounded like the strut's events.
+    switches: usize,
+    max_events: usize,
+    /// Slack of the slip guard [m/s] and of the rolling guard [N].
+    slip_slack: f64,
+    force_slack: f64,
+    /// The scale of the fore-aft energy account [J].
+    energy_scale: f64,
+}
+
+impl ForeAft {
+    /// The wheel at first contact: spinning at its pre-rotation, the axle undeflected, in the
+    /// air until the vertical driver settles the grip. `weight` [N] scales the force slack,
+    /// `energy_scale` [J] (the vertical account's) the integrals' tolerance.
+    pub(super) fn new(
+        model: SpinUp,
+        rtol: f64,
+        atol: f64,
+        weight: f64,
+        energy_scale: f64,
+        max_events: usize,
+    ) -> Self {
+        let mut z = Axle::zeros();
+        z[OMEGA] = model.initial_wheel_speed();
+        let speed = model.forward_speed().max(model.pre_rotation()).max(1.0);
+        let energy = model
+            .ground_speed_energy()
+            .max(0.5 * model.wheel_inertia() * z[OMEGA] * z[OMEGA])
+            .max(energy_scale);
+        let mut tol = Axle::repeat(atol);
+        tol[OMEGA] = atol / model.rolling_radius();
+        for i in DRAG_WORK..=DAMPING_WORK {
+            tol[i] = atol * energy;
+        }
+        Self {
+            model,
+            grip: Grip::Airborne,
+            t: 0.0,
+            z,
+            h: 1.0e-4,
+            control: rk::Controller::default(),
+            rtol,
+            atol: tol,
+            armed: false,
+            pieces: Vec::new(),
+            events: Vec::new(),
+            extrema: [None; EXTREMA],
+            spin_up_time: None,
+            steps: 0,
+            rejected: 0,
+            evaluations: 0,
+            normal_rate: None,
+            switches: 0,
+            max_events,
+            slip_slack: 1e-12 * speed,
+            force_slack: 1e-10 * weight * model.static_friction().max(1.0),
+            energy_scale: energy,
+        }
+    }
+
+    /// The right-hand side with `grip` at `(t, z)`, the normal load from `normal`.
+    fn rhs(&self, grip: Grip, t: f64, z: &Axle, normal: &dyn Fn(f64) -> f64) -> Axle {
+        let m = &self.model;
+        let n = match grip {
+            Grip::Sliding(_) => normal(t),
+            _ => 0.0,
+        };
+        let drag = m.drag(grip, z[X], z[V], n);
+        let spring = m.stiffness() * z[X] + m.damping() * z[V];
+        let slip = m.slip_velocity(z[V], z[OMEGA]);
+        Axle::from([
+            z[V],
+            (drag - spring) / m.mass(),
+            m.rolling_radius() * drag / m.wheel_inertia(),
+            drag * m.forward_speed(),
+            drag * slip,
+            m.damping() * z[V] * z[V],
+        ])
+    }
+
+    /// The grip's guard, positive while it holds: the slip in its direction while sliding, the
+    /// margin to `μ_s N` while rolling.
+    fn guard(&self, grip: Grip, z: &Axle, normal: f64) -> f64 {
+        let m = &self.model;
+        match grip {
+            Grip::Airborne => f64::INFINITY,
+            Grip::Sliding(spin) => spin.sign() * m.slip_velocity(z[V], z[OMEGA]),
+            Grip::Rolling => m.static_friction() * normal - m.rolling_drag(z[X], z[V]).abs(),
+        }
+    }
+
+    /// [`ForeAft::guard`] at `(t, z)`, asking for the normal load only where it counts.
+    fn guard_at(&self, grip: Grip, t: f64, z: &Axle, normal: &dyn Fn(f64) -> f64) -> f64 {
+        let n = if grip == Grip::Rolling {
+            normal(t)
+        } else {
+            0.0
+        };
+        self.guard(grip, z, n)
+    }
+
+    fn slack(&self, grip: Grip) -> f64 {
+        match grip {
+            Grip::Rolling => self.force_slack,
+            _ => self.slip_slack,
+        }
+    }
+
+    /// The drag and the fore-aft state at `(grip, z)` under normal load `normal`.
+    fn drag_of(&self, grip: Grip, z: &Axle, normal: f64) -> Drag {
+        let m = &self.model;
+        Drag {
+            drag_force: m.drag(grip, z[X], z[V], normal),
+            wheel_speed: z[OMEGA],
+            slip_velocity: m.slip_velocity(z[V], z[OMEGA]),
+            axle_deflection: z[X],
+            axle_velocity: z[V],
+            grip,
+        }
+    }
+
+    /// The fore-aft state at `t` [s] of the piece under way (or now), its drag under the row's
+    /// normal load `normal` [N].
+    pub(super) fn drag_at(&self, t: f64, normal: f64) -> Drag {
+        if t < self.t {
+            let at = self.pieces.partition_point(|(_, s)| s.t0 <= t);
+            if at > 0 {
+                let (grip, step) = &self.pieces[at - 1];
+                return self.drag_of(*grip, &step.at(t), normal);
+            }
+        }
+        self.drag_of(self.grip, &self.z, normal)
+    }
+
+    /// Settle the grip at a new contact state or normal load `normal` [N] (after a lift-off, a
+    /// contact, an impact): in the air no drag; on the ground again a slide, or a roll if the
+    /// rim is at ground speed; a rolling tyre whose drag the load no longer holds skids.
+    /// Returns the event, if one.
+    pub(super) fn settle(
+        &mut self,
+        t: f64,
+        normal: f64,
+        on_ground: bool,
+    ) -> Result<Option<EventKind>, SolveError> {
+        self.observe(t, &self.z.clone(), normal);
+        let event = if !on_ground {
+            self.grip = Grip::Airborne;
+            None
+        } else if self.grip == Grip::Airborne {
+            let slip = self.model.slip_velocity(self.z[V], self.z[OMEGA]);
+            self.grip = if slip.abs() > self.slip_slack {
+                Grip::Sliding(Spin::of(slip))
+            } else {
+                self.rolling_or_sliding(normal)
+            };
+            None
+        } else if self.grip == Grip::Rolling
+            && self.guard(Grip::Rolling, &self.z, normal) < -self.force_slack
+        {
+            let drag = self.model.rolling_drag(self.z[X], self.z[V]);
+            self.grip = Grip::Sliding(Spin::of(drag));
+            self.count_switch(t)?;
+            Some(EventKind::Skid)
+        } else {
+            None
+        };
+        self.armed = self.guard(self.grip, &self.z, normal) > self.slack(self.grip);
+        self.control.restart();
+        self.normal_rate = None;
+        self.observe(t, &self.z.clone(), normal);
+        Ok(event)
+    }
+
+    /// At ground speed: roll if the load holds the rolling drag, else slide the way it pulls.
+    fn rolling_or_sliding(&mut self, normal: f64) -> Grip {
+        let drag = self.model.rolling_drag(self.z[X], self.z[V]);
+        if drag.abs() <= self.model.static_friction() * normal + self.force_slack {
+            // Put the rim exactly at ground speed: v_s is a linear invariant of the rolling
+            // field, which the integration then keeps to round-off.
+            let m = &self.model;
+            self.z[OMEGA] = (m.forward_speed() - self.z[V]) / m.rolling_radius();
+            Grip::Rolling
+        } else {
+            Grip::Sliding(Spin::of(drag))
+        }
+    }
+
+    fn count_switch(&mut self, t: f64) -> Result<(), SolveError> {
+        self.switches += 1;
+        if self.switches > self.max_events {
+            return Err(SolveError::TooManyEvents {
+                time: t,
+                events: self.switches,
+            });
+        }
+        Ok(())
+    }
+
+    /// Integrate to `t1` [s], the end of the vertical piece under way, with the normal load
+    /// `normal(t)` [N] of that piece (smooth on it, and defined a little beyond its ends).
+    /// `min_step` [s] is the vertical driver's: a smaller sub-step short of `t1` is an error.
+    pub(super) fn advance(
+        &mut self,
+        t1: f64,
+        normal: &dyn Fn(f64) -> f64,
+        min_step: f64,
+    ) -> Result<(), SolveError> {
+        self.pieces.clear();
+        self.events.clear();
+        let mut f = self.rhs(self.grip, self.t, &self.z, normal);
+        self.evaluations += 1;
+        while self.t < t1 {
+            let h_try = self.h.min(t1 - self.t);
+            let grip = self.grip;
+            let (t0, z0) = (self.t, self.z);
+            let step = self.step(grip, t0, &z0, &f, h_try, normal);
+            let accepted = step.error <= 1.0; // false for NaN too
+            if !accepted {
+                self.rejected += 1;
+                self.h = self.control.reject(h_try, step.error);
+                if self.h < min_step && t1 - self.t > min_step {
+                    return Err(SolveError::StepSizeTooSmall {
+                        time: self.t,
+                        step: self.h,
+                    });
+                }
+                continue;
+            }
+            self.steps += 1;
+            self.h = self.control.accept(h_try, step.error);
+            match self.crossing(grip, &step, normal) {
+                None => {
+                    self.finish(grip, &step, &f, normal);
+                    f = step.f1;
+                    if !self.armed
+                        && self.guard_at(grip, self.t, &self.z, normal) > self.slack(grip)
+                    {
+                        self.armed = true;
+                    }
+                }
+                Some(theta) => {
+                    if theta > 0.0 {
+                        let cut = self.step(grip, t0, &z0, &f, theta * step.h, normal);
+                        self.finish(grip, &cut, &f, normal);
+                    }
+                    self.switch(normal(self.t))?;
+                    f = self.rhs(self.grip, self.t, &self.z, normal);
+                    self.evaluations += 1;
+                    self.control.restart();
+                    self.h = self
+                        .h
+                        .min((theta * step.h).max(1e-6 * step.h.max(min_step)));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn step(
+        &mut self,
+        grip: Grip,
+        t0: f64,
+        z0: &Axle,
+        f0: &Axle,
+        h: f64,
+        normal: &dyn Fn(f64) -> f64,
+    ) -> rk::Step<6> {
+        let mut f = |t: f64, z: &Axle| self.rhs(grip, t, z, normal);
+        let s = rk::step(&mut f, t0, z0, f0, h, self.rtol, &self.atol);
+        self.evaluations += 6;
+        s
+    }
+
+    /// The fraction of `step` where the grip's guard first falls to zero, if it does.
+    fn crossing(&self, grip: Grip, step: &rk::Step<6>, normal: &dyn Fn(f64) -> f64) -> Option<f64> {
+        if grip == Grip::Airborne {
+            return None;
+        }
+        let g = |theta: f64| {
+            self.guard_at(
+                grip,
+                step.t0 + theta * step.h,
+                &step.interpolate(theta),
+                normal,
+            )
+        };
+        let g1 = g(1.0);
+        if !self.armed {
+            // A guard that starts at zero must rise before it counts; one that falls clear
+            // below its slack instead was entered on the wrong side: decide again at the start.
+            return (g1 < -self.slack(grip)).then_some(0.0);
+        }
+        let g0 = g(0.0);
+        let mut end = None;
+        let points = INTERIOR
+            .map(|theta| (theta, None))
+            .into_iter()
+            .chain([(1.0, Some(g1))]);
+        for (theta, known) in points {
+            let value = known.unwrap_or_else(|| g(theta));
+            if value <= 0.0 {
+                end = Some((theta, value));
+                break;
+            }
+        }
+        let (theta_end, g_end) = end?;
+        if g0 <= 0.0 {
+            return Some(0.0);
+        }
+        let scaled = |u: f64| g(u * theta_end);
+        Some(theta_end * locate(&scaled, g0, g_end, EVENT_THETA_TOL / theta_end))
+    }
+
+    /// Book an accepted sub-step: its extrema, the piece's record, the new state.
+    fn finish(&mut self, grip: Grip, step: &rk::Step<6>, f0: &Axle, normal: &dyn Fn(f64) -> f64) {
+        let z0 = self.z;
+        self.observe_extrema(grip, step, &z0, f0, normal);
+        self.pieces.push((grip, step.clone()));
+        self.t = step.t1();
+        self.z = step.y1;
+        let n = normal(self.t);
+        self.observe(self.t, &step.y1, n);
+    }
+
+    /// The grip's guard reached zero at the current point, under normal load `normal`.
+    fn switch(&mut self, normal: f64) -> Result<(), SolveError> {
+        let t = self.t;
+        self.observe(t, &self.z.clone(), normal);
+        self.normal_rate = None;
+        let was = self.grip;
+        let mut kinds: [Option<EventKind>; 2] = [None; 2];
+        match was {
+            Grip::Sliding(_) => {
+                kinds[0] = Some(EventKind::SpinUp);
+                self.spin_up_time.get_or_insert(t);
+                self.grip = self.rolling_or_sliding(normal);
+                if self.grip != Grip::Rolling {
+                    kinds[1] = Some(EventKind::Skid);
+                }
+            }
+            Grip::Rolling => {
+                let drag = self.model.rolling_drag(self.z[X], self.z[V]);
+                self.grip = Grip::Sliding(Spin::of(drag));
+                kinds[0] = Some(EventKind::Skid);
+            }
+            Grip::Airborne => {}
+        }
+        self.armed = self.guard(self.grip, &self.z, normal) > self.slack(self.grip);
+        let drag = self.drag_of(self.grip, &self.z, normal);
+        for kind in kinds.into_iter().flatten() {
+            self.count_switch(t)?;
+            self.events.push(GripEvent {
+                time: t,
+                kind,
+                drag,
+            });
+        }
+        self.observe(t, &self.z.clone(), normal);
+        Ok(())
+    }
+
+    /// Locate the drag's and the deflection's interior extrema in `step` from `(z0, f0)` (zeros
+    /// of their rates on the dense output) and observe them.
+    fn observe_extrema(
+        &mut self,
+        grip: Grip,
+        step: &rk::Step<6>,
+        z0: &Axle,
+        f0: &Axle,
+        normal: &dyn Fn(f64) -> f64,
+    ) {
+        let m = self.model;
+        let sliding = matches!(grip, Grip::Sliding(_));
+        let drag = |theta: f64| {
+            let t = step.t0 + theta * step.h;
+            let n = if sliding { normal(t) } else { 0.0 };
+            let x = step.interpolate_component(theta, X);
+            m.drag(grip, x, step.interpolate_component(theta, V), n)
+        };
+        // Inside the step, the drag's rate by a central difference on the dense outputs
+        // (polynomials in θ); at its ends, the rolling drag's from the derivative, the sliding
+        // one's from the normal load's (the end's kept for the next step's start).
+        const D: f64 = 1e-6;
+        let rate = |theta: f64| (drag(theta + D) - drag(theta - D)) / (2.0 * D);
+        let mut found: [Option<f64>; EXTREMA] = [None; EXTREMA];
+        let end_rates = match grip {
+            Grip::Airborne => None,
+            Grip::Rolling => {
+                let share = m.rolling_share();
+                let at = |z: &Axle, f: &Axle| share * (m.stiffness() * z[V] + m.damping() * f[V]);
+                Some((at(z0, f0), at(&step.y1, &step.f1)))
+            }
+            Grip::Sliding(spin) => {
+                let delta = D * step.h;
+                let normal_rate = |t: f64| (normal(t + delta) - normal(t - delta)) / (2.0 * delta);
+                let r0 = match self.normal_rate {
+                    Some((t, r)) if t.to_bits() == step.t0.to_bits() => r,
+                    _ => normal_rate(step.t0),
+                };
+                let r1 = normal_rate(step.t1());
+                self.normal_rate = Some((step.t1(), r1));
+                let k = spin.sign() * m.friction();
+                Some((k * r0, k * r1))
+            }
+        };
+        if let Some((r0, r1)) = end_rates {
+            if r0 > 0.0 && r1 <= 0.0 {
+                found[0] = Some(locate(&rate, r0, r1, PEAK_THETA_TOL));
+            } else if r0 < 0.0 && r1 >= 0.0 {
+                found[1] = Some(locate(&|th| -rate(th), -r0, -r1, PEAK_THETA_TOL));
+            }
+        }
+        let velocity = |theta: f64| step.interpolate_component(theta, V);
+        let (v0, v1) = (z0[V], step.y1[V]);
+        if v0 > 0.0 && v1 <= 0.0 {
+            found[2] = Some(locate(&velocity, v0, v1, PEAK_THETA_TOL));
+        } else if v0 < 0.0 && v1 >= 0.0 {
+            found[3] = Some(locate(&|th| -velocity(th), -v0, -v1, PEAK_THETA_TOL));
+        }
+        for theta in found.into_iter().flatten() {
+            let t = step.t0 + theta * step.h;
+            let z = step.interpolate(theta);
+            self.observe_with(grip, t, &z, normal(t));
+        }
+    }
+
+    /// Observe the current grip's point `(t, z)` under normal load `normal` for the extrema.
+    fn observe(&mut self, t: f64, z: &Axle, normal: f64) {
+        self.observe_with(self.grip, t, z, normal);
+    }
+
+    fn observe_with(&mut self, grip: Grip, t: f64, z: &Axle, normal: f64) {
+        let d = self.drag_of(grip, z, normal);
+        self.observe_drag(t, d, normal, None);
+    }
+
+    /// Observe a history row's drag: every row the history shows bounds the extrema.
+    pub(super) fn observe_row(&mut self, row: &Sample) {
+        if let Some(d) = row.drag {
+            self.observe_drag(row.time, d, row.tyre_force.max(0.0), Some(*row));
+        }
+    }
+
+    fn observe_drag(&mut self, t: f64, d: Drag, normal: f64, row: Option<Sample>) {
+        let values = [
+            d.drag_force,
+            -d.drag_force,
+            d.axle_deflection,
+            -d.axle_deflection,
+        ];
+        for (slot, value) in self.extrema.iter_mut().zip(values) {
+            if slot.is_none_or(|e| value > e.value) {
+                *slot = Some(Extremum {
+                    value,
+                    time: t,
+                    drag: d,
+                    normal,
+                    row,
+                });
+            }
+        }
+    }
+
+    /// The metrics so far.
+    pub(super) fn metrics(&self) -> SpinUpMetrics {
+        let value = |slot: usize| self.extrema[slot].map_or(0.0, |e| e.value);
+        SpinUpMetrics {
+            drag_force_max: value(0),
+            springback_force_max: value(1).max(0.0),
+            spin_up_time: self.spin_up_time,
+            vertical_force_at_drag_max: self.extrema[0].map_or(0.0, |e| e.normal),
+            axle_deflection_max: value(2),
+            axle_deflection_min: -value(3),
+        }
+    }
+
+    /// The fore-aft energy account now.
+    pub(super) fn energy(&self) -> ForeAftEnergy {
+        let (m, z) = (&self.model, &self.z);
+        let omega0 = m.initial_wheel_speed();
+        ForeAftEnergy {
+            drag_work: z[DRAG_WORK],
+            slip_loss: z[SLIP_LOSS],
+            initial_wheel_kinetic: 0.5 * m.wheel_inertia() * omega0 * omega0,
+            wheel_kinetic: 0.5 * m.wheel_inertia() * z[OMEGA] * z[OMEGA],
+            fore_aft_kinetic: 0.5 * m.mass() * z[V] * z[V],
+            fore_aft_stored: 0.5 * m.stiffness() * z[X] * z[X],
+            fore_aft_dissipation: z[DAMPING_WORK],
+        }
+    }
+
+    /// The account's imbalance relative to its scale [-].
+    pub(super) fn residual(&self) -> f64 {
+        self.energy().imbalance() / self.energy_scale
+    }
+}
