@@ -14,6 +14,7 @@
 //! The difference between the two is the reduced-mass method's error for this gear.
 
 mod rules;
+pub mod spin_up;
 #[cfg(test)]
 mod tests;
 
@@ -45,6 +46,15 @@ pub struct AircraftCert {
     /// Lift over weight in the limit cases [-]; absent: the largest the rules allow.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lift_ratio: Option<f64>,
+    /// CS-25: the stall speed in the landing configuration V_S0 (TAS) [m/s]; the spin-up
+    /// cases run at `V_L1 = V_S0` and `V_L2 = 1.25 V_S0` (25.479(a)(2)). Needed with a gear's
+    /// `[spin_up]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub landing_speed: Option<f64>,
+    /// far-23: the stall speed V_S0 [m/s]; the spin-up cases run at `V_H = 1.2 V_S0` (14 CFR 23
+    /// Appendix D). Needed with a gear's `[spin_up]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stall_speed: Option<f64>,
 }
 
 /// `[limits]` of a certification file.
@@ -129,6 +139,9 @@ pub struct RunReport {
     pub bottomed: bool,
     /// Each impact at a rigid stop: an impulse, not a bounded force.
     pub impacts: Vec<ImpactReport>,
+    /// With the gear's `[spin_up]`: the drag loads at each forward speed the rules take.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub spin_up: Vec<spin_up::DragReport>,
 }
 
 /// An impact at a rigid stop, as `summary.json` lists it.
@@ -182,6 +195,7 @@ impl RunReport {
                     energy_lost: i.energy_lost,
                 })
                 .collect(),
+            spin_up: Vec::new(),
         }
     }
 }
@@ -332,6 +346,9 @@ impl Certification {
         {
             *assumed_lift_ratio = lift;
         }
+        if let Some(&(_, speed)) = self.forward_speeds().first() {
+            s = spin_up::at_forward_speed(&s, speed);
+        }
         s.validate().map_err(|e| {
             bad(
                 &format!("case {}", case.name),
@@ -339,6 +356,40 @@ impl Certification {
             )
         })?;
         Ok(s)
+    }
+
+    /// The forward speeds of the spin-up cases, named; none for a gear without `[spin_up]`.
+    pub fn forward_speeds(&self) -> Vec<(&'static str, f64)> {
+        let a = &self.spec.aircraft;
+        let v_s0 = match self.spec.rules {
+            Rules::Cs25 => a.landing_speed,
+            Rules::Far23 => a.stall_speed,
+        };
+        match (self.gear.spin_up, v_s0) {
+            (Some(_), Some(v)) => spin_up::forward_speeds(self.spec.rules, v),
+            _ => Vec::new(),
+        }
+    }
+
+    /// The drag loads of `run` (landed with `scenario` at the first forward speed) and of the
+    /// same landing at each further speed.
+    fn drag_reports(
+        &self,
+        scenario: &Scenario,
+        run: &Simulation,
+    ) -> Result<Vec<spin_up::DragReport>, Error> {
+        let rules = self.spec.rules;
+        let mut reports = Vec::new();
+        for (i, (name, speed)) in self.forward_speeds().into_iter().enumerate() {
+            let report = if i == 0 {
+                spin_up::DragReport::of(run, scenario, rules, name)
+            } else {
+                let at = spin_up::at_forward_speed(scenario, speed);
+                spin_up::DragReport::of(&crate::simulate_metrics(at.clone())?, &at, rules, name)
+            };
+            reports.extend(report);
+        }
+        Ok(reports)
     }
 
     /// Run one case as a landing and on the rig.
@@ -357,7 +408,7 @@ impl Certification {
         let landing = crate::simulate(&landing_scenario)?;
         let m = &landing.metrics;
         let upper_weight = |mass: f64| (mass - self.gear.aircraft.lower_mass) * g;
-        let landing_report = RunReport::of(
+        let mut landing_report = RunReport::of(
             &landing,
             (gear_mass, case.sink_speed, case.lift_ratio),
             stroke,
@@ -376,7 +427,7 @@ impl Certification {
         let mut d = m.upper_displacement_max;
         let tolerance = D_TOLERANCE.max(10.0 * self.gear.simulation.atol);
         let mut iterations = 0;
-        let (rig, effective_mass) = loop {
+        let (rig, rig_scenario, effective_mass) = loop {
             iterations += 1;
             let dropped = effective(d);
             let rig_scenario = self.scenario(case, dropped, contact_speed, 0.0)?;
@@ -385,7 +436,7 @@ impl Certification {
             let converged = (next - d).abs() <= tolerance;
             d = next;
             if converged {
-                break (rig, dropped);
+                break (rig, rig_scenario, dropped);
             }
             if iterations == MAX_ITERATIONS {
                 return Err(bad(
@@ -403,13 +454,15 @@ impl Certification {
         let n_j_ground = r.tyre_force_max / (effective_mass * g);
         let n_j = n_j_mass.max(n_j_ground);
         let n_of = |n_j: f64| n_j * effective_mass / gear_mass + l;
-        let rig_report = RunReport::of(
+        let mut rig_report = RunReport::of(
             &rig,
             (effective_mass, contact_speed, 0.0),
             stroke,
             weight,
             (n_of(n_j_mass), n_of(n_j_ground)),
         );
+        landing_report.spin_up = self.drag_reports(&landing_scenario, &landing)?;
+        rig_report.spin_up = self.drag_reports(&rig_scenario, &rig)?;
         let n = n_of(n_j);
 
         let limits = &self.spec.limits;
@@ -531,6 +584,7 @@ fn check(spec: &CertSpec, gear: &Scenario) -> Result<(), Error> {
         }
         (Rules::Cs25, None) => {}
     }
+    spin_up_speeds(&mut c, spec, gear);
     let l = &spec.limits;
     if c.range(
         "limits.limit_load_factor",
@@ -566,4 +620,44 @@ fn check(spec: &CertSpec, gear: &Scenario) -> Result<(), Error> {
         );
     }
     c.finish().map_err(Error::Invalid)
+}
+
+/// The forward speed a gear with `[spin_up]` needs: `landing_speed` for CS-25, `stall_speed`
+/// for far-23; each only under its rules.
+fn spin_up_speeds(c: &mut Checker, spec: &CertSpec, gear: &Scenario) {
+    let a = &spec.aircraft;
+    let (needed, other, value, stray) = match spec.rules {
+        Rules::Cs25 => (
+            "aircraft.landing_speed",
+            "aircraft.stall_speed",
+            a.landing_speed,
+            a.stall_speed,
+        ),
+        Rules::Far23 => (
+            "aircraft.stall_speed",
+            "aircraft.landing_speed",
+            a.stall_speed,
+            a.landing_speed,
+        ),
+    };
+    if stray.is_some() {
+        c.fail(
+            other,
+            format!("{other} is not read under these rules: give {needed}"),
+        );
+    }
+    match value {
+        Some(v) => {
+            // 1.25 V_S0 stays within [spin_up]'s forward_speed range.
+            c.range(needed, v, positive(150.0));
+        }
+        None if gear.spin_up.is_some() => c.fail(
+            needed,
+            format!(
+                "the gear has [spin_up]: give {needed}, the stall speed V_S0 [m/s] the spin-up \
+                 cases' forward speeds are taken from"
+            ),
+        ),
+        None => {}
+    }
 }
