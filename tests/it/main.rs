@@ -12,3 +12,4 @@ mod metrics;
 mod parts;
 mod reference;
 mod scenario;
+mod spin_up;
