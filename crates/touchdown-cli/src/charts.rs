@@ -169,3 +169,72 @@ pub fn plots(
         })
         .collect()
 }
+
+/// The spin-up charts of runs of a gear with `[spin_up]` of rolling radius `radius` [m]: the
+/// drag with the vertical force against time (`drag.svg`), and the wheel's speed against the
+/// speed at which it would roll, `(V_H - ẋ) / r_e` (`wheel.svg`). None unless every run has
+/// the wheel modelled.
+pub fn spin_up_plots(
+    name: &str,
+    runs: &[(&str, &Simulation)],
+    radius: f64,
+) -> Result<Vec<(String, String)>, Failure> {
+    if runs.is_empty() || runs.iter().any(|(_, r)| r.metrics.spin_up.is_none()) {
+        return Ok(Vec::new());
+    }
+    let drag: Quantity = |s| s.drag.map_or(0.0, |d| d.drag_force);
+    let tyre: Quantity = |s| s.tyre_force;
+    let wheel: Quantity = |s| s.drag.map_or(0.0, |d| d.wheel_speed);
+    let single = runs.len() == 1;
+    let chart = |file: &str,
+                 title: &str,
+                 y_label: &'static str,
+                 quantities: &[(&str, &dyn Fn(&Sample) -> f64)]|
+     -> Result<(String, String), Failure> {
+        let mut curves = Vec::new();
+        for (run_index, (label, run)) in runs.iter().enumerate() {
+            for (style, (what, y)) in quantities.iter().enumerate() {
+                let label = if label.is_empty() {
+                    what.to_string()
+                } else {
+                    format!("{what} ({label})")
+                };
+                curves.push(Curve {
+                    label,
+                    points: run.samples.iter().map(|s| (s.time, y(s))).collect(),
+                    run: if single { style } else { run_index },
+                    style,
+                    markers: Vec::new(),
+                });
+            }
+        }
+        let chart = Chart {
+            title: format!("{name}: {title}"),
+            x_label: "time [s]",
+            y_label,
+            curves,
+            events: true,
+        };
+        render(&chart)
+            .map(|svg| (file.to_string(), svg))
+            .map_err(|e| Failure::failed(format!("plot {file}: {e}")))
+    };
+    let rolling = move |s: &Sample| {
+        s.drag
+            .map_or(0.0, |d| d.wheel_speed + d.slip_velocity / radius)
+    };
+    Ok(vec![
+        chart(
+            "drag.svg",
+            "drag on the axle (aft +) and vertical tyre force",
+            "force [N]",
+            &[("drag F_x", &drag), ("tyre F_t", &tyre)],
+        )?,
+        chart(
+            "wheel.svg",
+            "wheel speed and the speed it rolls at, (V_H - ẋ) / r_e",
+            "wheel speed [rad/s]",
+            &[("wheel ω", &wheel), ("rolling (V_H - ẋ)/r_e", &rolling)],
+        )?,
+    ])
+}

@@ -501,7 +501,17 @@ fn gear_plots(
     let shared = scenarios.iter().all(|s| s.gas == scenarios[0].gas);
     let curve: Option<(&dyn Fn(f64) -> f64, f64)> =
         shared.then_some((&gas as &dyn Fn(f64) -> f64, gear.stroke_limit()));
-    plots(name, runs, curve)
+    let mut svgs = plots(name, runs, curve)?;
+    // The wheel's charts where every gear has one of the same radius.
+    let radius = scenarios[0].spin_up.map(|w| w.rolling_radius);
+    if let Some(r) = radius
+        && scenarios
+            .iter()
+            .all(|s| s.spin_up.map(|w| w.rolling_radius) == Some(r))
+    {
+        svgs.extend(crate::charts::spin_up_plots(name, runs, r)?);
+    }
+    Ok(svgs)
 }
 
 /// The laws compared on one scenario: inactive, as given, and each `--control` law.

@@ -57,7 +57,7 @@ fn bad_input_of_every_kind_is_refused_cleanly() {
         ),
     );
     let fields = "expected one of `aircraft`, `lift`, `gas`, `valve`, `fluid`, `control`, \
-                  `actuator`, `stops`, `friction`, `tyre`, `simulation`";
+                  `actuator`, `stops`, `friction`, `tyre`, `spin_up`, `simulation`";
     refused(
         "",
         "\n[brakes]\ntorque = 1.0\n",
