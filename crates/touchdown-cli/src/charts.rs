@@ -170,6 +170,9 @@ pub fn plots(
         .collect()
 }
 
+/// A quantity of a sample that may capture its surroundings.
+type SampleValue<'a> = dyn Fn(&Sample) -> f64 + 'a;
+
 /// The spin-up charts of runs of a gear with `[spin_up]` of rolling radius `radius` [m]: the
 /// drag with the vertical force against time (`drag.svg`), and the wheel's speed against the
 /// speed at which it would roll, `(V_H - ẋ) / r_e` (`wheel.svg`). None unless every run has
@@ -189,7 +192,7 @@ pub fn spin_up_plots(
     let chart = |file: &str,
                  title: &str,
                  y_label: &'static str,
-                 quantities: &[(&str, &dyn Fn(&Sample) -> f64)]|
+                 quantities: &[(&str, &SampleValue)]|
      -> Result<(String, String), Failure> {
         let mut curves = Vec::new();
         for (run_index, (label, run)) in runs.iter().enumerate() {
