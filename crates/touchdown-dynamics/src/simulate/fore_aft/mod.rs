@@ -9,6 +9,8 @@
 //! switches are located like the strut's: spin-up (`v_s` reaching zero) and skid (the rolling
 //! tyre's drag reaching `μ_s N`), each on the dense output, the sub-step redone up to it.
 
+mod segment;
+
 use nalgebra::SVector;
 
 use super::guards::{EVENT_THETA_TOL, PEAK_THETA_TOL, locate};
@@ -16,6 +18,7 @@ use crate::rk;
 use crate::settings::SolveError;
 use crate::spin_up::{Drag, ForeAftEnergy, Grip, Spin, SpinUp, SpinUpMetrics};
 use crate::{EventKind, Sample};
+use segment::{Free, Oscillator, Segment};
 
 /// The fore-aft state: `[x, ẋ, ω]` and the integrals `∫F_x V_H dt`, `∫F_x v_s dt`, `∫c_x ẋ² dt`.
 pub(super) type Axle = SVector<f64, 6>;
@@ -78,7 +81,7 @@ pub(super) struct ForeAft {
     /// fall to zero count.
     armed: bool,
     /// The accepted sub-steps of the piece under way, with their grip.
-    pieces: Vec<(Grip, rk::Step<6>)>,
+    pieces: Vec<(Grip, Segment)>,
     /// The grip's switches in the piece under way.
     pub(super) events: Vec<GripEvent>,
     pub(super) extrema: [Option<Extremum>; EXTREMA],
@@ -214,7 +217,7 @@ impl ForeAft {
     /// normal load `normal` [N].
     pub(super) fn drag_at(&self, t: f64, normal: f64) -> Drag {
         if t < self.t {
-            let at = self.pieces.partition_point(|(_, s)| s.t0 <= t);
+            let at = self.pieces.partition_point(|(_, s)| s.t0() <= t);
             if at > 0 {
                 let (grip, step) = &self.pieces[at - 1];
                 return self.drag_of(*grip, &step.at(t), normal);
@@ -301,50 +304,119 @@ impl ForeAft {
         let mut f = self.rhs(self.grip, self.t, &self.z, normal);
         self.evaluations += 1;
         while self.t < t1 {
-            let h_try = self.h.min(t1 - self.t);
-            let grip = self.grip;
-            let (t0, z0) = (self.t, self.z);
-            let step = self.step(grip, t0, &z0, &f, h_try, normal);
-            let accepted = step.error <= 1.0; // false for NaN too
-            if !accepted {
-                self.rejected += 1;
-                self.h = self.control.reject(h_try, step.error);
-                if self.h < min_step && t1 - self.t > min_step {
-                    return Err(SolveError::StepSizeTooSmall {
-                        time: self.t,
-                        step: self.h,
-                    });
-                }
-                continue;
-            }
-            self.steps += 1;
-            self.h = self.control.accept(h_try, step.error);
-            match self.crossing(grip, &step, normal) {
-                None => {
-                    self.finish(grip, &step, &f, normal);
-                    f = step.f1;
-                    if !self.armed
-                        && self.guard_at(grip, self.t, &self.z, normal) > self.slack(grip)
-                    {
-                        self.armed = true;
-                    }
-                }
-                Some(theta) => {
-                    if theta > 0.0 {
-                        let cut = self.step(grip, t0, &z0, &f, theta * step.h, normal);
-                        self.finish(grip, &cut, &f, normal);
-                    }
-                    self.switch(normal(self.t))?;
-                    f = self.rhs(self.grip, self.t, &self.z, normal);
-                    self.evaluations += 1;
-                    self.control.restart();
-                    self.h = self
-                        .h
-                        .min((theta * step.h).max(1e-6 * step.h.max(min_step)));
-                }
+            if matches!(self.grip, Grip::Sliding(_)) {
+                self.slide(t1, &mut f, normal, min_step)?;
+            } else {
+                self.move_freely(t1, &mut f, normal)?;
             }
         }
         Ok(())
+    }
+
+    /// One trial step of a sliding tyre towards `t1`, from the derivative `f` there (the next
+    /// step's on return).
+    fn slide(
+        &mut self,
+        t1: f64,
+        f: &mut Axle,
+        normal: &dyn Fn(f64) -> f64,
+        min_step: f64,
+    ) -> Result<(), SolveError> {
+        let h_try = self.h.min(t1 - self.t);
+        let grip = self.grip;
+        let (t0, z0, f0) = (self.t, self.z, *f);
+        let step = self.step(grip, t0, &z0, &f0, h_try, normal);
+        let accepted = step.error <= 1.0; // false for NaN too
+        if !accepted {
+            self.rejected += 1;
+            self.h = self.control.reject(h_try, step.error);
+            if self.h < min_step && t1 - self.t > min_step {
+                return Err(SolveError::StepSizeTooSmall {
+                    time: self.t,
+                    step: self.h,
+                });
+            }
+            return Ok(());
+        }
+        self.steps += 1;
+        self.h = self.control.accept(h_try, step.error);
+        let h = step.h;
+        let f1 = step.f1;
+        let step = Segment::Numeric(step);
+        match self.crossing(grip, &step, normal) {
+            None => {
+                self.finish(grip, &step, &f0, &f1, normal);
+                *f = f1;
+                self.arm(grip, normal);
+            }
+            Some(theta) => {
+                if theta > 0.0 {
+                    let cut = self.step(grip, t0, &z0, &f0, theta * h, normal);
+                    let f1 = cut.f1;
+                    self.finish(grip, &Segment::Numeric(cut), &f0, &f1, normal);
+                }
+                self.switch(normal(self.t))?;
+                *f = self.rhs(self.grip, self.t, &self.z, normal);
+                self.evaluations += 1;
+                self.control.restart();
+                self.h = self.h.min((theta * h).max(1e-6 * h.max(min_step)));
+            }
+        }
+        Ok(())
+    }
+
+    /// One piece of the closed-form motion of a rolling or airborne axle towards `t1`: at most
+    /// an eighth of its oscillation's period (`0.8 / ω_n`), so that the guard's and the
+    /// extrema's checks at its ends and inside it see every turn of the motion.
+    fn move_freely(
+        &mut self,
+        t1: f64,
+        f: &mut Axle,
+        normal: &dyn Fn(f64) -> f64,
+    ) -> Result<(), SolveError> {
+        let grip = self.grip;
+        let rolling = grip == Grip::Rolling;
+        let m = &self.model;
+        let r = m.rolling_radius();
+        let mass = m.mass()
+            + if rolling {
+                m.wheel_inertia() / (r * r)
+            } else {
+                0.0
+            };
+        let span = 0.8 / Oscillator::new(mass, m.stiffness(), m.damping()).natural_frequency();
+        let h = (t1 - self.t).min(span);
+        let free = Free::new(m, rolling, self.t, self.z, h);
+        self.steps += 1;
+        let f0 = *f;
+        let piece = Segment::Free(free);
+        match self.crossing(grip, &piece, normal) {
+            None => {
+                let f1 = self.rhs(grip, piece.t1(), &piece.y1(), normal);
+                self.finish(grip, &piece, &f0, &f1, normal);
+                *f = f1;
+                self.arm(grip, normal);
+            }
+            Some(theta) => {
+                if theta > 0.0 {
+                    let cut = Segment::Free(free.cut(theta));
+                    let f1 = self.rhs(grip, cut.t1(), &cut.y1(), normal);
+                    self.finish(grip, &cut, &f0, &f1, normal);
+                }
+                self.switch(normal(self.t))?;
+                *f = self.rhs(self.grip, self.t, &self.z, normal);
+                self.control.restart();
+            }
+        }
+        self.evaluations += 1;
+        Ok(())
+    }
+
+    /// Arm the grip's guard once it has risen clear of its slack.
+    fn arm(&mut self, grip: Grip, normal: &dyn Fn(f64) -> f64) {
+        if !self.armed && self.guard_at(grip, self.t, &self.z, normal) > self.slack(grip) {
+            self.armed = true;
+        }
     }
 
     fn step(
@@ -363,32 +435,41 @@ impl ForeAft {
     }
 
     /// The fraction of `step` where the grip's guard first falls to zero, if it does.
-    fn crossing(&self, grip: Grip, step: &rk::Step<6>, normal: &dyn Fn(f64) -> f64) -> Option<f64> {
+    fn crossing(&self, grip: Grip, step: &Segment, normal: &dyn Fn(f64) -> f64) -> Option<f64> {
         if grip == Grip::Airborne {
             return None;
         }
         let g = |theta: f64| {
             self.guard_at(
                 grip,
-                step.t0 + theta * step.h,
+                step.t0() + theta * step.h(),
                 &step.interpolate(theta),
                 normal,
             )
         };
-        let g1 = g(1.0);
+        // The closed form has its quarter points at hand.
+        let at_quarter = |k: usize| match step {
+            Segment::Free(free) => self.guard_at(
+                grip,
+                step.t0() + 0.25 * (k + 1) as f64 * step.h(),
+                &free.quarter(k),
+                normal,
+            ),
+            Segment::Numeric(_) => g(0.25 * (k + 1) as f64),
+        };
+        let g1 = at_quarter(3);
         if !self.armed {
             // A guard that starts at zero must rise before it counts; one that falls clear
             // below its slack instead was entered on the wrong side: decide again at the start.
             return (g1 < -self.slack(grip)).then_some(0.0);
         }
-        let g0 = g(0.0);
+        let g0 = match step {
+            Segment::Free(free) => self.guard_at(grip, step.t0(), &free.start(), normal),
+            Segment::Numeric(_) => g(0.0),
+        };
         let mut end = None;
-        let points = INTERIOR
-            .map(|theta| (theta, None))
-            .into_iter()
-            .chain([(1.0, Some(g1))]);
-        for (theta, known) in points {
-            let value = known.unwrap_or_else(|| g(theta));
+        for (k, theta) in INTERIOR.into_iter().chain([1.0]).enumerate() {
+            let value = if k == 3 { g1 } else { at_quarter(k) };
             if value <= 0.0 {
                 end = Some((theta, value));
                 break;
@@ -403,14 +484,21 @@ impl ForeAft {
     }
 
     /// Book an accepted sub-step: its extrema, the piece's record, the new state.
-    fn finish(&mut self, grip: Grip, step: &rk::Step<6>, f0: &Axle, normal: &dyn Fn(f64) -> f64) {
+    fn finish(
+        &mut self,
+        grip: Grip,
+        step: &Segment,
+        f0: &Axle,
+        f1: &Axle,
+        normal: &dyn Fn(f64) -> f64,
+    ) {
         let z0 = self.z;
-        self.observe_extrema(grip, step, &z0, f0, normal);
+        self.observe_extrema(grip, step, (&z0, f0), f1, normal);
         self.pieces.push((grip, step.clone()));
         self.t = step.t1();
-        self.z = step.y1;
+        self.z = step.y1();
         let n = normal(self.t);
-        self.observe(self.t, &step.y1, n);
+        self.observe(self.t, &step.y1(), n);
     }
 
     /// The grip's guard reached zero at the current point, under normal load `normal`.
@@ -455,15 +543,15 @@ impl ForeAft {
     fn observe_extrema(
         &mut self,
         grip: Grip,
-        step: &rk::Step<6>,
-        z0: &Axle,
-        f0: &Axle,
+        step: &Segment,
+        (z0, f0): (&Axle, &Axle),
+        f1: &Axle,
         normal: &dyn Fn(f64) -> f64,
     ) {
         let m = self.model;
         let sliding = matches!(grip, Grip::Sliding(_));
         let drag = |theta: f64| {
-            let t = step.t0 + theta * step.h;
+            let t = step.t0() + theta * step.h();
             let n = if sliding { normal(t) } else { 0.0 };
             let x = step.interpolate_component(theta, X);
             m.drag(grip, x, step.interpolate_component(theta, V), n)
@@ -479,14 +567,14 @@ impl ForeAft {
             Grip::Rolling => {
                 let share = m.rolling_share();
                 let at = |z: &Axle, f: &Axle| share * (m.stiffness() * z[V] + m.damping() * f[V]);
-                Some((at(z0, f0), at(&step.y1, &step.f1)))
+                Some((at(z0, f0), at(&step.y1(), f1)))
             }
             Grip::Sliding(spin) => {
-                let delta = D * step.h;
+                let delta = D * step.h();
                 let normal_rate = |t: f64| (normal(t + delta) - normal(t - delta)) / (2.0 * delta);
                 let r0 = match self.normal_rate {
-                    Some((t, r)) if t.to_bits() == step.t0.to_bits() => r,
-                    _ => normal_rate(step.t0),
+                    Some((t, r)) if t.to_bits() == step.t0().to_bits() => r,
+                    _ => normal_rate(step.t0()),
                 };
                 let r1 = normal_rate(step.t1());
                 self.normal_rate = Some((step.t1(), r1));
@@ -494,22 +582,31 @@ impl ForeAft {
                 Some((k * r0, k * r1))
             }
         };
+        // The closed form has its turning points in closed form too (under-damped).
+        let free = match step {
+            Segment::Free(free) => Some(free),
+            Segment::Numeric(_) => None,
+        };
+        let drag_turn = || free.and_then(|f| f.spring_rate_zero(m.stiffness(), m.damping()));
         if let Some((r0, r1)) = end_rates {
             if r0 > 0.0 && r1 <= 0.0 {
-                found[0] = Some(locate(&rate, r0, r1, PEAK_THETA_TOL));
+                found[0] = drag_turn().or_else(|| Some(locate(&rate, r0, r1, PEAK_THETA_TOL)));
             } else if r0 < 0.0 && r1 >= 0.0 {
-                found[1] = Some(locate(&|th| -rate(th), -r0, -r1, PEAK_THETA_TOL));
+                found[1] =
+                    drag_turn().or_else(|| Some(locate(&|th| -rate(th), -r0, -r1, PEAK_THETA_TOL)));
             }
         }
         let velocity = |theta: f64| step.interpolate_component(theta, V);
-        let (v0, v1) = (z0[V], step.y1[V]);
+        let turn = || free.and_then(Free::velocity_zero);
+        let (v0, v1) = (z0[V], step.y1()[V]);
         if v0 > 0.0 && v1 <= 0.0 {
-            found[2] = Some(locate(&velocity, v0, v1, PEAK_THETA_TOL));
+            found[2] = turn().or_else(|| Some(locate(&velocity, v0, v1, PEAK_THETA_TOL)));
         } else if v0 < 0.0 && v1 >= 0.0 {
-            found[3] = Some(locate(&|th| -velocity(th), -v0, -v1, PEAK_THETA_TOL));
+            found[3] =
+                turn().or_else(|| Some(locate(&|th| -velocity(th), -v0, -v1, PEAK_THETA_TOL)));
         }
         for theta in found.into_iter().flatten() {
-            let t = step.t0 + theta * step.h;
+            let t = step.t0() + theta * step.h();
             let z = step.interpolate(theta);
             self.observe_with(grip, t, &z, normal(t));
         }
