@@ -87,21 +87,23 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// Observe a point of the current mode for the metrics, with its history row at hand for
     /// the extrema it sets.
     pub(super) fn observe(&mut self, t: f64, y: &Full, ev: &Evaluation) {
-        let (y, ev, mode) = (*y, *ev, self.mode);
+        let mode = self.mode;
         let row = self.row_maker(t, y, ev);
-        self.tracker.observe_point(t, &y, &ev, mode, row);
+        self.tracker.observe_point(t, y, ev, mode, row);
     }
 
-    /// A maker of the history row of `(t, y)` with evaluation `ev`, tagged as a sample.
-    pub(super) fn row_maker(
+    /// A maker of the history row of `(t, y)` with evaluation `ev`, tagged as a sample. It
+    /// borrows the point rather than copying it: most points set no extremum, and their row
+    /// is never made.
+    pub(super) fn row_maker<'p>(
         &self,
         t: f64,
-        y: Full,
-        ev: Evaluation,
-    ) -> impl Fn() -> Sample + use<G, D, T, L, C, F> {
+        y: &'p Full,
+        ev: &'p Evaluation,
+    ) -> impl Fn() -> Sample + use<'p, G, D, T, L, C, F> {
         let discrete = self.discrete();
         let drag = self.drag_at(t, ev.forces.tyre);
-        move || super::record::row(t, &y, &ev, discrete, drag, Row::Sample)
+        move || super::record::row(t, y, ev, discrete, drag, Row::Sample)
     }
 
     /// `∫F_s ds` from touch-down to the state `y` [J], with every force of the strut: the gas

@@ -74,7 +74,11 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         ev1: &Evaluation,
     ) -> Result<(), SolveError> {
         // The wheel first: every row of the piece shows its state.
-        let grip_events = self.advance_wheel(step)?;
+        let grip_events = if self.fore_aft.is_some() {
+            self.advance_wheel(step)?
+        } else {
+            Vec::new()
+        };
         let mut grip_events = grip_events.iter().peekable();
         self.observe_extrema(step, f0, ev0, ev1);
         let dt = self.settings.output_interval;
@@ -112,31 +116,33 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// Add rows to the history: a sample, the state before an impact, or one row for each
     /// event pushed since the last event row (a transition may push several).
     pub(super) fn record(&mut self, t: f64, y: &Full, ev: &Evaluation, point: Point) {
+        let drag = self.drag_at(t, ev.forces.tyre);
+        let sample = row(t, y, ev, self.discrete(), drag, Row::Sample);
         // Every row the history shows bounds the peaks the summary reports.
-        let row = self.row_maker(t, *y, *ev);
-        self.tracker.observe_landing_peak(ev.forces.strut, &row);
-        self.tracker.observe_tyre(ev.forces.tyre, &row);
+        let made = || sample;
+        self.tracker.observe_landing_peak(ev.forces.strut, &made);
+        self.tracker.observe_tyre(ev.forces.tyre, &made);
         match point {
-            Point::Sample => self.push_row(t, y, ev, Row::Sample),
+            Point::Sample => self.push_sample(sample),
             Point::BeforeImpact => {
                 self.check_energy(y);
-                self.push_row(t, y, ev, Row::BeforeImpact);
+                self.push_sample(Sample {
+                    row: Row::BeforeImpact,
+                    ..sample
+                });
             }
             Point::Event => {
                 self.check_energy(y);
                 for i in self.events_recorded.min(self.events.len())..self.events.len() {
                     let kind = self.events[i].kind;
-                    self.push_row(t, y, ev, Row::Event(kind));
+                    self.push_sample(Sample {
+                        row: Row::Event(kind),
+                        ..sample
+                    });
                 }
                 self.events_recorded = self.events.len();
             }
         }
-    }
-
-    pub(super) fn push_row(&mut self, t: f64, y: &Full, ev: &Evaluation, kind: Row) {
-        let drag = self.drag_at(t, ev.forces.tyre);
-        let sample = row(t, y, ev, self.discrete(), drag, kind);
-        self.push_sample(sample);
     }
 
     /// The discrete state now, as a row shows it.
@@ -183,23 +189,19 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
 
     /// Track the largest energy residual, at step ends and event points.
     pub(super) fn check_energy(&mut self, y: &Full) {
-        let residual = self.account(y).residual;
+        let residual = self.residual(y);
         self.tracker.residual_max = self.tracker.residual_max.max(residual.abs());
     }
 
-    pub(super) fn account(&self, y: &Full) -> EnergyAccount {
+    /// The account's terms that close it, summed: everything the touch-down energy went into,
+    /// and the friction's work [J].
+    fn booked(&self, y: &Full) -> (f64, f64) {
         let a = self.gear.aircraft();
         let (m_u, m_l, g) = (a.upper_mass(), a.lower_mass(), a.gravity());
         let kinetic = 0.5 * (m_u * y[V_U] * y[V_U] + m_l * y[V_L] * y[V_L]);
         let potential = -g * (m_u * y[X_U] + m_l * y[X_L]);
         let gas = self.gear.gas().energy(y.stroke());
-        let tyre_stored = self.gear.tyre().stored_energy(y[X_L]);
-        let initial = a.touchdown_energy();
         let friction_work = self.friction_work_at(y);
-        let stop_stored =
-            self.gear
-                .stops()
-                .stored_energy(self.in_stop, y.stroke(), self.gear.stroke_limit());
         let total = kinetic
             + potential
             + gas
@@ -210,13 +212,36 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             + self.stick_loss
             + friction_work
             + y[STOP_WORK];
+        (total, friction_work)
+    }
+
+    /// The imbalance over the energy scale at `y` (with spin-up, plus the fore-aft account's
+    /// over its own): what each step checks, without the rest of the account.
+    fn residual(&self, y: &Full) -> f64 {
+        let a = self.gear.aircraft();
+        let initial = a.touchdown_energy();
         let scale = initial.max(a.total_weight() * self.gear.stroke_limit());
-        let fore_aft = self.fore_aft.as_ref();
+        let vertical = (self.booked(y).0 - initial) / scale;
+        match &self.fore_aft {
+            None => vertical,
+            Some(fa) => vertical + fa.residual(),
+        }
+    }
+
+    pub(super) fn account(&self, y: &Full) -> EnergyAccount {
+        let a = self.gear.aircraft();
+        let (m_u, m_l, g) = (a.upper_mass(), a.lower_mass(), a.gravity());
+        let tyre_stored = self.gear.tyre().stored_energy(y[X_L]);
+        let stop_stored =
+            self.gear
+                .stops()
+                .stored_energy(self.in_stop, y.stroke(), self.gear.stroke_limit());
+        let (_, friction_work) = self.booked(y);
         EnergyAccount {
-            initial_kinetic: initial,
-            kinetic,
-            potential,
-            gas,
+            initial_kinetic: a.touchdown_energy(),
+            kinetic: 0.5 * (m_u * y[V_U] * y[V_U] + m_l * y[V_L] * y[V_L]),
+            potential: -g * (m_u * y[X_U] + m_l * y[X_L]),
+            gas: self.gear.gas().energy(y.stroke()),
             tyre_stored,
             lift_work: y[LIFT_WORK],
             valve_dissipation: y[VALVE_WORK],
@@ -226,8 +251,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             friction_work,
             stop_stored,
             stop_dissipation: y[STOP_WORK] - stop_stored,
-            fore_aft: fore_aft.map(|fa| fa.energy()),
-            residual: (total - initial) / scale + fore_aft.map_or(0.0, |fa| fa.residual()),
+            fore_aft: self.fore_aft.as_ref().map(|fa| fa.energy()),
+            residual: self.residual(y),
         }
     }
 }
