@@ -18,10 +18,18 @@ const PLOTTED: [(&str, &str); 6] = [
     ("upper_velocity_min", "min upper velocity [m/s]"),
 ];
 
+/// The metrics plotted beside them for a gear with spin-up (when the results have them).
+const SPIN_UP_PLOTTED: [(&str, &str); 3] = [
+    ("drag_force_max", "peak drag (spin-up), aft [N]"),
+    ("springback_force_max", "peak forward drag (springback) [N]"),
+    ("spin_up_time", "time to spin-up [s]"),
+];
+
 /// The rows of a results file: axis values, the plotted metrics (NaN where failed or absent)
 /// and whether the strut bottomed.
 struct Rows {
     axes: Vec<Vec<f64>>,
+    plotted: Vec<(&'static str, &'static str)>,
     metrics: Vec<Vec<f64>>,
     bottomed: Vec<bool>,
 }
@@ -35,11 +43,17 @@ fn read(study: &Study, path: &std::path::Path) -> Result<Rows, Failure> {
         .clone();
     let column = |name: &str| header.iter().position(|h| h == name);
     let axis_columns: Vec<usize> = study.keys().iter().filter_map(|k| column(k)).collect();
-    let metric_columns: Vec<Option<usize>> = PLOTTED.iter().map(|(k, _)| column(k)).collect();
+    let spin_up = column(SPIN_UP_PLOTTED[0].0).is_some();
+    let plotted: Vec<_> = PLOTTED
+        .into_iter()
+        .chain(SPIN_UP_PLOTTED.into_iter().filter(|_| spin_up))
+        .collect();
+    let metric_columns: Vec<Option<usize>> = plotted.iter().map(|(k, _)| column(k)).collect();
     let bottomed_column = column("bottomed");
     let mut rows = Rows {
         axes: vec![Vec::new(); axis_columns.len()],
-        metrics: vec![Vec::new(); PLOTTED.len()],
+        metrics: vec![Vec::new(); plotted.len()],
+        plotted,
         bottomed: Vec::new(),
     };
     for record in reader.records() {
@@ -66,7 +80,7 @@ pub fn plots(study: &Study, results: &std::path::Path) -> Result<Vec<(String, St
     let rows = read(study, results)?;
     let keys = study.keys();
     let grid2 = study.spec.sampling == Sampling::Grid && keys.len() == 2;
-    PLOTTED
+    rows.plotted
         .iter()
         .zip(&rows.metrics)
         .map(|((name, label), values)| {

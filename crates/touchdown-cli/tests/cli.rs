@@ -402,3 +402,54 @@ fn compare_takes_several_designs_side_by_side() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn a_gear_with_spin_up_reports_its_drag_in_every_output() {
+    let dir = scratch("spin-up");
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/spin-up.toml");
+    let out = dir.join("run");
+    let o = touchdown(&["run", s(&scenario), "--out", s(&out)]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8(o.stdout).unwrap();
+    assert!(stdout.contains("| peak drag (spin-up), aft"), "{stdout}");
+    let summary = read_json(&out.join("summary.json"));
+    let drag = summary["drag_force_max"].as_f64().unwrap();
+    assert!(drag > 0.0 && summary["spin_up_time"].as_f64().unwrap() > 0.0);
+    assert!(summary["energy"]["slip_loss"].as_f64().unwrap() > 0.0);
+    let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let header = history.lines().next().unwrap();
+    assert!(
+        header.contains(
+            ",drag_force,wheel_speed,slip_velocity,axle_deflection,axle_velocity,mode,on_ground,grip,event"
+        ),
+        "{header}"
+    );
+    assert!(history.contains(",spin-up\n") && history.contains(",peak-drag-force\n"));
+    for plot in ["drag.svg", "wheel.svg"] {
+        assert!(out.join(plot).is_file(), "{plot}");
+    }
+    // A study over the wheel: its columns and plots.
+    let study = dir.join("study.toml");
+    std::fs::write(
+        &study,
+        format!(
+            "scenario = {:?}\nsampling = \"grid\"\n[[axis]]\nkey = \"spin_up.forward_speed\"\nvalues = [40.0, 60.0]\n",
+            s(&scenario)
+        ),
+    )
+    .unwrap();
+    let sweep = dir.join("sweep");
+    let o = touchdown(&["sweep", s(&study), "--out", s(&sweep), "--quiet"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let results = std::fs::read_to_string(sweep.join("results.csv")).unwrap();
+    assert!(
+        results
+            .lines()
+            .next()
+            .unwrap()
+            .contains(",drag_force_max,springback_force_max,spin_up_time,"),
+        "{results}"
+    );
+    assert!(sweep.join("drag_force_max.svg").is_file());
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -117,16 +117,19 @@ fn history_columns<'py>(py: Python<'py>, sim: &Simulation) -> PyResult<Bound<'py
         for ((name, _, _), column) in DRAG_COLUMNS.iter().zip(drag) {
             out.set_item(*name, PyArray1::from_vec(py, column))?;
         }
+    }
+    let modes: Vec<&str> = samples.iter().map(|s| s.mode.name()).collect();
+    out.set_item("mode", PyList::new(py, modes)?)?;
+    let on_ground: Vec<bool> = samples.iter().map(|s| s.on_ground).collect();
+    out.set_item("on_ground", PyArray1::from_vec(py, on_ground))?;
+    if sim.metrics.spin_up.is_some() {
+        // After on_ground, as in history.csv.
         let grips: Vec<&str> = samples
             .iter()
             .map(|s| s.drag.map_or("", |d| d.grip.name()))
             .collect();
         out.set_item("grip", PyList::new(py, grips)?)?;
     }
-    let modes: Vec<&str> = samples.iter().map(|s| s.mode.name()).collect();
-    out.set_item("mode", PyList::new(py, modes)?)?;
-    let on_ground: Vec<bool> = samples.iter().map(|s| s.on_ground).collect();
-    out.set_item("on_ground", PyArray1::from_vec(py, on_ground))?;
     let events: Vec<&str> = samples.iter().map(|s| s.row.event_name()).collect();
     out.set_item("event", PyList::new(py, events)?)?;
     Ok(out)

@@ -11,7 +11,7 @@ from conftest import REPO, read_json, same_bits
 
 SCENARIOS = sorted(
     p for p in (REPO / "scenarios").glob("reference-*.toml") if p.stem != "reference-results"
-)
+) + [REPO / "scenarios" / "spin-up.toml"]
 
 
 def command_run(cli, tmp_path, *args):
@@ -51,14 +51,20 @@ def check_history(frame, path):
     header, rows = rows[0], rows[1:]
     assert list(frame.columns) == header
     assert len(frame) == len(rows)
-    for j, name in enumerate(header[:16]):
+    text = {"mode", "on_ground", "grip", "event"}
+    for j, name in enumerate(header):
+        if name in text:
+            continue
         column = frame[name].to_numpy()
         assert column.dtype == np.float64, name
         expected = np.array([float(r[j]) for r in rows])
         assert column.tobytes() == expected.tobytes(), name
-    assert frame["mode"].tolist() == [r[16] for r in rows]
-    assert frame["on_ground"].tolist() == [r[17] == "true" for r in rows]
-    assert frame["event"].tolist() == [r[18] for r in rows]
+    at = {name: header.index(name) for name in text if name in header}
+    assert frame["mode"].tolist() == [r[at["mode"]] for r in rows]
+    assert frame["on_ground"].tolist() == [r[at["on_ground"]] == "true" for r in rows]
+    assert frame["event"].tolist() == [r[at["event"]] for r in rows]
+    if "grip" in at:
+        assert frame["grip"].tolist() == [r[at["grip"]] for r in rows]
 
 
 def test_set_equals_the_commands_set(cli, tmp_path):
