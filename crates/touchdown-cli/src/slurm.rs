@@ -6,12 +6,29 @@ use std::path::Path;
 
 use crate::{Common, Failure, print};
 
-/// A path as the scripts name it: absolute, single-quoted for the shell.
-fn quoted(path: &Path) -> Result<String, Failure> {
+/// A path as the scripts name it: absolute, and free of control characters. A `#SBATCH` line
+/// cannot be quoted, so a newline in a path would end the line and run what follows; `what`
+/// names the path in the refusal.
+fn script_path(path: &Path, what: &str) -> Result<String, Failure> {
     let absolute = std::path::absolute(path)
-        .map_err(|e| Failure::input(format!("cannot resolve {}: {e}", path.display())))?;
-    let text = absolute.display().to_string();
-    Ok(format!("'{}'", text.replace('\'', "'\\''")))
+        .map_err(|e| Failure::input(format!("{what}: cannot resolve {}: {e}", path.display())))?;
+    let Some(text) = absolute.to_str() else {
+        return Err(Failure::input(format!(
+            "{what}: {} is not valid UTF-8: a Slurm script cannot name it",
+            absolute.display()
+        )));
+    };
+    if let Some(c) = text.chars().find(|c| c.is_control()) {
+        return Err(Failure::input(format!(
+            "{what}: {text:?} holds the control character {c:?}: a Slurm script cannot name it"
+        )));
+    }
+    Ok(text.to_string())
+}
+
+/// A script path single-quoted for the shell.
+fn quoted(path: &str) -> String {
+    format!("'{}'", path.replace('\'', "'\\''"))
 }
 
 /// Write DIR/shard.sh, DIR/merge.sh and DIR/submit.sh for `study` in `n` shards; run
@@ -24,12 +41,18 @@ pub fn write(study: &Path, common: &Common, n: u64, submit: bool) -> Result<(), 
     }
     // The study must parse here, before anything is queued.
     touchdown::Study::load(study, &common.overrides()?)?;
-    let dir = &common.out;
-    std::fs::create_dir_all(dir.join("logs"))
-        .map_err(|e| Failure::input(format!("cannot create {}: {e}", dir.display())))?;
     let exe = std::env::current_exe()
         .map_err(|e| Failure::failed(format!("cannot find the touchdown executable: {e}")))?;
-    let (exe, study_q, dir_q) = (quoted(&exe)?, quoted(study)?, quoted(dir)?);
+    // Every path the scripts name is absolute and checked before anything is written.
+    let dir = script_path(&common.out, "--out")?;
+    let (exe, study_q) = (
+        quoted(&script_path(&exe, "the touchdown executable")?),
+        quoted(&script_path(study, "the study file")?),
+    );
+    let dir_q = quoted(&dir);
+    let dir_path = Path::new(&dir);
+    std::fs::create_dir_all(dir_path.join("logs"))
+        .map_err(|e| Failure::input(format!("cannot create {dir}: {e}")))?;
     let sets: String = common
         .sets
         .iter()
@@ -47,7 +70,6 @@ pub fn write(study: &Path, common: &Common, n: u64, submit: bool) -> Result<(), 
          set -euo pipefail\n\
          exec {exe} sweep {study_q}{sets} --shard \"$SLURM_ARRAY_TASK_ID/{n}\" --resume --quiet \\\n    --no-plots --out {dir_q}/shards/\"$SLURM_ARRAY_TASK_ID\"\n",
         last = n - 1,
-        dir = dir.display(),
     );
     let merge = format!(
         "#!/usr/bin/env bash\n\
@@ -60,7 +82,6 @@ pub fn write(study: &Path, common: &Common, n: u64, submit: bool) -> Result<(), 
          for k in $(seq 0 {last}); do shards+=({dir_q}/shards/\"$k\"); done\n\
          exec {exe} merge {dir_q}/results \"${{shards[@]}}\"\n",
         last = n - 1,
-        dir = dir.display(),
     );
     let submit_sh = format!(
         "#!/usr/bin/env bash\n\
@@ -71,14 +92,13 @@ pub fn write(study: &Path, common: &Common, n: u64, submit: bool) -> Result<(), 
          array=${{array%%;*}}\n\
          merge=$(sbatch --parsable --dependency=afterok:\"$array\" {dir_q}/merge.sh)\n\
          echo \"submitted the shards as job $array and the merge as job ${{merge%%;*}}\"\n",
-        dir = dir.display(),
     );
     for (name, text) in [
         ("shard.sh", shard),
         ("merge.sh", merge),
         ("submit.sh", submit_sh),
     ] {
-        let path = dir.join(name);
+        let path = dir_path.join(name);
         std::fs::write(&path, text)
             .map_err(|e| Failure::input(format!("cannot write {}: {e}", path.display())))?;
         #[cfg(unix)]
@@ -88,12 +108,11 @@ pub fn write(study: &Path, common: &Common, n: u64, submit: bool) -> Result<(), 
         }
     }
     print(&format!(
-        "touchdown sweep: wrote {0}/submit.sh ({n} shards); run `bash {0}/submit.sh` on the cluster\n",
-        dir.display()
+        "touchdown sweep: wrote {dir}/submit.sh ({n} shards); run `bash {dir}/submit.sh` on the cluster\n"
     ))?;
     if submit {
         let status = std::process::Command::new("bash")
-            .arg(dir.join("submit.sh"))
+            .arg(dir_path.join("submit.sh"))
             .status()
             .map_err(|e| Failure::failed(format!("cannot run submit.sh: {e}")))?;
         if !status.success() {

@@ -265,6 +265,79 @@ fn slurm_scripts_run_the_shards_as_an_array_and_merge_after_them() {
 }
 
 #[test]
+fn a_path_that_would_break_out_of_a_slurm_script_is_refused_and_every_path_is_absolute() {
+    let dir = scratch("slurm-paths");
+    let file = study(&dir, "grid.toml", GRID);
+    // A newline would end the `#SBATCH --output=` line (which cannot be quoted) and run the
+    // next one: refused before anything is written.
+    let out = dir.join("out/nl\ntouch PWNED\n#");
+    let o = Command::new(EXE)
+        .current_dir(&dir)
+        .args(["sweep", s(&file), "--slurm", "2", "--out", s(&out)])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.starts_with("touchdown: --out: \"")
+            && stderr.contains("holds the control character '\\n'"),
+        "{stderr}"
+    );
+    assert!(!dir.join("out").exists(), "something was written");
+    assert!(!dir.join("PWNED").exists());
+    // A relative --out: the #SBATCH lines name it absolutely, like every other path.
+    let o = Command::new(EXE)
+        .current_dir(&dir)
+        .args(["sweep", "grid.toml", "--slurm", "2", "--out", "cluster"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let absolute = std::path::absolute(dir.join("cluster")).unwrap();
+    for script in ["shard.sh", "merge.sh"] {
+        let text = std::fs::read_to_string(dir.join("cluster").join(script)).unwrap();
+        let output = text
+            .lines()
+            .find(|l| l.starts_with("#SBATCH --output="))
+            .unwrap();
+        assert!(
+            output.starts_with(&format!("#SBATCH --output={}/logs/", absolute.display())),
+            "{output}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn an_axis_the_base_scenario_does_not_take_is_refused_before_any_landing() {
+    let dir = scratch("bad-key");
+    for (key, why) in [
+        ("aircraft.bogus", "unknown field `bogus`"),
+        ("valve.strokes", "unknown field `strokes`"),
+        ("lift.ratio", "unknown field `ratio`"),
+    ] {
+        // No `sampling`: a grid.
+        let file = study(
+            &dir,
+            "key.toml",
+            &format!("[[axis]]\nkey = \"{key}\"\nvalues = [1.0, 2.0]\n"),
+        );
+        let out = dir.join("o");
+        let o = touchdown(&["sweep", s(&file), "--quiet", "--out", s(&out)]);
+        assert_eq!(o.status.code(), Some(2), "{key}");
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            stderr.starts_with(&format!(
+                "touchdown: {}: axis[0].key: {key} is not a key the base scenario takes: {why}",
+                file.display()
+            )),
+            "{stderr}"
+        );
+        assert!(!out.exists(), "{key}: a results folder was written");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
 fn bad_studies_and_failed_landings_are_reported() {
     let dir = scratch("bad");
     let file = study(

@@ -17,10 +17,11 @@ use crate::{Error, Scenario, Simulation};
 pub const MAX_POINTS: u64 = 100_000_000;
 
 /// How the axes combine.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Sampling {
-    /// Every combination, the first axis outermost.
+    /// Every combination, the first axis outermost (the default).
+    #[default]
     Grid,
     /// The axes side by side: point i takes value i of each.
     Zip,
@@ -59,9 +60,9 @@ pub struct Axis {
     /// sets it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub count: Option<u64>,
-    /// The spacing.
-    #[serde(default)]
-    pub scale: Scale,
+    /// The spacing of `start` to `stop` (absent: linear); a listed axis takes none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<Scale>,
 }
 
 /// A study file.
@@ -71,7 +72,8 @@ pub struct StudySpec {
     /// The base scenario file, relative to the study file; absent: the embedded default.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub scenario: Option<PathBuf>,
-    /// How the axes combine.
+    /// How the axes combine; absent: a grid.
+    #[serde(default)]
     pub sampling: Sampling,
     /// latin-hypercube: the number of points.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -233,7 +235,7 @@ impl Study {
             h.update(base_text.as_bytes());
             h.finalize().iter().map(|b| format!("{b:02x}")).collect()
         };
-        Ok(Self {
+        let study = Self {
             spec,
             base_text,
             base,
@@ -241,7 +243,31 @@ impl Study {
             points,
             hash,
             spin_up,
-        })
+        };
+        study.check_keys()?;
+        Ok(study)
+    }
+
+    /// Refuse an axis whose key the base scenario does not take (unknown, of another model's
+    /// section, not a number) before any landing runs, naming the axis and the key: each of
+    /// its landings would fail the same way. A value out of range is a landing's own failure.
+    fn check_keys(&self) -> Result<(), Error> {
+        let first = self.point(0);
+        for (i, (axis, value)) in self.spec.axes.iter().zip(first).enumerate() {
+            if let Err(e) =
+                crate::scenario::with_numbers(&self.base, [(axis.key.as_str(), value)], "")
+            {
+                let why = match e {
+                    Error::Syntax { message, .. } => message,
+                    other => other.to_string(),
+                };
+                return Err(bad(
+                    format!("axis[{i}].key"),
+                    format!("{} is not a key the base scenario takes: {why}", axis.key),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// The metric columns of its rows ([`crate::report::metric_columns`]).
@@ -343,6 +369,12 @@ fn axis_values(axis: &Axis, key: &str, lhs_count: Option<u64>) -> Result<Vec<f64
         if axis.start.is_some() || axis.stop.is_some() || axis.count.is_some() {
             return Err(bad(key, "give values, or start, stop and count, not both"));
         }
+        if axis.scale.is_some() {
+            return Err(bad(
+                format!("{key}.scale"),
+                "listed values are taken as given: scale goes with start and stop",
+            ));
+        }
         if lhs_count.is_some() {
             return Err(bad(
                 format!("{key}.values"),
@@ -361,13 +393,14 @@ fn axis_values(axis: &Axis, key: &str, lhs_count: Option<u64>) -> Result<Vec<f64
         return Err(bad(key, "give values, or start and stop"));
     };
     let (start, stop) = (finite("start", start)?, finite("stop", stop)?);
-    if axis.scale == Scale::Log && !(start > 0.0 && stop > 0.0) {
+    let scale = axis.scale.unwrap_or_default();
+    if scale == Scale::Log && !(start > 0.0 && stop > 0.0) {
         return Err(bad(
             format!("{key}.scale"),
             "a log axis needs positive ends",
         ));
     }
-    let at = |u: f64| match axis.scale {
+    let at = |u: f64| match scale {
         Scale::Linear => start + (stop - start) * u,
         Scale::Log => (start.ln() + (stop.ln() - start.ln()) * u).exp(),
     };
@@ -477,5 +510,29 @@ mod tests {
             e("sampling = \"grid\"\naxis = []\n"),
             "axis: a study needs at least one [[axis]]"
         );
+        // Keys the base does not take are refused before any landing, by axis.
+        assert_eq!(
+            e("[[axis]]\nkey = \"aircraft.bogus\"\nvalues = [1.0]\n"),
+            "axis[0].key: aircraft.bogus is not a key the base scenario takes: unknown field \
+             `bogus`, expected one of `upper_mass`, `lower_mass`, `sink_speed`, `gravity`"
+        );
+        for key in ["valve.strokes", "lift.ratio", "spin_up.friction"] {
+            let text = format!(
+                "[[axis]]\nkey = \"aircraft.sink_speed\"\nvalues = [1.0]\n[[axis]]\nkey = \"{key}\"\nvalues = [0.5]\n"
+            );
+            assert!(
+                e(&text).starts_with(&format!(
+                    "axis[1].key: {key} is not a key the base scenario takes: "
+                )),
+                "{}",
+                e(&text)
+            );
+        }
+        assert_eq!(
+            e("[[axis]]\nkey = \"aircraft.sink_speed\"\nvalues = [1.0, 2.0]\nscale = \"log\"\n"),
+            "axis[0].scale: listed values are taken as given: scale goes with start and stop"
+        );
+        // A value out of range is not the study's fault: its landing fails.
+        assert!(study("[[axis]]\nkey = \"aircraft.sink_speed\"\nvalues = [50.0]\n").is_ok());
     }
 }
