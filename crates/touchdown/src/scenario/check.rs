@@ -27,14 +27,20 @@ impl fmt::Display for Problem {
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct Problems(pub Vec<Problem>);
 
+/// The most problems a message lists; the rest are counted.
+pub const MAX_LISTED: usize = 20;
+
 impl fmt::Display for Problems {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.0.as_slice() {
             [one] => write!(f, "invalid {one}"),
             many => {
                 write!(f, "{} invalid values:", many.len())?;
-                for p in many {
+                for p in many.iter().take(MAX_LISTED) {
                     write!(f, "\n  {p}")?;
+                }
+                if many.len() > MAX_LISTED {
+                    write!(f, "\n  and {} more", many.len() - MAX_LISTED)?;
                 }
                 Ok(())
             }
@@ -78,10 +84,12 @@ pub(crate) fn finite_non_negative() -> (Bound, Bound) {
     (Inclusive(0.0), Open)
 }
 
-/// The problems found so far.
+/// The problems found so far, and their keys (a set, so that a table of many bad entries is
+/// checked in linear time).
 #[derive(Debug, Default)]
 pub(crate) struct Checker {
     problems: Vec<Problem>,
+    keys: std::collections::HashSet<String>,
 }
 
 impl Checker {
@@ -89,7 +97,7 @@ impl Checker {
     pub(crate) fn fail(&mut self, key: impl Into<String>, message: impl Into<String>) {
         let key = key.into();
         // One problem per key: the first one found explains it.
-        if !self.problems.iter().any(|p| p.key == key) {
+        if self.keys.insert(key.clone()) {
             self.problems.push(Problem {
                 key,
                 message: message.into(),
@@ -100,7 +108,7 @@ impl Checker {
 
     /// Whether `key` already has a problem (so checks relating it to others are skipped).
     pub(crate) fn failed(&self, key: &str) -> bool {
-        self.problems.iter().any(|p| p.key == key)
+        self.keys.contains(key)
     }
 
     /// Check that `value` is finite and within `(min, max)`; true if it is.
@@ -151,6 +159,7 @@ impl Checker {
         message: impl FnOnce() -> String,
     ) {
         if !holds && !self.failed(key) {
+            self.keys.insert(key.to_string());
             self.problems.push(Problem {
                 key: key.to_string(),
                 message: message(),
@@ -213,5 +222,24 @@ mod tests {
             two.to_string(),
             "2 invalid values:\n  gas.volume: 0 must be positive\n  tyre.damping: -1 is below the least value 0"
         );
+    }
+
+    #[test]
+    fn a_long_list_of_problems_names_the_first_twenty_and_counts_the_rest() {
+        let mut c = Checker::default();
+        for i in 0..60_000 {
+            c.range(&format!("valve.strokes[{i}]"), -1.0, non_negative(10.0));
+            // A key seen again keeps its first problem.
+            c.fail(format!("valve.strokes[{i}]"), "again");
+        }
+        let text = c.finish().unwrap_err().to_string();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 1 + MAX_LISTED + 1);
+        assert_eq!(lines[0], "60000 invalid values:");
+        assert_eq!(
+            lines[1],
+            "  valve.strokes[0]: -1 is below the least value 0"
+        );
+        assert_eq!(lines[MAX_LISTED + 1], "  and 59980 more");
     }
 }
