@@ -89,6 +89,15 @@ const YIELD_STRESS: ChartSpec = ChartSpec {
     single_run: &[],
 };
 
+/// A curve's legend: the quantity, and the run's label when there is one.
+fn curve_label(what: &str, run: &str) -> String {
+    if run.is_empty() {
+        what.to_string()
+    } else {
+        format!("{what} ({run})")
+    }
+}
+
 /// Points of the static gas-spring curve across the stroke, for the load-stroke diagram.
 const GAS_POINTS: usize = 200;
 
@@ -122,13 +131,8 @@ pub fn plots(
                         .iter()
                         .chain(if single { spec.single_run } else { &[] });
                 for (style, (what, y)) in quantities.enumerate() {
-                    let label = if label.is_empty() {
-                        what.to_string()
-                    } else {
-                        format!("{what} ({label})")
-                    };
                     curves.push(Curve {
-                        label,
+                        label: curve_label(what, label),
                         points: run.samples.iter().map(|s| ((spec.x)(s), y(s))).collect(),
                         // A single run's quantities differ by colour too; in a comparison
                         // the colour is the run's.
@@ -197,13 +201,8 @@ pub fn spin_up_plots(
         let mut curves = Vec::new();
         for (run_index, (label, run)) in runs.iter().enumerate() {
             for (style, (what, y)) in quantities.iter().enumerate() {
-                let label = if label.is_empty() {
-                    what.to_string()
-                } else {
-                    format!("{what} ({label})")
-                };
                 curves.push(Curve {
-                    label,
+                    label: curve_label(what, label),
                     points: run.samples.iter().map(|s| (s.time, y(s))).collect(),
                     run: if single { style } else { run_index },
                     style,

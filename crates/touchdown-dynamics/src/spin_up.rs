@@ -109,23 +109,6 @@ impl SpinUp {
         })
     }
 
-    /// The same wheel at another ground speed V_H [m/s] >= 0.
-    pub fn at_forward_speed(self, forward_speed: f64) -> Result<Self, ParamError> {
-        Ok(Self {
-            forward_speed: check_non_negative("forward speed", forward_speed)?,
-            ..self
-        })
-    }
-
-    /// The same wheel with sliding friction `friction` μ, and a static friction of at least it.
-    pub fn with_friction(self, friction: f64) -> Result<Self, ParamError> {
-        Ok(Self {
-            friction: check_non_negative("tyre friction", friction)?,
-            static_friction: self.static_friction.max(friction),
-            ..self
-        })
-    }
-
     /// Ground speed V_H [m/s].
     pub fn forward_speed(&self) -> f64 {
         self.forward_speed
