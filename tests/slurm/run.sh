@@ -2,7 +2,9 @@
 # A study on a real Slurm cluster: a single-node cluster started here (munge, slurmctld,
 # slurmd), the study sent as a 4-shard job array by the scripts `touchdown sweep --slurm`
 # writes, one shard failing on its first attempt and requeued, the shards merged, and the
-# result compared byte for byte with the study run in one process.
+# result compared byte for byte with the study run in one process. Then a study holding failed
+# landings, submitted with its [slurm] resources by submit.sh: its shards succeed, the merge
+# runs after them (afterok), reports the failures and equals the single-process study.
 #
 # Usage: tests/slurm/run.sh TOUCHDOWN_BINARY   (as root; installs Slurm with apt if missing)
 set -euo pipefail
@@ -116,4 +118,31 @@ sbatch --wait "$work/cluster/merge.sh" >/dev/null
 "$exe" sweep "$work/study.toml" --quiet --no-plots --out "$work/whole"
 cmp "$work/cluster/results/results.csv" "$work/whole/results.csv"
 echo "slurm: the merged shards equal the single-process study byte for byte"
+
+# Failed landings: rows of the results, not faults of the shards.
+cp "$here/failing.toml" "$work/failing.toml"
+"$exe" sweep "$work/failing.toml" --slurm 3 --out "$work/failing"
+grep -qx '#SBATCH --time=00:10:00' "$work/failing/shard.sh"
+grep -qx '#SBATCH --cpus-per-task=1' "$work/failing/merge.sh"
+submitted=$(bash "$work/failing/submit.sh")
+echo "$submitted"
+jobs=$(echo "$submitted" | grep -o 'job [0-9]*' | grep -o '[0-9]*' | tr '\n' ' ')
+read -r failing_array failing_merge <<< "$jobs"
+wait_for "$failing_array"
+wait_for "$failing_merge"
+for k in 0 1 2; do
+    state=$(scontrol show job "${failing_array}_$k" | grep -o 'JobState=[A-Z]*' | head -n 1)
+    echo "failing study, shard $k: $state"
+    [ "$state" = "JobState=COMPLETED" ]
+done
+# The merge ran and exited 1, as the single-process sweep does.
+state=$(scontrol show job "$failing_merge" | grep -o 'JobState=[A-Z]*' | head -n 1)
+echo "failing study, merge: $state"
+[ "$state" = "JobState=FAILED" ]
+grep -q '3 landing(s) failed' "$work/failing/logs/merge.log"
+status=0
+"$exe" sweep "$work/failing.toml" --quiet --no-plots --out "$work/failing-whole" || status=$?
+[ "$status" = 1 ]
+cmp "$work/failing/results/results.csv" "$work/failing-whole/results.csv"
+echo "slurm: a study with failed landings merges after its shards, equal to the single-process study"
 rm -rf "$work"

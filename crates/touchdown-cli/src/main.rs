@@ -10,6 +10,7 @@
 mod certify;
 mod charts;
 mod correlate;
+mod merge;
 mod output;
 mod plot;
 mod report;
@@ -92,6 +93,11 @@ enum Command {
         /// With --slurm: also submit it (runs DIR/submit.sh, which calls sbatch).
         #[arg(long, requires = "slurm")]
         submit: bool,
+        /// Exit 0 when the results are written and only landings failed (their rows say
+        /// why); faults of input and output still exit non-zero. Slurm shards run so, so that
+        /// the merge runs and reports the failures.
+        #[arg(long)]
+        allow_failed: bool,
     },
     /// Merge the shards of one study (folders written by `sweep --shard`) into OUT: the
     /// results one unsharded run writes.
@@ -220,6 +226,7 @@ fn main() -> ExitCode {
             quiet,
             slurm,
             submit,
+            allow_failed,
         } => match slurm {
             Some(n) => slurm::write(&study, &common, n, submit),
             None => common.overrides().and_then(|overrides| {
@@ -232,10 +239,11 @@ fn main() -> ExitCode {
                     resume,
                     quiet,
                     no_plots: common.no_plots,
+                    allow_failed,
                 })
             }),
         },
-        Command::Merge { out, shards } => sweep::merge(&out, &shards),
+        Command::Merge { out, shards } => merge::merge(&out, &shards),
         Command::Certify {
             file,
             out,
@@ -270,6 +278,26 @@ fn main() -> ExitCode {
 /// wanted no more; any other failure (a full disk) is an error.
 fn print(text: &str) -> Result<(), Failure> {
     let mut out = std::io::stdout().lock();
+    // The standard library drops writes to a stdout that is not open (EBADF) without a word;
+    // a command that prints nothing must not claim success.
+    #[cfg(unix)]
+    {
+        use rustix::fs::{OFlags, fcntl_getfl};
+        match fcntl_getfl(&out) {
+            Ok(flags) if (flags & OFlags::ACCMODE) == OFlags::RDONLY => {
+                return Err(Failure::failed(
+                    "cannot write to stdout: it is open for reading only",
+                ));
+            }
+            Ok(_) => {}
+            Err(e) => {
+                return Err(Failure::failed(format!(
+                    "cannot write to stdout: {}",
+                    std::io::Error::from(e)
+                )));
+            }
+        }
+    }
     match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
         Ok(()) => Ok(()),
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),

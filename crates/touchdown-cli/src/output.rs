@@ -96,6 +96,8 @@ impl Output {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
+        // Before the lock, so that a refused target leaves no lock file beside it.
+        refuse_foreign(target)?;
         fs::create_dir_all(&parent).map_err(|e| {
             input(format!(
                 "cannot create the folder of --out {}: {e}",
@@ -122,12 +124,8 @@ impl Output {
                 return Err(input(format!("cannot lock {}: {e}", target.display())));
             }
         }
-        if target.exists() && !replaceable(target) {
-            return Err(input(format!(
-                "--out {} holds files touchdown did not write; choose a new or empty folder",
-                target.display()
-            )));
-        }
+        // Again under the lock: another command may have written it since the first look.
+        refuse_foreign(target)?;
         let prefix = format!(".{name}.staging-");
         let kept = parent.join(format!("{prefix}resumable"));
         if let Ok(entries) = fs::read_dir(&parent) {
@@ -179,6 +177,15 @@ impl Output {
             .write_all(contents)
             .map_err(|e| self.write_error(name, &e))?;
         self.finish(file)
+    }
+
+    /// A whole file at once, put in place of the previous one by a rename: a kill leaves the
+    /// old file or the new one, never a part (a resumable command's journal).
+    pub fn replace(&self, name: &str, contents: &[u8]) -> Result<(), OutputError> {
+        let part = format!("{name}.part");
+        self.write(&part, contents)?;
+        fs::rename(self.staging.join(&part), self.staging.join(name))
+            .map_err(|e| self.write_error(name, &e))
     }
 
     /// Flush and sync a staged file: its bytes are on disk before the folder is exchanged.
@@ -245,6 +252,22 @@ impl StagedFile {
     pub fn writer(&mut self) -> &mut BufWriter<File> {
         &mut self.writer
     }
+}
+
+/// Refuse a target that is not a folder touchdown may replace.
+fn refuse_foreign(target: &Path) -> Result<(), OutputError> {
+    if target.exists() && !replaceable(target) {
+        let what = if target.is_dir() {
+            "holds files touchdown did not write"
+        } else {
+            "is not a folder"
+        };
+        return Err(input(format!(
+            "--out {} {what}; choose a new or empty folder",
+            target.display()
+        )));
+    }
+    Ok(())
 }
 
 /// Whether a folder may be replaced: touchdown wrote it, or it is empty.

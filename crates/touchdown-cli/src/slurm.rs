@@ -40,7 +40,13 @@ pub fn write(study: &Path, common: &Common, n: u64, submit: bool) -> Result<(), 
         ));
     }
     // The study must parse here, before anything is queued.
-    touchdown::Study::load(study, &common.overrides()?)?;
+    let spec = touchdown::Study::load(study, &common.overrides()?)?.spec;
+    let resources = spec.slurm.unwrap_or_default();
+    let sbatch = resources.sbatch_lines();
+    // Each shard runs its landings on the cores it asked for (otherwise: those Slurm gave it).
+    let threads = resources
+        .cpus_per_task
+        .map_or(String::new(), |n| format!("export RAYON_NUM_THREADS={n}\n"));
     let exe = std::env::current_exe()
         .map_err(|e| Failure::failed(format!("cannot find the touchdown executable: {e}")))?;
     // Every path the scripts name is absolute and checked before anything is written.
@@ -67,16 +73,22 @@ pub fn write(study: &Path, common: &Common, n: u64, submit: bool) -> Result<(), 
          #SBATCH --requeue\n\
          #SBATCH --open-mode=append\n\
          #SBATCH --output={dir}/logs/shard-%a.log\n\
+         {sbatch}\
          set -euo pipefail\n\
-         exec {exe} sweep {study_q}{sets} --shard \"$SLURM_ARRAY_TASK_ID/{n}\" --resume --quiet \\\n    --no-plots --out {dir_q}/shards/\"$SLURM_ARRAY_TASK_ID\"\n",
+         {threads}\
+         # Landings that fail are rows of the results, reported by the merge: the shard has done\n\
+         # its job (exit 0). A fault of input or output still fails it, for Slurm to requeue.\n\
+         exec {exe} sweep {study_q}{sets} --shard \"$SLURM_ARRAY_TASK_ID/{n}\" --resume --quiet \\\n    --no-plots --allow-failed --out {dir_q}/shards/\"$SLURM_ARRAY_TASK_ID\"\n",
         last = n - 1,
     );
     let merge = format!(
         "#!/usr/bin/env bash\n\
-         # Merge the shards into results/, byte for byte the unsharded study's results.csv.\n\
+         # Merge the shards into results/, byte for byte the unsharded study's results.csv; it\n\
+         # exits 1 if a landing failed, as the unsharded sweep does.\n\
          #SBATCH --job-name=touchdown-merge\n\
          #SBATCH --open-mode=append\n\
          #SBATCH --output={dir}/logs/merge.log\n\
+         {sbatch}\
          set -euo pipefail\n\
          shards=()\n\
          for k in $(seq 0 {last}); do shards+=({dir_q}/shards/\"$k\"); done\n\

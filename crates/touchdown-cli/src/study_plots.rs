@@ -3,8 +3,8 @@
 //! outlined, and otherwise each metric against the first axis, a point per landing.
 
 use plotters::prelude::*;
-use touchdown::Study;
 use touchdown::study::Sampling;
+use touchdown::study::StudySpec;
 
 use crate::Failure;
 
@@ -34,7 +34,7 @@ struct Rows {
     bottomed: Vec<bool>,
 }
 
-fn read(study: &Study, path: &std::path::Path) -> Result<Rows, Failure> {
+fn read(keys: &[&str], path: &std::path::Path) -> Result<Rows, Failure> {
     let mut reader = csv::Reader::from_path(path)
         .map_err(|e| Failure::failed(format!("cannot read {}: {e}", path.display())))?;
     let header = reader
@@ -42,7 +42,7 @@ fn read(study: &Study, path: &std::path::Path) -> Result<Rows, Failure> {
         .map_err(|e| Failure::failed(e.to_string()))?
         .clone();
     let column = |name: &str| header.iter().position(|h| h == name);
-    let axis_columns: Vec<usize> = study.keys().iter().filter_map(|k| column(k)).collect();
+    let axis_columns: Vec<usize> = keys.iter().filter_map(|k| column(k)).collect();
     let spin_up = column(SPIN_UP_PLOTTED[0].0).is_some();
     let plotted: Vec<_> = PLOTTED
         .into_iter()
@@ -76,10 +76,13 @@ fn read(study: &Study, path: &std::path::Path) -> Result<Rows, Failure> {
 }
 
 /// The plots, as `(file name, SVG)`.
-pub fn plots(study: &Study, results: &std::path::Path) -> Result<Vec<(String, String)>, Failure> {
-    let rows = read(study, results)?;
-    let keys = study.keys();
-    let grid2 = study.spec.sampling == Sampling::Grid && keys.len() == 2;
+pub fn plots(
+    spec: &StudySpec,
+    results: &std::path::Path,
+) -> Result<Vec<(String, String)>, Failure> {
+    let keys: Vec<&str> = spec.axes.iter().map(|a| a.key.as_str()).collect();
+    let rows = read(&keys, results)?;
+    let grid2 = spec.sampling == Sampling::Grid && keys.len() == 2;
     rows.plotted
         .iter()
         .zip(&rows.metrics)

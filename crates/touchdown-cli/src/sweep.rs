@@ -1,10 +1,10 @@
-//! `touchdown sweep` and `touchdown merge`: a study's landings in parallel, streamed to
-//! `results.csv` in index order (blocks of landings run on every core, then are written in
-//! order, so memory does not grow with the study), restartable, split in shards that merge
-//! into the file one process would write, and sent to a Slurm cluster as a job array.
+//! `touchdown sweep`: a study's landings in parallel, streamed to `results.csv` in index order
+//! (blocks of landings run on every core, then are written in order, so memory does not grow
+//! with the study), restartable, and split in shards that merge into the file one process
+//! would write ([`crate::merge`]).
 
-use std::io::{BufRead, Write};
-use std::path::{Path, PathBuf};
+use std::io::{BufRead, Read, Write};
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
@@ -21,8 +21,8 @@ use crate::{Failure, pretty, print};
 const FIRST_BLOCK: u64 = 64;
 const MOST_BLOCK: u64 = 4096;
 const BLOCK_TIME: Duration = Duration::from_millis(500);
-/// The most landings a study plots (its results file holds them all).
-const MOST_PLOTTED: u64 = 100_000;
+/// The failed indices study.json lists; the rest are counted.
+const LISTED_FAILED: usize = 1000;
 
 /// The columns of `results.csv`.
 fn header(study: &Study) -> String {
@@ -92,6 +92,8 @@ pub struct SweepArgs<'a> {
     pub resume: bool,
     pub quiet: bool,
     pub no_plots: bool,
+    /// Exit 0 when only landings failed (a Slurm shard: its merge reports them).
+    pub allow_failed: bool,
 }
 
 /// Run a study (or one shard of it) into `out`.
@@ -102,13 +104,25 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     let range = study.shard(k, n)?;
     let output = Output::open_resumable(args.out, args.resume)?;
     // What a killed run left: its complete rows are kept, the rest is redone.
-    let done = if args.resume {
+    let resumed = if args.resume {
         resumable_rows(&output, &study, (k, n))?
     } else {
-        0
+        Resumed::default()
     };
-    let journal = json!({ "hash": study.hash(), "shard": [k, n] });
-    output.write("resume.json", pretty(&journal)?.as_bytes())?;
+    if let Some(why) = &resumed.discarded {
+        // Said even with --quiet: rows a user may have waited for are being dropped.
+        let _ = writeln!(
+            std::io::stderr(),
+            "touchdown sweep: --resume: {why}; starting {} over",
+            args.out.display()
+        );
+    }
+    let done = resumed.rows;
+    let journal = |wall: f64| json!({ "hash": study.hash(), "shard": [k, n], "wall_time_s": wall });
+    output.replace(
+        "resume.json",
+        pretty(&journal(resumed.wall_time_s))?.as_bytes(),
+    )?;
     let mut file = output.append("results.csv")?;
     if done == 0 {
         file.writer()
@@ -138,6 +152,8 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
             .flush()
             .map_err(|e| output.write_error("results.csv", &e))?;
         next = end;
+        let wall = resumed.wall_time_s + started.elapsed().as_secs_f64();
+        output.replace("resume.json", pretty(&journal(wall))?.as_bytes())?;
         progress.set(next - range.start);
         if block_start.elapsed() < BLOCK_TIME {
             block = (2 * block).min(MOST_BLOCK);
@@ -146,78 +162,148 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     progress.finish();
     output.finish(file)?;
     // Counted from the file, which holds the rows of a resumed run's earlier attempts too.
-    let failed = failed_indices(&output.staging().join("results.csv"))?;
+    let failed = failed_rows(&output.staging().join("results.csv"))?;
+    // The whole study's time, across the attempts a resume continued.
+    let wall_time_s = resumed.wall_time_s + started.elapsed().as_secs_f64();
     let summary = json!({
         "study": serde_json::to_value(&study.spec).unwrap_or_default(),
         "hash": study.hash(),
         "points": study.len(),
         "shard": args.shard.map(|(k, n)| json!({ "index": k, "count": n, "first": range.start, "end": range.end })),
         "rows": total,
-        "failed": failed.len(),
-        "failed_indices": failed,
-        "wall_time_s": started.elapsed().as_secs_f64(),
+        "failed": failed.count,
+        "failed_indices": failed.shown,
+        "wall_time_s": wall_time_s,
         "version": env!("CARGO_PKG_VERSION"),
     });
     output.write("study.json", pretty(&summary)?.as_bytes())?;
     let _ = std::fs::remove_file(output.staging().join("resume.json"));
-    let plots = if args.no_plots || total > MOST_PLOTTED {
+    let plots = if args.no_plots {
         Vec::new()
     } else {
-        crate::study_plots::plots(&study, &output.staging().join("results.csv"))?
+        crate::study_plots::plots(&study.spec, &output.staging().join("results.csv"))?
     };
     for (name, svg) in &plots {
         output.write(name, svg.as_bytes())?;
     }
     output.commit()?;
-    let failed_count = summary["failed"].as_u64().unwrap_or(0);
     print(&format!(
-        "touchdown sweep: {} landings{}, {failed_count} failed, in {:.1} s; wrote {}\n",
+        "touchdown sweep: {} landings{}, {} failed, in {wall_time_s:.1} s; wrote {}\n",
         total,
         args.shard.map_or(String::new(), |(k, n)| format!(
             " (shard {k}/{n} of {})",
             study.len()
         )),
-        started.elapsed().as_secs_f64(),
+        failed.count,
         args.out.display()
     ))?;
-    if failed_count > 0 {
+    if args.allow_failed {
+        return Ok(());
+    }
+    finish_summary(failed.count)
+}
+
+/// The end of a sweep or merge whose results are written: exit 1 if a landing failed.
+pub fn finish_summary(failed: u64) -> Result<(), Failure> {
+    if failed > 0 {
         return Err(Failure::failed(format!(
-            "{failed_count} landing(s) failed; their rows in results.csv say why"
+            "{failed} landing(s) failed; their rows in results.csv say why"
         )));
     }
     Ok(())
 }
 
+/// The failed rows of a study: the first [`LISTED_FAILED`] indices and the count.
+#[derive(Default)]
+pub struct FailedRows {
+    pub shown: Vec<u64>,
+    pub count: u64,
+}
+
+impl FailedRows {
+    pub fn add(&mut self, index: u64) {
+        if self.shown.len() < LISTED_FAILED {
+            self.shown.push(index);
+        }
+        self.count += 1;
+    }
+}
+
+/// What a resumed run continues: the complete rows kept and the time they took, or why the
+/// staging folder's rows were dropped.
+#[derive(Default)]
+struct Resumed {
+    rows: u64,
+    wall_time_s: f64,
+    discarded: Option<String>,
+}
+
 /// The complete rows a killed run of this study and shard left in the staging folder (the
-/// file cut after the last complete row); 0 if there are none, or they are another study's.
-fn resumable_rows(output: &Output, study: &Study, shard: (u64, u64)) -> Result<u64, Failure> {
+/// file cut after the last complete row), read as a stream; none if they are another study's
+/// or shard's, which are dropped.
+fn resumable_rows(output: &Output, study: &Study, shard: (u64, u64)) -> Result<Resumed, Failure> {
     let staging = output.staging();
+    let path = staging.join("results.csv");
+    let Ok(file) = std::fs::File::open(&path) else {
+        return Ok(Resumed::default());
+    };
     let journal = std::fs::read_to_string(staging.join("resume.json")).unwrap_or_default();
     let journal: serde_json::Value = serde_json::from_str(&journal).unwrap_or_default();
     let same = journal["hash"] == study.hash() && journal["shard"] == json!([shard.0, shard.1]);
-    let path = staging.join("results.csv");
-    let text = std::fs::read(&path).unwrap_or_default();
     let header = header(study);
-    if !same || !text.starts_with(header.as_bytes()) {
+    let mut reader = std::io::BufReader::new(file);
+    let mut head = Vec::new();
+    let _ = reader
+        .by_ref()
+        .take(header.len() as u64)
+        .read_to_end(&mut head);
+    let discard = |why: &str| {
         let _ = std::fs::remove_file(&path);
-        return Ok(0);
+        Ok(Resumed {
+            discarded: Some(why.to_string()),
+            ..Resumed::default()
+        })
+    };
+    if head.is_empty() {
+        return Ok(Resumed::default());
     }
-    let complete = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-    let rows = text[header.len()..complete]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count() as u64;
+    if !same {
+        return discard("its unfinished rows are of another study or shard");
+    }
+    if head != header.as_bytes() {
+        return discard("its unfinished rows have other columns");
+    }
+    let (mut rows, mut complete, mut offset) = (0_u64, header.len() as u64, header.len() as u64);
+    loop {
+        let chunk = reader
+            .fill_buf()
+            .map_err(|e| output.write_error("results.csv", &e))?;
+        if chunk.is_empty() {
+            break;
+        }
+        for (i, _) in chunk.iter().enumerate().filter(|(_, b)| **b == b'\n') {
+            rows += 1;
+            complete = offset + i as u64 + 1;
+        }
+        let n = chunk.len();
+        offset += n as u64;
+        reader.consume(n);
+    }
     let file = std::fs::OpenOptions::new()
         .write(true)
         .open(&path)
         .map_err(|e| output.write_error("results.csv", &e))?;
-    file.set_len(complete as u64)
+    file.set_len(complete)
         .map_err(|e| output.write_error("results.csv", &e))?;
-    Ok(rows)
+    Ok(Resumed {
+        rows,
+        wall_time_s: journal["wall_time_s"].as_f64().unwrap_or(0.0),
+        discarded: None,
+    })
 }
 
-/// The indices whose status is `failed` in a results file.
-fn failed_indices(path: &Path) -> Result<Vec<u64>, Failure> {
+/// The failed rows of a results file.
+fn failed_rows(path: &Path) -> Result<FailedRows, Failure> {
     let file = std::fs::File::open(path)
         .map_err(|e| Failure::failed(format!("cannot read {}: {e}", path.display())))?;
     let mut reader = csv::Reader::from_reader(std::io::BufReader::new(file));
@@ -227,11 +313,14 @@ fn failed_indices(path: &Path) -> Result<Vec<u64>, Failure> {
         .iter()
         .position(|h| h == "status")
         .unwrap_or(0);
-    let mut failed = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(|e| Failure::failed(e.to_string()))?;
+    let mut failed = FailedRows::default();
+    let mut record = csv::StringRecord::new();
+    while reader
+        .read_record(&mut record)
+        .map_err(|e| Failure::failed(e.to_string()))?
+    {
         if record.get(status) == Some("failed") {
-            failed.push(record.get(0).and_then(|i| i.parse().ok()).unwrap_or(0));
+            failed.add(record.get(0).and_then(|i| i.parse().ok()).unwrap_or(0));
         }
     }
     Ok(failed)
@@ -287,145 +376,4 @@ impl Progress {
             bar.finish_and_clear();
         }
     }
-}
-
-/// `touchdown merge OUT DIR...`: the shards of one study into the results one run writes.
-pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), Failure> {
-    if dirs.is_empty() {
-        return Err(Failure::input("merge needs the shards' folders"));
-    }
-    let mut hash: Option<String> = None;
-    let mut points = 0_u64;
-    let mut spec = serde_json::Value::Null;
-    let mut rows: Vec<(u64, String)> = Vec::new();
-    let mut header_line: Option<String> = None;
-    for dir in dirs {
-        let summary: serde_json::Value = std::fs::read_to_string(dir.join("study.json"))
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok())
-            .ok_or_else(|| {
-                Failure::input(format!(
-                    "{}: no study.json of a finished shard",
-                    dir.display()
-                ))
-            })?;
-        let h = summary["hash"].as_str().unwrap_or_default().to_string();
-        match &hash {
-            None => {
-                hash = Some(h);
-                points = summary["points"].as_u64().unwrap_or(0);
-                spec = summary["study"].clone();
-            }
-            Some(first) if *first != h => {
-                return Err(Failure::input(format!(
-                    "{} is a shard of another study (hash {h}, not {first})",
-                    dir.display()
-                )));
-            }
-            Some(_) => {}
-        }
-        let file = std::fs::File::open(dir.join("results.csv"))
-            .map_err(|e| Failure::input(format!("{}: {e}", dir.join("results.csv").display())))?;
-        let mut lines = std::io::BufReader::new(file).lines();
-        let head = lines
-            .next()
-            .transpose()
-            .map_err(|e| Failure::input(e.to_string()))?
-            .unwrap_or_default();
-        match &header_line {
-            None => header_line = Some(head),
-            Some(h) if *h != head => {
-                return Err(Failure::input(format!(
-                    "{}: its columns differ from the first shard's",
-                    dir.display()
-                )));
-            }
-            Some(_) => {}
-        }
-        for line in lines {
-            let line = line.map_err(|e| Failure::input(e.to_string()))?;
-            let index = line
-                .split(',')
-                .next()
-                .and_then(|i| i.parse::<u64>().ok())
-                .ok_or_else(|| {
-                    Failure::input(format!("{}: a row without an index", dir.display()))
-                })?;
-            rows.push((index, line));
-        }
-    }
-    rows.sort_by_key(|(i, _)| *i);
-    let mut missing = Vec::new();
-    let mut duplicated = Vec::new();
-    let mut expected = 0_u64;
-    for (i, _) in &rows {
-        if *i < expected {
-            duplicated.push(*i);
-            continue;
-        }
-        missing.extend(expected..(*i).min(points));
-        expected = i + 1;
-    }
-    missing.extend(expected..points);
-    if let Some(i) = rows.iter().map(|(i, _)| *i).find(|&i| i >= points) {
-        return Err(Failure::input(format!(
-            "index {i} is beyond the study's {points} points"
-        )));
-    }
-    if !missing.is_empty() || !duplicated.is_empty() {
-        let list = |v: &[u64]| {
-            let shown: Vec<String> = v.iter().take(20).map(ToString::to_string).collect();
-            let more = if v.len() > 20 {
-                format!(" and {} more", v.len() - 20)
-            } else {
-                String::new()
-            };
-            format!("{}{more}", shown.join(", "))
-        };
-        let mut parts = Vec::new();
-        if !missing.is_empty() {
-            parts.push(format!("missing indices: {}", list(&missing)));
-        }
-        if !duplicated.is_empty() {
-            parts.push(format!("indices in two shards: {}", list(&duplicated)));
-        }
-        return Err(Failure::input(format!(
-            "the shards do not cover the study once: {}",
-            parts.join("; ")
-        )));
-    }
-    let output = Output::open(out)?;
-    let mut file = output.create("results.csv")?;
-    let mut failed = Vec::new();
-    let write =
-        |file: &mut crate::output::StagedFile, text: &str| file.writer().write_all(text.as_bytes());
-    write(&mut file, &(header_line.unwrap_or_default() + "\n"))
-        .map_err(|e| output.write_error("results.csv", &e))?;
-    for (i, line) in &rows {
-        if line.contains(",failed,") {
-            failed.push(*i);
-        }
-        write(&mut file, &format!("{line}\n"))
-            .map_err(|e| output.write_error("results.csv", &e))?;
-    }
-    output.finish(file)?;
-    let summary = json!({
-        "study": spec,
-        "hash": hash,
-        "points": points,
-        "shard": null,
-        "rows": points,
-        "failed": failed.len(),
-        "failed_indices": failed,
-        "merged_from": dirs.iter().map(|d| d.display().to_string()).collect::<Vec<_>>(),
-        "version": env!("CARGO_PKG_VERSION"),
-    });
-    output.write("study.json", pretty(&summary)?.as_bytes())?;
-    output.commit()?;
-    print(&format!(
-        "touchdown merge: {points} landings from {} shards, {} failed; wrote {}\n",
-        dirs.len(),
-        failed.len(),
-        out.display()
-    ))
 }

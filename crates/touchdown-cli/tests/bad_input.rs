@@ -314,6 +314,21 @@ fn an_output_folder_that_cannot_be_made_is_refused() {
         std::fs::read_to_string(mine.join("thesis.tex")).unwrap(),
         "precious"
     );
+    // Nor is a file, and a refused target leaves no lock file beside it.
+    let afile = dir.join("afile");
+    std::fs::write(&afile, "x").unwrap();
+    let o = touchdown(&["run", "--out", s(&afile)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        String::from_utf8_lossy(&o.stderr),
+        format!(
+            "touchdown: --out {} is not a folder; choose a new or empty folder\n",
+            afile.display()
+        )
+    );
+    for name in [".mine.lock", ".afile.lock"] {
+        assert!(!dir.join(name).exists(), "{name} left behind");
+    }
     // A bad argument is clap's usage error, also status 2.
     assert_eq!(touchdown(&["run", "--bogus"]).status.code(), Some(2));
     let _ = std::fs::remove_dir_all(dir);

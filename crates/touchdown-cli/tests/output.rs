@@ -206,7 +206,7 @@ fn a_kill_while_writing_leaves_the_old_or_the_new_results_whole() {
 }
 
 #[test]
-fn a_closed_stdout_ends_quietly_and_a_full_one_is_an_error() {
+fn a_closed_stdout_ends_quietly_and_a_full_or_read_only_one_is_an_error() {
     let dir = scratch("stdout");
     for args in [vec!["scenario"], vec!["run", "--out", s(&dir.join("o"))]] {
         let mut child = Command::new(EXE)
@@ -230,6 +230,18 @@ fn a_closed_stdout_ends_quietly_and_a_full_one_is_an_error() {
         assert_eq!(
             String::from_utf8_lossy(&o.stderr),
             "touchdown: cannot write to stdout: No space left on device (os error 28)\n"
+        );
+        // `touchdown scenario 1</dev/null`: a stdout open for reading takes nothing.
+        let read_only = std::fs::File::open("/dev/null").unwrap();
+        let o = Command::new(EXE)
+            .args(&args)
+            .stdout(read_only)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(1), "{args:?}");
+        assert_eq!(
+            String::from_utf8_lossy(&o.stderr),
+            "touchdown: cannot write to stdout: it is open for reading only\n"
         );
     }
     // The run's files were written before its table was printed.

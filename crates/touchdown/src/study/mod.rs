@@ -5,13 +5,17 @@
 
 use std::path::{Path, PathBuf};
 
-use rand::SeedableRng;
-use rand::seq::SliceRandom;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use crate::scenario::{DEFAULT_SCENARIO, Override, from_toml, read};
 use crate::{Error, Scenario, Simulation};
+
+mod points;
+mod slurm;
+
+pub use points::Points;
+pub use slurm::SlurmSpec;
 
 /// The most landings one study may ask for.
 pub const MAX_POINTS: u64 = 100_000_000;
@@ -84,6 +88,10 @@ pub struct StudySpec {
     /// The axes, one `[[axis]]` each.
     #[serde(rename = "axis")]
     pub axes: Vec<Axis>,
+    /// The resources of its Slurm jobs (`sweep --slurm`); not part of what the study computes,
+    /// so not of its hash.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slurm: Option<SlurmSpec>,
 }
 
 /// A study ready to run: its spec, the base scenario's text, and every axis's values.
@@ -95,10 +103,8 @@ pub struct Study {
     base_text: String,
     /// The base scenario as a table, for overrides.
     base: toml::Table,
-    /// Each axis's values (latin-hypercube: its strata's points, in their drawn order).
-    values: Vec<Vec<f64>>,
-    /// The number of points.
-    points: u64,
+    /// Its points, each computed from its index.
+    points: Points,
     /// SHA-256 of the study and of the base scenario, in hex.
     hash: String,
     /// Whether the base gear models spin-up (its rows then hold its metrics too).
@@ -166,71 +172,22 @@ impl Study {
             .spin_up
             .is_some();
         let base: toml::Table = from_toml(&base_text)?;
-        if spec.axes.is_empty() {
-            return Err(bad("axis", "a study needs at least one [[axis]]"));
+        let points = Points::new(&spec)?;
+        if let Some(slurm) = &spec.slurm {
+            slurm.check()?;
         }
-        let lhs = spec.sampling == Sampling::LatinHypercube;
-        let count = match (lhs, spec.count, spec.seed) {
-            (true, Some(n), Some(_)) if (1..=MAX_POINTS).contains(&n) => Some(n),
-            (true, Some(n), Some(_)) => {
-                return Err(bad("count", format!("{n} is outside 1..={MAX_POINTS}")));
-            }
-            (true, _, _) => return Err(bad("sampling", "latin-hypercube needs count and seed")),
-            (false, None, None) => None,
-            (false, ..) => return Err(bad("count", "count and seed go with latin-hypercube")),
-        };
-        let mut values = Vec::new();
-        for (i, axis) in spec.axes.iter().enumerate() {
-            let key = format!("axis[{i}]");
-            format!("{}=0", axis.key).parse::<Override>().map_err(|_| {
-                bad(
-                    format!("{key}.key"),
-                    format!("{:?} is not a dotted key", axis.key),
-                )
-            })?;
-            if spec.axes[..i].iter().any(|a| a.key == axis.key) {
-                return Err(bad(
-                    format!("{key}.key"),
-                    format!("{} is on two axes", axis.key),
-                ));
-            }
-            values.push(axis_values(axis, &key, count)?);
-        }
-        let points = match spec.sampling {
-            Sampling::Grid => values
-                .iter()
-                .try_fold(1_u64, |n, v| n.checked_mul(v.len() as u64))
-                .filter(|&n| n <= MAX_POINTS)
-                .ok_or_else(|| bad("axis", format!("more than {MAX_POINTS} points")))?,
-            Sampling::Zip => {
-                let n = values[0].len();
-                if let Some(i) = values.iter().position(|v| v.len() != n) {
-                    return Err(bad(
-                        format!("axis[{i}]"),
-                        format!(
-                            "{} values beside {n}: zip takes axes of one length",
-                            values[i].len()
-                        ),
-                    ));
-                }
-                n as u64
-            }
-            Sampling::LatinHypercube => {
-                let n = count.unwrap_or(1);
-                let seed = spec.seed.unwrap_or(0);
-                for (i, v) in values.iter_mut().enumerate() {
-                    // A stream of its own per axis: adding an axis does not reorder the others.
-                    let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(
-                        seed ^ (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15),
-                    );
-                    v.shuffle(&mut rng);
-                }
-                n
-            }
-        };
         let hash = {
             let mut h = Sha256::new();
-            h.update(toml::to_string(&spec).unwrap_or_default().as_bytes());
+            let computed = StudySpec {
+                slurm: None,
+                ..spec.clone()
+            };
+            h.update(toml::to_string(&computed).unwrap_or_default().as_bytes());
+            if spec.sampling == Sampling::LatinHypercube {
+                // Its strata are ordered by a keyed permutation: a study written with the
+                // earlier stored shuffle is another study, and is not resumed into this one.
+                h.update(b"\0strata permuted by a Feistel network");
+            }
             h.update([0]);
             h.update(base_text.as_bytes());
             h.finalize().iter().map(|b| format!("{b:02x}")).collect()
@@ -239,7 +196,6 @@ impl Study {
             spec,
             base_text,
             base,
-            values,
             points,
             hash,
             spin_up,
@@ -277,12 +233,12 @@ impl Study {
 
     /// The number of landings.
     pub fn len(&self) -> u64 {
-        self.points
+        self.points.len()
     }
 
     /// Whether the study has no landing (never: an axis has a value at least).
     pub fn is_empty(&self) -> bool {
-        self.points == 0
+        self.points.len() == 0
     }
 
     /// SHA-256 of the study and its base scenario, in hex: shards of one study share it.
@@ -307,7 +263,7 @@ impl Study {
         if k >= n {
             return Err(bad("shard", format!("{k}/{n}: give K/N with 0 <= K < N")));
         }
-        let at = |i: u64| ((self.points as u128 * i as u128) / n as u128) as u64;
+        let at = |i: u64| ((self.points.len() as u128 * i as u128) / n as u128) as u64;
         Ok(at(k)..at(k + 1))
     }
 
@@ -318,23 +274,7 @@ impl Study {
 
     /// The axis values of point `index` (< [`Study::len`]).
     pub fn point(&self, index: u64) -> Vec<f64> {
-        match self.spec.sampling {
-            Sampling::Grid => {
-                let mut rest = index;
-                let mut out = vec![0.0; self.values.len()];
-                for (slot, v) in out.iter_mut().zip(&self.values).rev() {
-                    let n = v.len() as u64;
-                    *slot = v[(rest % n) as usize];
-                    rest /= n;
-                }
-                out
-            }
-            Sampling::Zip | Sampling::LatinHypercube => self
-                .values
-                .iter()
-                .map(|v| v[(index as usize).min(v.len() - 1)])
-                .collect(),
-        }
+        self.points.point(index)
     }
 
     /// The scenario of point `index`: the base with each axis's key set. Its values are
@@ -349,77 +289,6 @@ impl Study {
     /// located, not read off samples, so they are the same as with any history.
     pub fn run(&self, index: u64) -> Result<Simulation, Error> {
         crate::simulate_metrics(self.scenario(index)?)
-    }
-}
-
-/// An axis's values: listed, or `count` from start to stop (for latin-hypercube, one point in
-/// each of `lhs_count` strata).
-fn axis_values(axis: &Axis, key: &str, lhs_count: Option<u64>) -> Result<Vec<f64>, Error> {
-    let finite = |name: &str, v: f64| {
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(bad(
-                format!("{key}.{name}"),
-                format!("{v} is not a finite number"),
-            ))
-        }
-    };
-    if let Some(values) = &axis.values {
-        if axis.start.is_some() || axis.stop.is_some() || axis.count.is_some() {
-            return Err(bad(key, "give values, or start, stop and count, not both"));
-        }
-        if axis.scale.is_some() {
-            return Err(bad(
-                format!("{key}.scale"),
-                "listed values are taken as given: scale goes with start and stop",
-            ));
-        }
-        if lhs_count.is_some() {
-            return Err(bad(
-                format!("{key}.values"),
-                "latin-hypercube samples ranges: give start and stop",
-            ));
-        }
-        if values.is_empty() {
-            return Err(bad(format!("{key}.values"), "an axis needs a value"));
-        }
-        for &v in values {
-            finite("values", v)?;
-        }
-        return Ok(values.clone());
-    }
-    let (Some(start), Some(stop)) = (axis.start, axis.stop) else {
-        return Err(bad(key, "give values, or start and stop"));
-    };
-    let (start, stop) = (finite("start", start)?, finite("stop", stop)?);
-    let scale = axis.scale.unwrap_or_default();
-    if scale == Scale::Log && !(start > 0.0 && stop > 0.0) {
-        return Err(bad(
-            format!("{key}.scale"),
-            "a log axis needs positive ends",
-        ));
-    }
-    let at = |u: f64| match scale {
-        Scale::Linear => start + (stop - start) * u,
-        Scale::Log => (start.ln() + (stop.ln() - start.ln()) * u).exp(),
-    };
-    match (lhs_count, axis.count) {
-        (Some(_), Some(_)) => Err(bad(
-            format!("{key}.count"),
-            "the study's count sets a latin-hypercube axis",
-        )),
-        (Some(n), None) => Ok((0..n).map(|i| at((i as f64 + 0.5) / n as f64)).collect()),
-        (None, None) => Err(bad(format!("{key}.count"), "start and stop need a count")),
-        (None, Some(0)) => Err(bad(format!("{key}.count"), "0 values: give 1 or more")),
-        (None, Some(1)) => Ok(vec![start]),
-        (None, Some(n)) if n <= MAX_POINTS => {
-            Ok((0..n).map(|i| at(i as f64 / (n - 1) as f64)).collect())
-        }
-        (None, Some(n)) => Err(bad(
-            format!("{key}.count"),
-            format!("{n} values is too many"),
-        )),
     }
 }
 

@@ -1,0 +1,406 @@
+//! `touchdown merge OUT DIR...`: the shards of one study into the results one unsharded
+//! `sweep` writes. The shards stream through in index order, each row checked against the
+//! study (its fields, its numbers, its point, its status), so memory does not grow with the
+//! study and a damaged shard is named by file and line before anything replaces OUT.
+
+use std::io::{BufRead, Read, Write};
+use std::path::{Path, PathBuf};
+
+use serde_json::json;
+use touchdown::report::{FLAG_COLUMNS, METRIC_COLUMNS, SPIN_UP_COLUMNS};
+use touchdown::study::{Points, StudySpec};
+
+use crate::output::{Output, StagedFile};
+use crate::sweep::{FailedRows, finish_summary};
+use crate::{Failure, pretty, print};
+
+/// The longest row a results file holds (an error message is one line of a few kB).
+const MOST_ROW_BYTES: usize = 1 << 20;
+/// The indices listed when some are missing or repeated; the rest are counted.
+const LISTED: usize = 20;
+
+/// A shard as its `study.json` describes it.
+struct Shard {
+    dir: PathBuf,
+    summary: serde_json::Value,
+    first: u64,
+}
+
+fn read_shard(dir: &Path) -> Result<Shard, Failure> {
+    let summary: serde_json::Value = std::fs::read_to_string(dir.join("study.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok())
+        .ok_or_else(|| {
+            Failure::input(format!(
+                "{}: no study.json of a finished shard",
+                dir.display()
+            ))
+        })?;
+    let first = summary["shard"]["first"].as_u64().unwrap_or(0);
+    Ok(Shard {
+        dir: dir.to_path_buf(),
+        summary,
+        first,
+    })
+}
+
+/// What a row's columns hold.
+#[derive(Clone, Copy, PartialEq)]
+enum Column {
+    Index,
+    Axis(usize),
+    Number,
+    Flag,
+    Status,
+    Error,
+}
+
+/// The columns of a header, refused unless it is a results file of these axes.
+fn columns(header: &str, keys: &[&str]) -> Result<Vec<Column>, String> {
+    let names: Vec<&str> = header.split(',').collect();
+    let n = names.len();
+    let fixed = n >= keys.len() + 3
+        && names[0] == "index"
+        && names[1..=keys.len()] == *keys
+        && names[n - 2..] == ["status", "error"];
+    if !fixed {
+        return Err(format!(
+            "the header is not index, the study's axes ({}), its metrics, status, error",
+            keys.join(", ")
+        ));
+    }
+    let mut out = vec![Column::Index];
+    out.extend((0..keys.len()).map(Column::Axis));
+    for name in &names[keys.len() + 1..n - 2] {
+        if FLAG_COLUMNS.contains(name) {
+            out.push(Column::Flag);
+        } else if METRIC_COLUMNS.contains(name) || SPIN_UP_COLUMNS.contains(name) {
+            out.push(Column::Number);
+        } else {
+            return Err(format!("{name:?} is not a metric of touchdown's"));
+        }
+    }
+    out.extend([Column::Status, Column::Error]);
+    Ok(out)
+}
+
+/// The fields of a row: split at commas outside quotes; a quoted field's doubled quotes are
+/// one.
+fn fields(line: &str) -> Result<Vec<String>, String> {
+    let mut out = Vec::new();
+    let mut rest = line;
+    loop {
+        if let Some(quoted) = rest.strip_prefix('"') {
+            let mut value = String::new();
+            let mut chars = quoted.char_indices();
+            let end = loop {
+                match chars.next() {
+                    None => return Err("a quoted field has no closing quote".into()),
+                    Some((i, '"')) if quoted[i + 1..].starts_with('"') => {
+                        value.push('"');
+                        chars.next();
+                    }
+                    Some((i, '"')) => break i + 1,
+                    Some((_, c)) => value.push(c),
+                }
+            };
+            out.push(value);
+            rest = &quoted[end..];
+            match rest.strip_prefix(',') {
+                Some(r) => rest = r,
+                None if rest.is_empty() => return Ok(out),
+                None => return Err("text follows a quoted field's closing quote".into()),
+            }
+        } else {
+            match rest.split_once(',') {
+                Some((field, r)) => {
+                    out.push(field.to_string());
+                    rest = r;
+                }
+                None => {
+                    out.push(rest.to_string());
+                    return Ok(out);
+                }
+            }
+        }
+    }
+}
+
+/// A checked row: its index and whether its landing failed.
+struct Row {
+    index: u64,
+    failed: bool,
+}
+
+/// Check one row against the study; the message says what is wrong.
+fn check_row(
+    line: &str,
+    columns: &[Column],
+    keys: &[&str],
+    points: &Points,
+) -> Result<Row, String> {
+    let cells = fields(line)?;
+    if cells.len() != columns.len() {
+        return Err(format!(
+            "{} fields, the header has {}",
+            cells.len(),
+            columns.len()
+        ));
+    }
+    let index: u64 = cells[0]
+        .parse()
+        .map_err(|_| format!("index {:?} is not a whole number", cells[0]))?;
+    if index >= points.len() {
+        return Err(format!(
+            "index {index} is beyond the study's {} points",
+            points.len()
+        ));
+    }
+    let point = points.point(index);
+    let status = &cells[columns.len() - 2];
+    let failed = match status.as_str() {
+        "ok" => false,
+        "failed" => true,
+        other => return Err(format!("status {other:?} is neither ok nor failed")),
+    };
+    for (cell, column) in cells.iter().zip(columns) {
+        match *column {
+            Column::Axis(j) => {
+                let value: f64 = cell
+                    .parse()
+                    .map_err(|_| format!("{}: {cell:?} is not a number", keys[j]))?;
+                // Written as the shortest text that reads back to the same bits.
+                if value.to_bits() != point[j].to_bits() {
+                    return Err(format!(
+                        "{}: {cell} is not the study's value {:?} at index {index}",
+                        keys[j], point[j]
+                    ));
+                }
+            }
+            Column::Number | Column::Flag if failed && !cell.is_empty() => {
+                return Err(format!(
+                    "a failed landing with the metric {cell:?}: status and metrics disagree"
+                ));
+            }
+            Column::Number if !cell.is_empty() && cell.parse::<f64>().is_err() => {
+                return Err(format!("{cell:?} is not a number"));
+            }
+            Column::Flag if !failed && cell != "true" && cell != "false" => {
+                return Err(format!("{cell:?} is not true or false"));
+            }
+            Column::Error if failed == cell.is_empty() => {
+                return Err(if failed {
+                    "a failed landing without an error: status and error disagree".into()
+                } else {
+                    format!("an ok landing with the error {cell:?}: status and error disagree")
+                });
+            }
+            _ => {}
+        }
+    }
+    Ok(Row { index, failed })
+}
+
+/// The next line of `reader` into `buf`, without its newline: `None` at the end. A line
+/// longer than [`MOST_ROW_BYTES`], cut short (no newline), or not UTF-8 is refused.
+fn next_line<'b>(
+    reader: &mut impl BufRead,
+    buf: &'b mut Vec<u8>,
+) -> Result<Option<&'b str>, String> {
+    buf.clear();
+    let limit = MOST_ROW_BYTES as u64 + 1;
+    Read::take(&mut *reader, limit)
+        .read_until(b'\n', buf)
+        .map_err(|e| e.to_string())?;
+    if buf.is_empty() {
+        return Ok(None);
+    }
+    if buf.last() != Some(&b'\n') {
+        return Err(if buf.len() > MOST_ROW_BYTES {
+            format!("a line longer than {MOST_ROW_BYTES} bytes: not a row of touchdown's")
+        } else {
+            "the last row is cut short (no end of line)".into()
+        });
+    }
+    buf.pop();
+    std::str::from_utf8(buf)
+        .map(Some)
+        .map_err(|e| format!("not UTF-8 (byte {} of the line)", e.valid_up_to() + 1))
+}
+
+/// Indices missing or repeated: the first [`LISTED`] and a count.
+#[derive(Default)]
+struct Listed {
+    shown: Vec<u64>,
+    count: u64,
+}
+
+impl Listed {
+    fn add(&mut self, range: std::ops::Range<u64>) {
+        for i in range.clone().take(LISTED.saturating_sub(self.shown.len())) {
+            self.shown.push(i);
+        }
+        self.count += range.end - range.start;
+    }
+
+    fn text(&self) -> String {
+        let shown: Vec<String> = self.shown.iter().map(ToString::to_string).collect();
+        let more = self.count - self.shown.len() as u64;
+        if more > 0 {
+            format!("{} and {more} more", shown.join(", "))
+        } else {
+            shown.join(", ")
+        }
+    }
+}
+
+/// `touchdown merge OUT DIR...`: exit as `sweep` would have (1 when a landing failed).
+pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), Failure> {
+    if dirs.is_empty() {
+        return Err(Failure::input("merge needs the shards' folders"));
+    }
+    let mut shards = dirs
+        .iter()
+        .map(|d| read_shard(d))
+        .collect::<Result<Vec<_>, _>>()?;
+    let hash = shards[0].summary["hash"]
+        .as_str()
+        .unwrap_or_default()
+        .to_string();
+    for shard in &shards[1..] {
+        let h = shard.summary["hash"].as_str().unwrap_or_default();
+        if h != hash {
+            return Err(Failure::input(format!(
+                "{} is a shard of another study (hash {h}, not {hash})",
+                shard.dir.display()
+            )));
+        }
+    }
+    let spec_value = shards[0].summary["study"].clone();
+    let spec: StudySpec = serde_json::from_value(spec_value.clone()).map_err(|e| {
+        Failure::input(format!(
+            "{}: its study.json holds no study: {e}",
+            shards[0].dir.display()
+        ))
+    })?;
+    let points = Points::new(&spec)?;
+    let keys: Vec<&str> = spec.axes.iter().map(|a| a.key.as_str()).collect();
+    shards.sort_by_key(|s| s.first);
+
+    let output = Output::open(out)?;
+    let mut file = output.create("results.csv")?;
+    let mut header: Option<(String, Vec<Column>)> = None;
+    let mut failed = FailedRows::default();
+    let (mut missing, mut repeated) = (Listed::default(), Listed::default());
+    let mut expected = 0_u64;
+    let mut buf = Vec::new();
+    for shard in &shards {
+        let path = shard.dir.join("results.csv");
+        let at =
+            |line: u64, what: String| Failure::input(format!("{}:{line}: {what}", path.display()));
+        let reader = std::fs::File::open(&path)
+            .map_err(|e| Failure::input(format!("{}: {e}", path.display())))?;
+        let mut reader = std::io::BufReader::new(reader);
+        let head = next_line(&mut reader, &mut buf)
+            .map_err(|e| at(1, e))?
+            .ok_or_else(|| at(1, "an empty file: no header".into()))?
+            .to_string();
+        let columns = match &header {
+            None => {
+                let columns = columns(&head, &keys).map_err(|e| at(1, e))?;
+                write(&output, &mut file, &head)?;
+                header = Some((head, columns.clone()));
+                columns
+            }
+            Some((first, _)) if *first != head => {
+                return Err(at(1, "its columns differ from the first shard's".into()));
+            }
+            Some((_, columns)) => columns.clone(),
+        };
+        let mut line_number = 1;
+        while let Some(line) =
+            next_line(&mut reader, &mut buf).map_err(|e| at(line_number + 1, e))?
+        {
+            line_number += 1;
+            let row = check_row(line, &columns, &keys, &points).map_err(|e| at(line_number, e))?;
+            if row.index < expected {
+                repeated.add(row.index..row.index + 1);
+                continue;
+            }
+            missing.add(expected..row.index);
+            expected = row.index + 1;
+            if row.failed {
+                failed.add(row.index);
+            }
+            write(&output, &mut file, line)?;
+        }
+    }
+    missing.add(expected..points.len());
+    if missing.count > 0 || repeated.count > 0 {
+        let mut parts = Vec::new();
+        if missing.count > 0 {
+            parts.push(format!("missing indices: {}", missing.text()));
+        }
+        if repeated.count > 0 {
+            parts.push(format!("indices in two shards: {}", repeated.text()));
+        }
+        return Err(Failure::input(format!(
+            "the shards do not cover the study once: {}",
+            parts.join("; ")
+        )));
+    }
+    output.finish(file)?;
+    let wall: f64 = shards
+        .iter()
+        .filter_map(|s| s.summary["wall_time_s"].as_f64())
+        .sum();
+    let summary = json!({
+        "study": spec_value,
+        "hash": hash,
+        "points": points.len(),
+        "shard": null,
+        "rows": points.len(),
+        "failed": failed.count,
+        "failed_indices": failed.shown,
+        "shards_wall_time_s": wall,
+        "merged_from": dirs.iter().map(|d| d.display().to_string()).collect::<Vec<_>>(),
+        "version": env!("CARGO_PKG_VERSION"),
+    });
+    output.write("study.json", pretty(&summary)?.as_bytes())?;
+    let plots = crate::study_plots::plots(&spec, &output.staging().join("results.csv"))?;
+    for (name, svg) in &plots {
+        output.write(name, svg.as_bytes())?;
+    }
+    output.commit()?;
+    print(&format!(
+        "touchdown merge: {} landings from {} shards, {} failed; wrote {}\n",
+        points.len(),
+        dirs.len(),
+        failed.count,
+        out.display()
+    ))?;
+    finish_summary(failed.count)
+}
+
+fn write(output: &Output, file: &mut StagedFile, line: &str) -> Result<(), Failure> {
+    let w = file.writer();
+    w.write_all(line.as_bytes())
+        .and_then(|()| w.write_all(b"\n"))
+        .map_err(|e| output.write_error("results.csv", &e).into())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fields_split_outside_quotes_and_undouble_them() {
+        assert_eq!(fields("1,2.5,,ok,").unwrap(), ["1", "2.5", "", "ok", ""]);
+        assert_eq!(
+            fields("1,failed,\"a, \"\"b\"\"\"").unwrap(),
+            ["1", "failed", "a, \"b\""]
+        );
+        assert!(fields("1,\"open").is_err());
+        assert!(fields("1,\"a\"b").is_err());
+    }
+}
