@@ -215,3 +215,69 @@ fn the_force_target_law_does_not_add_load() {
         assert!(!target.bottomed, "{name}");
     }
 }
+
+/// The gas figures against their closed forms, on gears whose static stroke is inside the
+/// stroke, zero (the seed's preload carries its weight) and at the bottom (a gas too soft).
+#[test]
+fn the_gas_figures_are_their_closed_forms_on_every_gear() {
+    let mut soft = three_tonne();
+    soft.gas.pressure = 2.0e5;
+    for (name, scenario) in [
+        ("ten-tonne", ten_tonne()),
+        ("three-tonne", three_tonne()),
+        ("seed", Scenario::default()),
+        ("soft", soft),
+    ] {
+        let g = &scenario.gas;
+        let weight = scenario.aircraft.upper_mass * scenario.aircraft.gravity;
+        let force = |s: f64| {
+            g.area * g.pressure * (g.volume / (g.volume - g.area * s)).powf(g.polytropic_index)
+        };
+        let run = touchdown::simulate(&scenario).unwrap();
+        let m = &run.metrics;
+        // V0 / (V0 - A S), and p0 (V0 / V(s_max))^n.
+        let ratio = g.volume / (g.volume - g.area * g.stroke);
+        assert!(
+            (m.compression_ratio.unwrap() / ratio - 1.0).abs() < 1e-14,
+            "{name}"
+        );
+        let p_max = force(m.stroke_max) / g.area;
+        assert!(
+            (m.gas_pressure_max.unwrap() / p_max - 1.0).abs() < 1e-12,
+            "{name}"
+        );
+        // The history's gas pressure is the gas force over the area, and peaks at the summary's.
+        let peak = run
+            .samples
+            .iter()
+            .map(|s| run.gas_pressure(s))
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!(
+            (peak / m.gas_pressure_max.unwrap() - 1.0).abs() < 1e-12,
+            "{name}: {peak}"
+        );
+        // s = (V0 / A) (1 - (p0 A / W)^(1/n)), within [0, S].
+        let closed = (g.volume / g.area
+            * (1.0 - (g.pressure * g.area / weight).powf(1.0 / g.polytropic_index)))
+        .clamp(0.0, g.stroke);
+        assert!(
+            (m.static_stroke - closed).abs() < 1e-12,
+            "{name}: {} against {closed}",
+            m.static_stroke
+        );
+        match name {
+            "seed" => assert_eq!(m.static_stroke, 0.0),
+            "soft" => assert_eq!(m.static_stroke, g.stroke),
+            _ => {
+                assert!(
+                    m.static_stroke > 0.0 && m.static_stroke < g.stroke,
+                    "{name}"
+                );
+                assert!(
+                    (force(m.static_stroke) / weight - 1.0).abs() < 1e-12,
+                    "{name}"
+                );
+            }
+        }
+    }
+}

@@ -240,3 +240,38 @@ pub fn spin_up_plots(
         )?,
     ])
 }
+
+/// The load-stroke diagram of gears of different sizes on one chart: each run's strut load
+/// factor `F_s / (m_u g)` against its stroke over its total stroke. `runs` are `(label, run,
+/// total stroke [m], sprung weight m_u g [N])`.
+pub fn normalised_load_stroke(
+    name: &str,
+    runs: &[(&str, &Simulation, f64, f64)],
+) -> Result<(String, String), Failure> {
+    let file = "load-stroke-normalised.svg";
+    let curves = runs
+        .iter()
+        .enumerate()
+        .map(|(i, &(label, run, stroke, weight))| Curve {
+            label: curve_label("F_s / m_u g", label),
+            points: run
+                .samples
+                .iter()
+                .map(|s| (s.stroke / stroke, s.strut_force / weight))
+                .collect(),
+            run: i,
+            style: 0,
+            markers: Vec::new(),
+        })
+        .collect();
+    let chart = Chart {
+        title: format!("{name}: load-stroke diagram, normalised"),
+        x_label: "stroke / total stroke [-]",
+        y_label: "strut load factor F_s / (m_u g) [-]",
+        curves,
+        events: false,
+    };
+    render(&chart)
+        .map(|svg| (file.to_string(), svg))
+        .map_err(|e| Failure::failed(format!("plot {file}: {e}")))
+}

@@ -13,6 +13,7 @@ mod correlate;
 mod merge;
 mod output;
 mod plot;
+mod raster;
 mod report;
 mod slurm;
 mod study_plots;
@@ -69,6 +70,10 @@ enum Command {
         /// Repeat for several. With one scenario only.
         #[arg(long = "control", value_name = "KEYS")]
         controls: Vec<String>,
+        /// Also plot each run's strut load factor F_s / (m_u g) against its stroke over its
+        /// total stroke (load-stroke-normalised.svg): gears of different sizes on one chart.
+        #[arg(long)]
+        normalised: bool,
     },
     /// Run a design study: every landing of STUDY.toml's axes, in parallel, into results.csv
     /// (one row per landing, in index order), study.json and plots.
@@ -217,7 +222,8 @@ fn main() -> ExitCode {
             scenarios,
             common,
             controls,
-        } => compare(&scenarios, &common, &controls),
+            normalised,
+        } => compare(&scenarios, &common, &controls, normalised),
         Command::Sweep {
             study,
             common,
@@ -364,7 +370,13 @@ fn run(path: Option<&Path>, common: &Common) -> Result<(), Failure> {
     ];
     let mut rows: Vec<Vec<String>> = report::metric_rows(&sim.metrics)
         .into_iter()
-        .map(|(_, label, unit, v)| vec![label.to_string(), report::figure(v), unit.to_string()])
+        .map(|(_, label, unit, v)| {
+            vec![
+                label.to_string(),
+                report::table_figure(v, unit),
+                report::table_unit(unit).0.to_string(),
+            ]
+        })
         .collect();
     rows.push(stop_row("bottomed", sim.metrics.bottomed));
     rows.push(stop_row("topped out", sim.metrics.topped_out));
@@ -390,10 +402,16 @@ fn warn(lines: &str) {
     let _ = std::io::stderr().write_all(lines.as_bytes());
 }
 
-fn compare(paths: &[PathBuf], common: &Common, controls: &[String]) -> Result<(), Failure> {
+fn compare(
+    paths: &[PathBuf],
+    common: &Common,
+    controls: &[String],
+    normalised: bool,
+) -> Result<(), Failure> {
     let out = common.out.as_path();
     let overrides = common.overrides()?;
-    let (name, variants, labels) = if paths.len() >= 2 {
+    let designs_compared = paths.len() >= 2;
+    let (name, variants, labels) = if designs_compared {
         if !controls.is_empty() {
             return Err(Failure::input(
                 "--control compares laws on one scenario; give one scenario file, or none",
@@ -432,11 +450,11 @@ fn compare(paths: &[PathBuf], common: &Common, controls: &[String]) -> Result<()
             .map(|r| report::metric_rows(&r.metrics)[i].3)
             .collect();
         let mut row = vec![label.to_string()];
-        row.extend(values.iter().map(|v| report::figure(*v)));
+        row.extend(values.iter().map(|v| report::table_figure(*v, unit)));
         if two_way {
             row.push(percent(report::change(values[0], values[1])));
         }
-        row.push(unit.to_string());
+        row.push(report::table_unit(unit).0.to_string());
         rows.push(row);
     }
     let speeds: Vec<f64> = runs
@@ -469,12 +487,18 @@ fn compare(paths: &[PathBuf], common: &Common, controls: &[String]) -> Result<()
         rows.push(row);
     }
 
+    // Each run's summary names its own scenario: its file when designs are compared.
+    let scenario_name = |i: usize| match paths.get(i) {
+        Some(p) if designs_compared => p.display().to_string(),
+        _ => name.clone(),
+    };
     let entries: Vec<serde_json::Value> = runs
         .iter()
         .zip(&labels)
         .zip(&variants)
-        .map(|((run, label), v)| {
-            let mut summary = report::summary(run, &name, v);
+        .enumerate()
+        .map(|(i, ((run, label), v))| {
+            let mut summary = report::summary(run, &scenario_name(i), v);
             summary["label"] = serde_json::json!(label);
             summary["control"] = serde_json::to_value(v.control).unwrap_or_default();
             summary["actuator"] = serde_json::to_value(v.actuator).unwrap_or_default();
@@ -485,9 +509,13 @@ fn compare(paths: &[PathBuf], common: &Common, controls: &[String]) -> Result<()
         .collect();
     let mut document = serde_json::json!({ "scenario": name, "runs": entries });
     if two_way {
-        document["inactive"] = report::summary(&runs[0], &name, &variants[0]);
-        document["semi_active"] = report::summary(&runs[1], &name, &variants[1]);
+        // The field off against on is the seed's comparison; two designs are their files.
+        if !designs_compared {
+            document["inactive"] = report::summary(&runs[0], &name, &variants[0]);
+            document["semi_active"] = report::summary(&runs[1], &name, &variants[1]);
+        }
         document["change_percent"] = report::changes(base, &runs[1].metrics);
+        document["change_of"] = serde_json::json!(format!("{} against {}", labels[1], labels[0]));
     }
     output.write("compare.json", pretty(&document)?.as_bytes())?;
     let labelled: Vec<(&str, &Simulation)> =
@@ -496,7 +524,19 @@ fn compare(paths: &[PathBuf], common: &Common, controls: &[String]) -> Result<()
         Vec::new()
     } else {
         let scenarios: Vec<&Scenario> = variants.iter().collect();
-        gear_plots(&scenarios, &name, &labelled)?
+        let mut svgs = gear_plots(&scenarios, &name, &labelled)?;
+        if normalised {
+            let sized: Vec<_> = labelled
+                .iter()
+                .zip(&variants)
+                .map(|(&(label, run), v)| {
+                    let weight = v.aircraft.upper_mass * v.aircraft.gravity;
+                    (label, run, v.gas.stroke, weight)
+                })
+                .collect();
+            svgs.push(crate::charts::normalised_load_stroke(&name, &sized)?);
+        }
+        svgs
     };
     for (file, svg) in &plots {
         output.write(file, svg.as_bytes())?;

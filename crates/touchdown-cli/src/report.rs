@@ -31,7 +31,7 @@ pub fn write_history(run: &Simulation, out: impl std::io::Write) -> std::io::Res
     let mut w = csv::Writer::from_writer(out);
     w.write_record(touchdown::report::history_columns(run).iter().map(|c| c.0))?;
     for s in &run.samples {
-        let numbers = touchdown::report::sample_numbers(s);
+        let numbers = touchdown::report::sample_numbers(run, s);
         let drag = touchdown::report::drag_numbers(s);
         for v in numbers.iter().chain(drag.iter().flatten()) {
             w.write_field(format!("{v:e}"))?;
@@ -47,14 +47,33 @@ pub fn write_history(run: &Simulation, out: impl std::io::Write) -> std::io::Res
     w.flush()
 }
 
-/// A number with four significant digits, or a dash.
+/// A number with five significant digits (in exponent form below 1e-3 and from 1e5), or a
+/// dash.
 pub fn figure(value: Option<f64>) -> String {
     match value {
         Some(v) if v != 0.0 && (v.abs() >= 1e5 || v.abs() < 1e-3) => format!("{v:.4e}"),
-        Some(v) if v.abs() >= 1000.0 => format!("{v:.0}"),
-        Some(v) => format!("{v:.5}"),
+        Some(0.0) => "0".to_string(),
+        Some(v) => {
+            let decimals = (4 - v.abs().log10().floor() as i32).clamp(0, 7) as usize;
+            format!("{v:.decimals$}")
+        }
         None => "-".to_string(),
     }
+}
+
+/// The unit a table shows a metric of SI `unit` in, and the factor from SI: forces in kN and
+/// pressures in MPa, the sizes a gear's loads come in (JSON and CSV stay SI).
+pub fn table_unit(unit: &'static str) -> (&'static str, f64) {
+    match unit {
+        "N" => ("kN", 1e-3),
+        "Pa" => ("MPa", 1e-6),
+        other => (other, 1.0),
+    }
+}
+
+/// A metric's value as a table shows it in [`table_unit`].
+pub fn table_figure(value: Option<f64>, unit: &'static str) -> String {
+    figure(value.map(|v| v * table_unit(unit).1))
 }
 
 /// A plain-text table: a header row, then rows; columns padded to fit.

@@ -204,7 +204,9 @@ fn a_bottoming_landing_is_the_loudest_thing_in_every_output() {
     assert!(o.status.success());
     let stdout = String::from_utf8(o.stdout).unwrap();
     assert!(
-        stdout.contains("| bottomed                        |      YES |    - |"),
+        stdout
+            .lines()
+            .any(|l| l.starts_with("| bottomed ") && l.contains("|     YES |    - |")),
         "{stdout}"
     );
     let stderr = String::from_utf8(o.stderr).unwrap();
@@ -291,9 +293,10 @@ fn the_history_names_each_event_once_and_repeats_no_row() {
         .collect();
     assert_eq!(header.iter().collect::<Vec<_>>(), columns);
     let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
+    let event = columns.iter().position(|c| *c == "event").unwrap();
     let events: Vec<String> = rows
         .iter()
-        .map(|r| r[18].to_string())
+        .map(|r| r[event].to_string())
         .filter(|e| !e.is_empty())
         .collect();
     assert_eq!(events, kinds);
@@ -374,18 +377,49 @@ fn compare_takes_several_designs_side_by_side() {
         root.join("reference-orifice.toml"),
     );
     let out = dir.join("cmp");
-    let o = touchdown(&["compare", s(&a), s(&b), "--out", s(&out)]);
+    let o = touchdown(&["compare", s(&a), s(&b), "--normalised", "--out", s(&out)]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let stdout = String::from_utf8(o.stdout).unwrap();
     assert!(
         stdout.starts_with("touchdown compare: reference-50kpa vs reference-orifice\n"),
         "{stdout}"
     );
+    // Forces in kN, pressures in MPa, with five significant digits.
+    let row = |label: &str| {
+        stdout
+            .lines()
+            .find(|l| l.starts_with(&format!("| {label} ")))
+            .unwrap_or_else(|| panic!("no {label} row in {stdout}"))
+            .to_string()
+    };
+    assert!(
+        row("peak tyre force").trim_end().ends_with("|   kN |"),
+        "{stdout}"
+    );
+    assert!(
+        row("peak gas pressure").trim_end().ends_with("|  MPa |"),
+        "{stdout}"
+    );
+    assert!(
+        !stdout.contains("e4 ") && !stdout.contains("e5 "),
+        "{stdout}"
+    );
     let c = read_json(&out.join("compare.json"));
     let runs = c["runs"].as_array().unwrap();
     assert_eq!(runs.len(), 2);
+    // Each run is labelled by its file, and names its own scenario; two designs are not an
+    // inactive and a semi-active strut.
     assert_eq!(runs[0]["label"], "reference-50kpa");
+    assert_eq!(runs[1]["label"], "reference-orifice");
+    assert_eq!(runs[1]["scenario"], s(&b));
     assert_eq!(runs[1]["parameters"]["valve"]["model"], "orifice");
+    assert!(
+        c.get("inactive").is_none() && c.get("semi_active").is_none(),
+        "{c}"
+    );
+    assert_eq!(c["change_of"], "reference-orifice against reference-50kpa");
+    let svg = std::fs::read_to_string(out.join("load-stroke-normalised.svg")).unwrap();
+    assert!(svg.contains("stroke / total stroke"), "no normalised axis");
     let o = touchdown(&[
         "compare",
         s(&a),

@@ -79,6 +79,19 @@ pub trait GasSpring {
 
     /// Total stroke `S_tot` [m]: the strut moves in `[0, S_tot]`.
     fn stroke_limit(&self) -> f64;
+
+    /// The pneumatic area `A_a` [m²] the gas pressure acts on, so that the pressure is
+    /// `force / A_a`; `None` for a spring that is not a gas over an area (its pressure is then
+    /// not reported).
+    fn pneumatic_area(&self) -> Option<f64> {
+        None
+    }
+
+    /// The gas volume `V_0` [m³] at full extension, if the spring has one (its compression
+    /// ratio `V_0 / (V_0 - A_a S_tot)` is then reported).
+    fn extended_volume(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// Friction in the strut's bearings and seals: a force that opposes the stroke while it moves

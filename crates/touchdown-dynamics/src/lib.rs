@@ -265,6 +265,16 @@ pub struct Metrics {
     /// masses moving together). The impulse of an impact at a rigid stop is not a force and
     /// is reported in [`Simulation::impacts`].
     pub strut_force_peak: f64,
+    /// The largest gas pressure over the run [Pa]: at the largest stroke, the gas force
+    /// rising with the stroke; `None` for a spring with no pneumatic area.
+    pub gas_pressure_max: Option<f64>,
+    /// The stroke at static equilibrium [m]: where the gas force carries the sprung weight
+    /// `m_u g` with no lift and no friction; 0 if the preload carries it extended, the total
+    /// stroke if the gas cannot (the strut then rests on its bottom stop).
+    pub static_stroke: f64,
+    /// The compression ratio `V_0 / (V_0 - A_a S_tot)` [-] of the gas spring, fully compressed
+    /// against fully extended; `None` for a spring with no volume or area.
+    pub compression_ratio: Option<f64>,
     /// Whether the strut reached its bottom stop.
     pub bottomed: bool,
     /// Whether the strut extended onto its top stop after breaking out.
@@ -365,4 +375,15 @@ pub struct Simulation {
     pub impacts: Vec<Impact>,
     /// What an engineer must read before signing the result, in time order.
     pub warnings: Vec<Warning>,
+    /// The gas spring's pneumatic area [m²], if it has one: a sample's gas pressure is its gas
+    /// force over it.
+    pub pneumatic_area: Option<f64>,
+}
+
+impl Simulation {
+    /// The gas pressure [Pa] of a sample, for a spring with a pneumatic area (NaN otherwise).
+    pub fn gas_pressure(&self, sample: &Sample) -> f64 {
+        self.pneumatic_area
+            .map_or(f64::NAN, |area| sample.gas_force / area)
+    }
 }

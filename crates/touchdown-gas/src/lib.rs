@@ -151,6 +151,14 @@ impl GasSpring for Polytropic {
     fn stroke_limit(&self) -> f64 {
         self.stroke
     }
+
+    fn pneumatic_area(&self) -> Option<f64> {
+        Some(self.area)
+    }
+
+    fn extended_volume(&self) -> Option<f64> {
+        Some(self.volume)
+    }
 }
 
 #[cfg(test)]

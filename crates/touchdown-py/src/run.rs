@@ -95,9 +95,9 @@ impl PyRun {
 /// vectors, the mode and the event as lists of str, on_ground as a bool array.
 fn history_columns<'py>(py: Python<'py>, sim: &Simulation) -> PyResult<Bound<'py, PyDict>> {
     let samples = &sim.samples;
-    let mut numbers: Vec<Vec<f64>> = (0..16).map(|_| Vec::with_capacity(samples.len())).collect();
+    let mut numbers: Vec<Vec<f64>> = (0..17).map(|_| Vec::with_capacity(samples.len())).collect();
     for s in samples {
-        for (column, v) in numbers.iter_mut().zip(sample_numbers(s)) {
+        for (column, v) in numbers.iter_mut().zip(sample_numbers(sim, s)) {
             column.push(v);
         }
     }

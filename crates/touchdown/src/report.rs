@@ -55,6 +55,24 @@ pub fn metric_rows(m: &Metrics) -> Vec<(&'static str, &'static str, &'static str
             "-",
             Some(m.ground_load_factor),
         ),
+        (
+            "gas_pressure_max",
+            "peak gas pressure",
+            "Pa",
+            m.gas_pressure_max,
+        ),
+        (
+            "static_stroke",
+            "static stroke (weight, no lift)",
+            "m",
+            Some(m.static_stroke),
+        ),
+        (
+            "compression_ratio",
+            "compression ratio V0/(V0 - A S)",
+            "-",
+            m.compression_ratio,
+        ),
     ];
     if let Some(w) = &m.spin_up {
         rows.extend([
@@ -198,7 +216,7 @@ pub fn summary_of(run: &Simulation, name: &str, scenario: &Scenario, error: Opti
 }
 
 /// The CSV header of `history.csv`.
-pub const HISTORY_COLUMNS: [(&str, &str, &str); 19] = [
+pub const HISTORY_COLUMNS: [(&str, &str, &str); 20] = [
     ("time", "s", "time from first contact"),
     (
         "upper_displacement",
@@ -217,6 +235,7 @@ pub const HISTORY_COLUMNS: [(&str, &str, &str); 19] = [
     ("stroke", "m", "s = x_u - x_l, positive in compression"),
     ("stroke_rate", "m/s", "ṡ, positive in compression"),
     ("gas_force", "N", "F_g, gas spring"),
+    ("gas_pressure", "Pa", "p = F_g / A_a, the gas pressure"),
     (
         "hydraulic_force",
         "N",
@@ -248,7 +267,7 @@ pub const HISTORY_COLUMNS: [(&str, &str, &str); 19] = [
     ),
 ];
 
-/// The history's columns of a gear with spin-up, after the 16 numbers of [`HISTORY_COLUMNS`]
+/// The history's columns of a gear with spin-up, after the 17 numbers of [`HISTORY_COLUMNS`]
 /// (numbers, then the grip's name after `on_ground`).
 pub const DRAG_COLUMNS: [(&str, &str, &str); 6] = [
     (
@@ -276,12 +295,12 @@ pub const DRAG_COLUMNS: [(&str, &str, &str); 6] = [
 ];
 
 /// The columns of this run's `history.csv`: [`HISTORY_COLUMNS`], with a gear with spin-up's
-/// [`DRAG_COLUMNS`] among them (the numbers after the 16th, the grip after `on_ground`).
+/// [`DRAG_COLUMNS`] among them (the numbers after the 17th, the grip after `on_ground`).
 pub fn history_columns(run: &Simulation) -> Vec<(&'static str, &'static str, &'static str)> {
     let mut columns = HISTORY_COLUMNS.to_vec();
     if run.metrics.spin_up.is_some() {
-        columns.splice(16..16, DRAG_COLUMNS[..5].iter().copied());
-        columns.insert(23, DRAG_COLUMNS[5]);
+        columns.splice(17..17, DRAG_COLUMNS[..5].iter().copied());
+        columns.insert(24, DRAG_COLUMNS[5]);
     }
     columns
 }
@@ -299,9 +318,9 @@ pub fn drag_numbers(s: &touchdown_dynamics::Sample) -> Option<[f64; 5]> {
     })
 }
 
-/// A sample's numbers, in the order of the first 16 of [`HISTORY_COLUMNS`] (then come the
-/// mode, whether the tyre is on the ground, and the event).
-pub fn sample_numbers(s: &touchdown_dynamics::Sample) -> [f64; 16] {
+/// A sample's numbers, in the order of the first 17 of [`HISTORY_COLUMNS`] (then come the
+/// mode, whether the tyre is on the ground, and the event); `run` gives the gas pressure.
+pub fn sample_numbers(run: &Simulation, s: &touchdown_dynamics::Sample) -> [f64; 17] {
     [
         s.time,
         s.upper_displacement,
@@ -313,6 +332,7 @@ pub fn sample_numbers(s: &touchdown_dynamics::Sample) -> [f64; 16] {
         s.stroke,
         s.stroke_rate,
         s.gas_force,
+        run.gas_pressure(s),
         s.hydraulic_force,
         s.strut_force,
         s.tyre_force,
@@ -363,7 +383,7 @@ pub fn one_line(e: &crate::Error) -> String {
 
 /// The metric columns of a study's rows (`results.csv`, the Python frames), after the index
 /// and the axes.
-pub const METRIC_COLUMNS: [&str; 13] = [
+pub const METRIC_COLUMNS: [&str; 16] = [
     "stroke_max",
     "time_of_stroke_max",
     "strut_force_max",
@@ -373,6 +393,9 @@ pub const METRIC_COLUMNS: [&str; 13] = [
     "upper_velocity_min",
     "efficiency",
     "ground_load_factor",
+    "gas_pressure_max",
+    "static_stroke",
+    "compression_ratio",
     "first_stroke_end",
     "energy_residual_max",
     "bottomed",
@@ -424,6 +447,9 @@ pub fn metric_cells(m: &Metrics) -> Vec<Cell> {
         Number(Some(m.upper_velocity_min)),
         Number(m.efficiency),
         Number(Some(m.ground_load_factor)),
+        Number(m.gas_pressure_max),
+        Number(Some(m.static_stroke)),
+        Number(m.compression_ratio),
         Number(m.first_stroke_end),
         Number(Some(m.energy_residual_max)),
         Flag(m.bottomed),

@@ -12,6 +12,7 @@ mod check;
 mod overrides;
 mod parse;
 pub mod sections;
+mod units;
 mod validate;
 
 use std::sync::LazyLock;
@@ -30,6 +31,7 @@ pub use overrides::applied as overrides_applied;
 pub(crate) use overrides::with_numbers;
 pub use parse::{MAX_FILE_BYTES, from_toml, read, read_bounded};
 pub use sections::*;
+pub use units::{axis_label, unit_of};
 pub use validate::{MAX_ATOL_PER_STROKE, MAX_EVENTS, MAX_SAMPLES, MAX_STEPS, MAX_TABLE_LEN};
 
 use crate::Error;
