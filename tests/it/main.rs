@@ -3,6 +3,7 @@
 // Test helpers outside #[test] functions unwrap known-good reference values.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+mod branch;
 mod common;
 mod components;
 mod control;

@@ -7,7 +7,8 @@ use std::io::{BufRead, Read, Write};
 use std::path::{Path, PathBuf};
 
 use serde_json::json;
-use touchdown::report::{FLAG_COLUMNS, METRIC_COLUMNS, SPIN_UP_COLUMNS};
+use touchdown::dynamics::BranchSensitive;
+use touchdown::report::{FLAG_COLUMNS, METRIC_COLUMNS, NAMES_COLUMN, SPIN_UP_COLUMNS};
 use touchdown::study::{Points, StudySpec};
 
 use crate::output::{Output, StagedFile};
@@ -51,6 +52,7 @@ enum Column {
     Axis(usize),
     Number,
     Flag,
+    Names,
     Status,
     Error,
 }
@@ -74,6 +76,8 @@ fn columns(header: &str, keys: &[&str]) -> Result<Vec<Column>, String> {
     for name in &names[keys.len() + 1..n - 2] {
         if FLAG_COLUMNS.contains(name) {
             out.push(Column::Flag);
+        } else if *name == NAMES_COLUMN {
+            out.push(Column::Names);
         } else if METRIC_COLUMNS.contains(name) || SPIN_UP_COLUMNS.contains(name) {
             out.push(Column::Number);
         } else {
@@ -177,7 +181,7 @@ fn check_row(
                     ));
                 }
             }
-            Column::Number | Column::Flag if failed && !cell.is_empty() => {
+            Column::Number | Column::Flag | Column::Names if failed && !cell.is_empty() => {
                 return Err(format!(
                     "a failed landing with the metric {cell:?}: status and metrics disagree"
                 ));
@@ -187,6 +191,14 @@ fn check_row(
             }
             Column::Flag if !failed && cell != "true" && cell != "false" => {
                 return Err(format!("{cell:?} is not true or false"));
+            }
+            Column::Names
+                if !cell.is_empty()
+                    && cell
+                        .split(';')
+                        .any(|n| !BranchSensitive::NAMES.contains(&n)) =>
+            {
+                return Err(format!("{cell:?} is not a list of metric names"));
             }
             Column::Error if failed == cell.is_empty() => {
                 return Err(if failed {

@@ -47,6 +47,7 @@ fn row(study: &Study, index: u64) -> String {
         metric_cells(m).into_iter().map(|cell| match cell {
             Cell::Number(v) => v.map(number).unwrap_or_default(),
             Cell::Flag(flag) => flag.to_string(),
+            Cell::Names(names) => touchdown::report::joined_names(names),
         })
     };
     match study.run(index) {

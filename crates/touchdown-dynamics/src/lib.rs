@@ -281,6 +281,73 @@ pub struct Metrics {
     pub topped_out: bool,
     /// Spin-up and springback, for a gear with spin-up.
     pub spin_up: Option<SpinUpMetrics>,
+    /// The metrics that hang on a discrete decision taken within the integration's error
+    /// (docs/model.md, "Branch-sensitive metrics"): another tolerance may change them by
+    /// more than it.
+    pub branch_sensitive: BranchSensitive,
+}
+
+/// A set of metric names ([`BranchSensitive::NAMES`]): those a branch-sensitive decision
+/// decides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct BranchSensitive(u32);
+
+impl BranchSensitive {
+    /// No metric.
+    pub const NONE: Self = Self(0);
+
+    /// The metrics a set can hold, in the order of a study's columns.
+    pub const NAMES: [&'static str; 19] = [
+        "stroke_max",
+        "time_of_stroke_max",
+        "strut_force_max",
+        "strut_force_peak",
+        "tyre_force_max",
+        "upper_displacement_max",
+        "upper_velocity_min",
+        "efficiency",
+        "ground_load_factor",
+        "gas_pressure_max",
+        "first_stroke_end",
+        "bottomed",
+        "topped_out",
+        "drag_force_max",
+        "springback_force_max",
+        "spin_up_time",
+        "vertical_force_at_drag_max",
+        "axle_deflection_max",
+        "axle_deflection_min",
+    ];
+
+    /// Add the metric `name` (a name not in [`BranchSensitive::NAMES`] is ignored).
+    pub fn insert(&mut self, name: &str) {
+        if let Some(i) = Self::NAMES.iter().position(|n| *n == name) {
+            self.0 |= 1 << i;
+        }
+    }
+
+    /// Whether it holds the metric `name`.
+    pub fn contains(&self, name: &str) -> bool {
+        Self::NAMES
+            .iter()
+            .position(|n| *n == name)
+            .is_some_and(|i| self.0 & (1 << i) != 0)
+    }
+
+    /// Whether it holds no metric.
+    pub fn is_empty(&self) -> bool {
+        self.0 == 0
+    }
+
+    /// Its names, in the order of [`BranchSensitive::NAMES`].
+    pub fn names(&self) -> Vec<&'static str> {
+        Self::NAMES
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| self.0 & (1 << i) != 0)
+            .map(|(_, n)| *n)
+            .collect()
+    }
 }
 
 impl Metrics {

@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rayon::prelude::*;
 use touchdown::dynamics::Metrics;
-use touchdown::report::{Cell, FLAG_COLUMNS, metric_cells, one_line};
+use touchdown::report::{Cell, FLAG_COLUMNS, NAMES_COLUMN, joined_names, metric_cells, one_line};
 
 /// Landings run between two checks for signals: the first block, and the most. A block doubles
 /// while one takes less than half of [`BLOCK_TIME`], so blocks stay within about that time and
@@ -131,6 +131,16 @@ pub fn columns<'py>(
                 }
             }
             out.set_item(*name, list)?;
+        } else if *name == NAMES_COLUMN {
+            // As results.csv has them: joined by `;`, empty when none or failed.
+            let names: Vec<String> = cells
+                .iter()
+                .map(|c| match c.as_ref().and_then(|c| c.get(i)) {
+                    Some(Cell::Names(n)) => joined_names(*n),
+                    _ => String::new(),
+                })
+                .collect();
+            out.set_item(*name, names)?;
         } else {
             let values: Vec<f64> = cells
                 .iter()

@@ -126,6 +126,7 @@ pub fn metrics(m: &Metrics) -> serde_json::Map<String, Value> {
     object.insert("first_stroke_end".into(), json!(m.first_stroke_end));
     object.insert("bottomed".into(), json!(m.bottomed));
     object.insert("topped_out".into(), json!(m.topped_out));
+    object.insert("branch_sensitive".into(), json!(m.branch_sensitive.names()));
     object
 }
 
@@ -383,7 +384,7 @@ pub fn one_line(e: &crate::Error) -> String {
 
 /// The metric columns of a study's rows (`results.csv`, the Python frames), after the index
 /// and the axes.
-pub const METRIC_COLUMNS: [&str; 16] = [
+pub const METRIC_COLUMNS: [&str; 17] = [
     "stroke_max",
     "time_of_stroke_max",
     "strut_force_max",
@@ -400,6 +401,7 @@ pub const METRIC_COLUMNS: [&str; 16] = [
     "energy_residual_max",
     "bottomed",
     "topped_out",
+    "branch_sensitive",
 ];
 
 /// The metric columns of a gear with spin-up, after [`METRIC_COLUMNS`].
@@ -421,8 +423,17 @@ pub fn metric_columns(spin_up: bool) -> Vec<&'static str> {
     columns
 }
 
-/// The columns of [`METRIC_COLUMNS`] that hold flags ([`Cell::Flag`]); the rest hold numbers.
+/// The columns of [`METRIC_COLUMNS`] that hold flags ([`Cell::Flag`]); `branch_sensitive`
+/// holds names ([`Cell::Names`]); the rest hold numbers.
 pub const FLAG_COLUMNS: [&str; 2] = ["bottomed", "topped_out"];
+
+/// The column of [`METRIC_COLUMNS`] that holds metric names ([`Cell::Names`]).
+pub const NAMES_COLUMN: &str = "branch_sensitive";
+
+/// How a study's row writes a set of metric names: joined by `;`, empty when none.
+pub fn joined_names(names: touchdown_dynamics::BranchSensitive) -> String {
+    names.names().join(";")
+}
 
 /// One metric cell of a study's row.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -432,6 +443,8 @@ pub enum Cell {
     Number(Option<f64>),
     /// A flag.
     Flag(bool),
+    /// Metric names (those that are branch-sensitive).
+    Names(touchdown_dynamics::BranchSensitive),
 }
 
 /// The cells of [`metric_columns`], in their order: with spin-up, its six follow.
@@ -454,6 +467,7 @@ pub fn metric_cells(m: &Metrics) -> Vec<Cell> {
         Number(Some(m.energy_residual_max)),
         Flag(m.bottomed),
         Flag(m.topped_out),
+        Cell::Names(m.branch_sensitive),
     ];
     if let Some(w) = &m.spin_up {
         cells.extend([
@@ -479,6 +493,11 @@ mod tests {
             assert_eq!(
                 FLAG_COLUMNS.contains(name),
                 matches!(cell, Cell::Flag(_)),
+                "{name}"
+            );
+            assert_eq!(
+                *name == NAMES_COLUMN,
+                matches!(cell, Cell::Names(_)),
                 "{name}"
             );
         }

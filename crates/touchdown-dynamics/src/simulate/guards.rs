@@ -195,7 +195,22 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                     (g <= 0.0).then_some((theta, g))
                 })
             } else {
-                None
+                // A load guard costs an evaluation inside the step: only where the parabola
+                // through its last three step ends dips inside this step.
+                self.force_watch
+                    .predicted_dip((step.t0, before[slot].1), (step.t1(), after[slot].1))
+                    .and_then(|t| {
+                        let theta = (t - step.t0) / step.h;
+                        let y = step.interpolate(theta);
+                        let ev = self.evaluate(self.mode, t, &y);
+                        let g = self.guards(self.mode, self.on_ground, &y, &ev)[slot].1 + offset;
+                        // A dip to within the error of zero, crossing or not, is a decision
+                        // another tolerance may take the other way.
+                        if g.abs() <= self.force_resolution(&ev) + self.stick_margin {
+                            self.near_dip.set(Some(t));
+                        }
+                        (g <= 0.0).then_some((theta, g))
+                    })
             };
             let Some((theta_end, g_end)) = end else {
                 continue;

@@ -173,6 +173,9 @@ pub(super) struct Tracker {
     pub(super) tyre_force_max: f64,
     pub(super) upper_displacement_max: f64,
     pub(super) upper_velocity_min: f64,
+    /// When the largest x_u and the smallest ẋ_u were first reached [s].
+    pub(super) upper_displacement_time: f64,
+    pub(super) upper_velocity_time: f64,
     pub(super) first_stroke: Option<FirstStroke>,
     /// A stick that may end the first stroke, and the peak strut force while stuck.
     pub(super) paused: Option<(FirstStroke, f64)>,
@@ -199,6 +202,18 @@ pub(super) struct ExtremumRows {
     tyre: Option<Sample>,
     /// Where the max stroke is first reached.
     stroke: Option<Sample>,
+}
+
+impl ExtremumRows {
+    /// When the peak tyre force was reached.
+    pub(super) fn tyre_time(&self) -> Option<f64> {
+        self.tyre.map(|r| r.time)
+    }
+
+    /// When the landing's peak strut force was reached.
+    pub(super) fn landing_time(&self) -> Option<f64> {
+        self.landing.map(|r| r.time)
+    }
 }
 
 /// The end of the first compression stroke: when, at what stroke, and `∫F_s ds` up to it.
@@ -265,8 +280,14 @@ impl Tracker {
             self.rows.stroke = Some(at_max);
         }
         self.observe_tyre(ev.forces.tyre, &row);
-        self.upper_displacement_max = self.upper_displacement_max.max(y[X_U]);
-        self.upper_velocity_min = self.upper_velocity_min.min(y[V_U]);
+        if y[X_U] > self.upper_displacement_max {
+            self.upper_displacement_max = y[X_U];
+            self.upper_displacement_time = t;
+        }
+        if y[V_U] < self.upper_velocity_min {
+            self.upper_velocity_min = y[V_U];
+            self.upper_velocity_time = t;
+        }
         self.observe_landing_peak(ev.forces.strut, &row);
         let strut = ev.forces.strut;
         if self.first_stroke_open() {

@@ -7,6 +7,7 @@
 //! account) and [`metrics`] (extrema and the first compression stroke). A new force element
 //! belongs in the gear's right-hand side (and its stick band), not here.
 
+mod branch;
 mod fore_aft;
 mod guards;
 mod max_stroke;
@@ -190,6 +191,14 @@ struct Driver<'a, G, D, T, L, C, F> {
     creeping: bool,
     /// The wheel's spin and the axle's fore-aft motion, for a gear with spin-up.
     fore_aft: Option<fore_aft::ForeAft>,
+    /// The earliest decision taken within the integration's error: when, its kind, and
+    /// whether the first stroke's end was undecided then.
+    branch: Option<(f64, branch::Decision, bool)>,
+    /// How the locked phase under way approaches its force guard's zero.
+    force_watch: branch::ForceWatch,
+    /// When a load guard's dip inside the last step came within the error of zero (set while
+    /// the step's crossings are sought, noted as a branch after).
+    near_dip: std::cell::Cell<Option<f64>>,
 }
 
 impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
@@ -267,6 +276,9 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             phase_rate_max: 0.0,
             phase_steps: 0,
             creeping: false,
+            branch: None,
+            force_watch: branch::ForceWatch::default(),
+            near_dip: std::cell::Cell::new(None),
             fore_aft: gear.spin_up().map(|model| {
                 fore_aft::ForeAft::new(
                     *model,
@@ -386,11 +398,18 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             self.steps += 1;
             h = control.accept(h_try, trial.error);
             let new_guards = self.guards(self.mode, self.on_ground, &trial.y1, &ev1);
-            match self.earliest_crossing(&trial, &phase.guards, &new_guards, &phase.offsets) {
+            let crossing =
+                self.earliest_crossing(&trial, &phase.guards, &new_guards, &phase.offsets);
+            if let Some(t) = self.near_dip.take() {
+                self.note_branch(t, branch::Decision::Rest);
+            }
+            match crossing {
                 None => {
                     self.finish_step(&trial, &phase.f0, &phase.ev, &ev1)?;
                     self.phase_rate_max = self.phase_rate_max.max(trial.y1.stroke_rate().abs());
                     self.phase_steps += 1;
+                    self.check_graze(y0.stroke_rate());
+                    self.watch_force_guard(&new_guards, &ev1);
                     if self.creeping_to_rest(y0.stroke_rate()) {
                         self.creeping = true;
                         self.transition(Guard::RateZero, &ev1)?;
@@ -436,6 +455,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                     self.y = y_event;
                     self.phase_rate_max = self.phase_rate_max.max(y_event.stroke_rate().abs());
                     self.phase_steps += 1;
+                    self.force_guard_crossed(guard, &ev_event);
                     self.transition(guard, &ev_event)?;
                     phase = self.begin_phase(true);
                     // Restart prudently: the new field may be far stiffer than the old one.
@@ -522,7 +542,10 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             bottomed: self.events.iter().any(|e| e.kind == EventKind::Bottoming),
             topped_out: self.events.iter().any(|e| e.kind == EventKind::TopOut),
             spin_up: self.fore_aft.as_ref().map(|fa| fa.metrics()),
+            branch_sensitive: crate::BranchSensitive::NONE,
         };
+        let mut metrics = metrics;
+        metrics.branch_sensitive = self.branch_sensitive(&metrics);
         let (wheel_steps, wheel_rejected, wheel_evaluations) = self
             .fore_aft
             .as_ref()

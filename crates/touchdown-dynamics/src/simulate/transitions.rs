@@ -3,6 +3,7 @@
 
 use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
+use super::branch::Decision;
 use super::guards::Guard;
 use super::{BURST_LIMIT, BURST_WINDOW, Driver, Full, Point, Strut, V_L, V_U, X_L, X_U};
 use crate::findings::{Impact, Stop};
@@ -14,6 +15,15 @@ use crate::{Event, EventKind};
 /// resolution, and is below it, counts as at rest: a strut leaving rest resolves its rate within a few steps, one creeping
 /// along its stick band's edge at an unresolved rate takes ever smaller steps forever.
 const UNRESOLVED_STEPS: usize = 1000;
+
+/// The decision a stop's guard takes.
+fn stop_decision(guard: Guard) -> Decision {
+    if guard == Guard::TopStop {
+        Decision::Top
+    } else {
+        Decision::Bottom
+    }
+}
 
 impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     Driver<'_, G, D, T, L, C, F>
@@ -56,6 +66,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 let e = self.evaluate(Mode::Stuck, self.t, &self.y);
                 let load = e.forces.locking - e.forces.elastic;
                 let band = e.forces.breakaway + self.force_tol + margin;
+                self.check_rest(&e, load, band, margin);
                 if load.abs() <= band && e.forces.breakaway > 0.0 {
                     if compressing {
                         let work = self.strut_work(&self.y);
@@ -81,6 +92,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 }
             }
             Guard::TopStop | Guard::BottomStop if self.gear.stops().is_elastic() => {
+                self.check_arrival(stop_decision(guard), self.y.stroke_rate());
                 // Into an elastic stop: the strut strokes on into it, the stop pushing back. The
                 // first compression stroke goes on into the stop until the stroke turns, so its
                 // peak and its work both hold the stop's force.
@@ -99,6 +111,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 self.push_event(EventKind::StopRelease, &e)?;
             }
             Guard::TopStop | Guard::BottomStop => {
+                self.check_arrival(stop_decision(guard), self.y.stroke_rate());
                 let (kind, mode) = if guard == Guard::TopStop {
                     (EventKind::TopOut, Mode::LockedTop)
                 } else {
@@ -139,6 +152,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 return Ok(());
             }
             Guard::Contact => {
+                self.check_arrival(Decision::Contact, self.y[V_L]);
                 self.on_ground = !self.on_ground;
                 let kind = if self.on_ground {
                     EventKind::Contact
@@ -161,6 +175,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// Enter `mode`, closing the friction's account of the stroking phase it ends (its work
     /// over a monotone stroke is exact from the travel and the gas energy there).
     pub(super) fn set_mode(&mut self, mode: Mode) {
+        self.close_force_watch();
         self.stick_margin = 0.0;
         self.phase_rate_max = 0.0;
         self.phase_steps = 0;

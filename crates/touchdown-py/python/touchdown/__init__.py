@@ -95,7 +95,7 @@ def read_results(path: Union[str, "os.PathLike[str]"]):
         na_values={c: [""] for c in _numeric_columns(path)},
         # The flags as the text the file holds: left to itself pandas makes a column with no
         # empty cell booleans, and one with an empty cell strings.
-        dtype={"status": str, "error": str, **{name: str for name in _FLAGS}},
+        dtype={"status": str, "error": str, "branch_sensitive": str, **{name: str for name in _FLAGS}},
     )
     for name in _FLAGS:
         frame[name] = pandas.array(
@@ -107,7 +107,7 @@ def read_results(path: Union[str, "os.PathLike[str]"]):
 def _numeric_columns(path) -> list:
     with open(path, encoding="utf-8") as f:
         header = f.readline().rstrip("\n").split(",")
-    return [c for c in header if c not in _FLAGS + ("index", "status", "error")]
+    return [c for c in header if c not in _FLAGS + ("index", "status", "error", "branch_sensitive")]
 
 
 def _frame(columns: dict):

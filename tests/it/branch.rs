@@ -1,0 +1,77 @@
+//! Decisions taken within the integration's error: a slip whose load dips across its band's
+//! edge inside one step is located, and a landing built on the boundary between sticking and
+//! slipping on says which metrics hang on it.
+
+use touchdown::Scenario;
+use touchdown_dynamics::Metrics;
+
+/// The default gear at 1.03 m/s with yield stress `tau` [Pa], at tolerance `rtol`.
+fn landing(tau: f64, rtol: f64) -> Metrics {
+    let mut s = Scenario::default();
+    s.aircraft.sink_speed = 1.030_303_030_303_030_3;
+    s.control = touchdown::scenario::ControlSpec::Constant { yield_stress: tau };
+    if rtol < 1e-6 {
+        s.simulation.rtol = rtol;
+        s.simulation.atol = 1e-13;
+    }
+    touchdown::simulate_metrics(s).unwrap().metrics
+}
+
+/// Stuck after its first stroke, the strut's load rises to its band's edge and, at the tight
+/// tolerance, over it for a moment inside a step whose ends both lie inside the band: the
+/// strut slips on and its first stroke ends later. The default tolerance finds that slip too.
+#[test]
+fn a_slip_inside_one_step_is_located_at_the_default_tolerance() {
+    let tau = 43_181.818_181_818_18;
+    let (loose, tight) = (landing(tau, 1e-6), landing(tau, 1e-11));
+    let (a, b) = (
+        loose.first_stroke_end.unwrap(),
+        tight.first_stroke_end.unwrap(),
+    );
+    assert!(
+        (a / b - 1.0).abs() < 1e-3,
+        "first stroke ends {a} against {b}"
+    );
+    assert!(
+        b > 0.08,
+        "the tight landing slips on: its first stroke ends at {b}"
+    );
+}
+
+/// On the boundary between staying stuck and slipping on (found by bisection on the yield
+/// stress), both neighbours are flagged, and the first stroke's end among their metrics; a
+/// landing far from any boundary is not.
+#[test]
+fn a_landing_on_the_stick_boundary_is_branch_sensitive() {
+    let (mut lo, mut hi) = (43_000.0, 44_000.0);
+    let ends = |tau: f64| landing(tau, 1e-6).first_stroke_end.unwrap();
+    let (end_lo, end_hi) = (ends(lo), ends(hi));
+    assert!(
+        end_lo - end_hi > 0.005,
+        "no boundary in the bracket: {end_lo}, {end_hi}"
+    );
+    for _ in 0..45 {
+        let mid = 0.5 * (lo + hi);
+        if (ends(mid) - end_lo).abs() < 0.005 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    assert!(hi - lo < 1e-8 * hi);
+    for tau in [lo, hi] {
+        let m = landing(tau, 1e-6);
+        for name in ["first_stroke_end", "efficiency", "strut_force_max"] {
+            assert!(
+                m.branch_sensitive.contains(name),
+                "{tau}: {name} not in {:?}",
+                m.branch_sensitive.names()
+            );
+        }
+    }
+    assert!(landing(25e3, 1e-6).branch_sensitive.is_empty());
+    let default = touchdown::simulate_metrics(Scenario::default())
+        .unwrap()
+        .metrics;
+    assert!(default.branch_sensitive.is_empty());
+}
