@@ -501,5 +501,9 @@ mod tests {
                 "{name}"
             );
         }
+        // A branch-sensitive metric is one of the study's columns.
+        for name in touchdown_dynamics::BranchSensitive::NAMES {
+            assert!(metric_columns(true).contains(&name), "{name}");
+        }
     }
 }

@@ -33,6 +33,18 @@ pub struct SlurmSpec {
     pub extra: Vec<String>,
 }
 
+/// The `sbatch` options the scripts set, which `extra` may not override.
+const OWN_OPTIONS: [&str; 8] = [
+    "--array",
+    "-a",
+    "--output",
+    "-o",
+    "--error",
+    "-e",
+    "--dependency",
+    "-d",
+];
+
 /// Whether `text` is one word an `#SBATCH` line can hold: a line is split at white space and
 /// cannot be quoted, so a space or a control character would end the option or the line.
 fn one_word(key: &str, text: &str) -> Result<(), Error> {
@@ -86,6 +98,21 @@ impl SlurmSpec {
                 return Err(bad(
                     key,
                     format!("{option:?} is not an sbatch option: give it as --name=value"),
+                ));
+            }
+            // `--name=value`, or a short option with its value attached (`-o/path`).
+            let name = if option.starts_with("--") {
+                option.split('=').next().unwrap_or(option)
+            } else {
+                option.get(..2).unwrap_or(option)
+            };
+            if OWN_OPTIONS.contains(&name) {
+                return Err(bad(
+                    key,
+                    format!(
+                        "{option:?} is an option the scripts set themselves (the shards, their \
+                         logs and the merge's dependency depend on it)"
+                    ),
                 ));
             }
         }
@@ -159,6 +186,11 @@ mod tests {
         );
         assert!(e("extra = [\"constraint\"]").starts_with("slurm.extra[0]: "));
         assert!(e("mem = \"\"").starts_with("slurm.mem: is empty"));
+        assert!(e("extra = [\"-o/tmp/x\"]").starts_with("slurm.extra[0]: "));
+        assert!(
+            e("extra = [\"--array=0-3\"]")
+                .starts_with("slurm.extra[0]: \"--array=0-3\" is an option the scripts set")
+        );
         for good in ["30", "02:00:00", "1-00:00:00", "90:00"] {
             spec(&format!("time = \"{good}\"")).check().unwrap();
         }
