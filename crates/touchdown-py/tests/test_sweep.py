@@ -68,7 +68,7 @@ def assert_frame_is_the_file(frame, header, rows):
             assert column.dtype == "boolean"
             expected = [{"true": True, "false": False, "": None}[c] for c in cells]
             assert [None if pandas.isna(v) else bool(v) for v in column] == expected, name
-        elif name in ("status", "error"):
+        elif name in ("status", "error", "branch_sensitive"):
             assert column.tolist() == cells, name
         else:
             assert column.dtype == np.float64, name
