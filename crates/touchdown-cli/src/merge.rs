@@ -12,13 +12,11 @@ use touchdown::report::{FLAG_COLUMNS, METRIC_COLUMNS, NAMES_COLUMN, SPIN_UP_COLU
 use touchdown::study::{Points, StudySpec};
 
 use crate::output::{Output, StagedFile};
-use crate::sweep::{FailedRows, finish_summary};
+use crate::sweep::{FailedRows, Indices, finish_summary};
 use crate::{Failure, pretty, print};
 
 /// The longest row a results file holds (an error message is one line of a few kB).
 const MOST_ROW_BYTES: usize = 1 << 20;
-/// The indices listed when some are missing or repeated; the rest are counted.
-const LISTED: usize = 20;
 
 /// A shard as its `study.json` describes it.
 struct Shard {
@@ -240,31 +238,8 @@ fn next_line<'b>(
         .map_err(|e| format!("not UTF-8 (byte {} of the line)", e.valid_up_to() + 1))
 }
 
-/// Indices missing or repeated: the first [`LISTED`] and a count.
-#[derive(Default)]
-struct Listed {
-    shown: Vec<u64>,
-    count: u64,
-}
-
-impl Listed {
-    fn add(&mut self, range: std::ops::Range<u64>) {
-        for i in range.clone().take(LISTED.saturating_sub(self.shown.len())) {
-            self.shown.push(i);
-        }
-        self.count += range.end - range.start;
-    }
-
-    fn text(&self) -> String {
-        let shown: Vec<String> = self.shown.iter().map(ToString::to_string).collect();
-        let more = self.count - self.shown.len() as u64;
-        if more > 0 {
-            format!("{} and {more} more", shown.join(", "))
-        } else {
-            shown.join(", ")
-        }
-    }
-}
+/// Indices missing or repeated: the first 20 and a count.
+type Listed = Indices<20>;
 
 /// `touchdown merge OUT DIR...`: exit as `sweep` would have (1 when a landing failed).
 pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), Failure> {
@@ -336,10 +311,10 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), Failure> {
             line_number += 1;
             let row = check_row(line, &columns, &keys, &points).map_err(|e| at(line_number, e))?;
             if row.index < expected {
-                repeated.add(row.index..row.index + 1);
+                repeated.add(row.index);
                 continue;
             }
-            missing.add(expected..row.index);
+            missing.add_range(expected..row.index);
             expected = row.index + 1;
             if row.failed {
                 failed.add(row.index);
@@ -347,7 +322,7 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), Failure> {
             write(&output, &mut file, line)?;
         }
     }
-    missing.add(expected..points.len());
+    missing.add_range(expected..points.len());
     if missing.count > 0 || repeated.count > 0 {
         let mut parts = Vec::new();
         if missing.count > 0 {

@@ -365,9 +365,6 @@ impl Study<'_> {
     fn binned_heat_map(&self, m: usize) -> Result<Result<String, String>, Failure> {
         let (bx, by) = BINS;
         let (rx, ry) = (self.axis_extents[0].range(), self.axis_extents[1].range());
-        let bin = |v: f64, r: &Range<f64>, n: usize| {
-            (((v - r.start) / (r.end - r.start) * n as f64) as usize).min(n - 1)
-        };
         let mut sums = vec![(0.0, 0_u32, 0_u32, 0_u32); bx * by];
         for_each_row(self.results, self.columns, |r| {
             let (x, y) = (self.views[0].at(r.axes[0]), self.views[1].at(r.axes[1]));
@@ -542,9 +539,6 @@ impl Study<'_> {
         let (bx, by) = BINS;
         let c = self.colouring(a);
         let (rx, ry) = (self.axis_extents[a].range(), self.metric_extents[m].range());
-        let bin = |v: f64, r: &Range<f64>, n: usize| {
-            (((v - r.start) / (r.end - r.start) * n as f64) as usize).min(n - 1)
-        };
         let mut sums = vec![(0.0, 0_u32); bx * by];
         let mut failed = 0_u64;
         for_each_row(self.results, self.columns, |r| {
@@ -647,6 +641,11 @@ impl Study<'_> {
         };
         render(&chart)
     }
+}
+
+/// The bin of `v` among `n` equal bins of `r` (the last one holds `r.end`).
+fn bin(v: f64, r: &Range<f64>, n: usize) -> usize {
+    (((v - r.start) / (r.end - r.start) * n as f64) as usize).min(n - 1)
 }
 
 /// The edges of cells centred on sorted values: midway between neighbours, and as far beyond

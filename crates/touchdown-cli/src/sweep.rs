@@ -21,8 +21,6 @@ use crate::{Failure, pretty, print};
 const FIRST_BLOCK: u64 = 64;
 const MOST_BLOCK: u64 = 4096;
 const BLOCK_TIME: Duration = Duration::from_millis(500);
-/// The failed indices study.json lists; the rest are counted.
-const LISTED_FAILED: usize = 1000;
 
 /// The columns of `results.csv`.
 fn header(study: &Study) -> String {
@@ -214,21 +212,40 @@ pub fn finish_summary(failed: u64) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The failed rows of a study: the first [`LISTED_FAILED`] indices and the count.
+/// Indices of some kind (failed, missing, repeated): the first `LIMIT` of them and their count,
+/// so that memory does not grow with the study.
 #[derive(Default)]
-pub struct FailedRows {
+pub struct Indices<const LIMIT: usize> {
     pub shown: Vec<u64>,
     pub count: u64,
 }
 
-impl FailedRows {
+impl<const LIMIT: usize> Indices<LIMIT> {
+    /// Add the indices `range`.
+    pub fn add_range(&mut self, range: std::ops::Range<u64>) {
+        let room = LIMIT.saturating_sub(self.shown.len());
+        self.shown.extend(range.clone().take(room));
+        self.count += range.end.saturating_sub(range.start);
+    }
+
+    /// Add one index.
     pub fn add(&mut self, index: u64) {
-        if self.shown.len() < LISTED_FAILED {
-            self.shown.push(index);
+        self.add_range(index..index + 1);
+    }
+
+    /// The indices shown, and how many more there are.
+    pub fn text(&self) -> String {
+        let shown: Vec<String> = self.shown.iter().map(ToString::to_string).collect();
+        match self.count - self.shown.len() as u64 {
+            0 => shown.join(", "),
+            more => format!("{} and {more} more", shown.join(", ")),
         }
-        self.count += 1;
     }
 }
+
+/// The failed rows of a study: the first 1000 indices (study.json's `failed_indices`) and the
+/// count.
+pub type FailedRows = Indices<1000>;
 
 /// What a resumed run continues: the complete rows kept and the time they took, or why the
 /// staging folder's rows were dropped.
