@@ -1,30 +1,109 @@
-//! Run the default landing `N` times (first argument, default 1), with the history interval
-//! of the second argument if given [s], and print the sum of the peak strut forces; a third
-//! argument names a scenario file to land instead of the default. For
-//! counting the instructions of one landing under callgrind, where wall-clock time on a shared
-//! machine is too noisy: the count of `N = 2` minus that of `N = 1` is one landing.
+//! Run a landing `N` times (first argument, default 1), with the history interval of the second
+//! argument if given [s], and print the sum of the peak strut forces. The third argument names
+//! a scenario file to land instead of the default, or is `compiled-out`: the default gear built
+//! from concrete part types with no friction, no tables, rigid stops and no spin-up, so that
+//! none of those parts exists in the compiled landing (`touchdown::DynGear` chooses its parts at
+//! run time; the two must cost the same). For counting the instructions of one landing under
+//! callgrind, where wall-clock time on a shared machine is too noisy: the count of `N = 2` minus
+//! that of `N = 1` is one landing.
 
-// A benchmark driver on a known-good scenario.
-#![allow(clippy::unwrap_used)]
+// A benchmark driver on known-good scenarios.
+#![allow(clippy::unwrap_used, clippy::panic)]
 
 use touchdown::Scenario;
-use touchdown::dynamics::simulate;
+use touchdown::control::Constant;
+use touchdown::core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
+use touchdown::dynamics::{Aircraft, Gear, Settings, simulate};
+use touchdown::gas::Polytropic;
+use touchdown::lift::TanhLift;
+use touchdown::rheology::Bingham;
+use touchdown::scenario::{ControlSpec, FluidSpec, LiftSpec, TyreSpec, ValveSpec};
+use touchdown::tyre::LinearTyre;
+use touchdown::valve::MrValve;
+
+/// The default scenario's gear with every part's type known at build time.
+type CompiledOut = Gear<Polytropic, MrValve<Bingham>, LinearTyre, TanhLift, Constant>;
+
+fn compiled_out(s: &Scenario) -> CompiledOut {
+    let a = &s.aircraft;
+    let aircraft = Aircraft::new(a.upper_mass, a.lower_mass, a.sink_speed, a.gravity).unwrap();
+    let g = &s.gas;
+    let gas = Polytropic::new(g.area, g.pressure, g.volume, g.polytropic_index, g.stroke).unwrap();
+    let (
+        ValveSpec::Mr {
+            hydraulic_area,
+            inactive_length,
+            active_length,
+            gap,
+            diameter,
+        },
+        Some(FluidSpec::Bingham { viscosity }),
+    ) = (s.valve.clone(), s.fluid)
+    else {
+        panic!("compiled-out is the default gear: an MR valve with a Bingham fluid");
+    };
+    let fluid = Bingham::new(viscosity).unwrap();
+    let valve = MrValve::new(
+        fluid,
+        hydraulic_area,
+        inactive_length,
+        active_length,
+        gap,
+        diameter,
+    )
+    .unwrap();
+    let TyreSpec::Linear {
+        stiffness,
+        damping,
+        tension,
+    } = s.tyre
+    else {
+        panic!("compiled-out has a linear tyre");
+    };
+    let tyre = LinearTyre::new(stiffness, damping, tension).unwrap();
+    assert!(
+        matches!(s.lift, LiftSpec::Seed {}),
+        "compiled-out has the seed's lift"
+    );
+    let lift = TanhLift::seed(aircraft.total_weight()).unwrap();
+    let ControlSpec::Constant { yield_stress } = s.control else {
+        panic!("compiled-out has a constant yield stress");
+    };
+    let control = Constant::new(yield_stress).unwrap();
+    Gear::new(aircraft, gas, valve, tyre, lift, control)
+}
+
+fn land<G, D, T, L, C, F>(gear: &Gear<G, D, T, L, C, F>, settings: &Settings, runs: usize) -> f64
+where
+    G: GasSpring,
+    D: Damper,
+    T: Tyre,
+    L: Lift,
+    C: Control,
+    F: Friction,
+{
+    (0..runs)
+        .map(|_| simulate(gear, settings).unwrap().metrics.strut_force_max)
+        .sum()
+}
 
 fn main() {
     let mut args = std::env::args().skip(1);
     let runs: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(1);
     let interval: Option<f64> = args.next().and_then(|s| s.parse().ok());
-    let scenario = match args.next() {
-        Some(path) => Scenario::load(std::path::Path::new(&path)).unwrap(),
-        None => Scenario::default(),
+    let which = args.next();
+    let scenario = match which.as_deref() {
+        Some("compiled-out") | None => Scenario::default(),
+        Some(path) => Scenario::load(std::path::Path::new(path)).unwrap(),
     };
-    let gear = scenario.gear().unwrap();
     let mut settings = scenario.settings().unwrap();
     if let Some(interval) = interval {
         settings.output_interval = interval;
     }
-    let total: f64 = (0..runs)
-        .map(|_| simulate(&gear, &settings).unwrap().metrics.strut_force_max)
-        .sum();
+    let total = if which.as_deref() == Some("compiled-out") {
+        land(&compiled_out(&scenario), &settings, runs)
+    } else {
+        land(&scenario.gear().unwrap(), &settings, runs)
+    };
     println!("{total}");
 }

@@ -141,44 +141,6 @@ fn machine() -> String {
     )
 }
 
-/// Instructions of one default landing, with the default history and for the metrics alone,
-/// counted by callgrind on `benches/examples/landings.rs` (the count of two landings minus
-/// that of one), for the default landing and for it with `scenarios/spin-up.toml`'s wheel:
-/// `[default, spin-up]` each `[history, metrics]`; `None` without valgrind.
-fn instructions(root: &Path) -> Result<Option<[[u64; 2]; 2]>> {
-    if Command::new("valgrind").arg("--version").output().is_err() {
-        return Ok(None);
-    }
-    crate::reproduce::build_release(root, "touchdown-benches", &["--example", "landings"])?;
-    let exe = root.join("target/release/examples/landings");
-    let spin_up = root.join("scenarios/spin-up.toml");
-    let count = |runs: &str, interval: &str, scenario: Option<&Path>| -> Result<u64> {
-        let out_file = root.join("target/callgrind.out");
-        let mut command = Command::new("valgrind");
-        command
-            .arg("--tool=callgrind")
-            .arg(format!("--callgrind-out-file={}", path(&out_file)?))
-            .arg(&exe)
-            .args([runs, interval]);
-        if let Some(scenario) = scenario {
-            command.arg(path(scenario)?);
-        }
-        let out = command.output().context("run valgrind")?;
-        let log = String::from_utf8_lossy(&out.stderr);
-        log.lines()
-            .find_map(|l| l.split("Collected :").nth(1))
-            .and_then(|n| n.trim().parse().ok())
-            .with_context(|| format!("no instruction count from callgrind: {log}"))
-    };
-    let mut per_landing = [[0; 2]; 2];
-    for (counts, scenario) in per_landing.iter_mut().zip([None, Some(spin_up.as_path())]) {
-        for (slot, interval) in counts.iter_mut().zip(["0.001", "1.0"]) {
-            *slot = count("2", interval, scenario)?.saturating_sub(count("1", interval, scenario)?);
-        }
-    }
-    Ok(Some(per_landing))
-}
-
 /// Run the SciPy baseline on `scenario` with `args`; its JSON output.
 /// The SciPy baseline's arguments: `repeat` runs at `rtol`, `atol` and `max_step` [s].
 fn baseline_args(repeat: u32, rtol: f64, atol: f64, max_step: f64) -> [String; 8] {
@@ -508,18 +470,7 @@ pub fn run(root: &Path) -> Result<()> {
         speedups[0],
         speedups[1]
     ));
-    match instructions(root)? {
-        Some([[history, metrics], [spin_history, spin_metrics]]) => md.push_str(&format!(
-            "Instructions of one default landing, which do not depend on the machine's load\n(callgrind on `cargo run --release -p touchdown-benches --example landings`, two landings\nless one): {:.2} M with the 1 ms history, {:.2} M for the metrics alone. With the wheel's\nspin-up and springback (`... --example landings 1 <interval> scenarios/spin-up.toml`):\n{:.2} M and {:.2} M, {:.2}x and {:.2}x the landing without it (target <= 1.5x).\n\n",
-            history as f64 / 1e6,
-            metrics as f64 / 1e6,
-            spin_history as f64 / 1e6,
-            spin_metrics as f64 / 1e6,
-            spin_history as f64 / history.max(1) as f64,
-            spin_metrics as f64 / metrics.max(1) as f64
-        )),
-        None => md.push_str("(valgrind not found: no instruction count.)\n\n"),
-    }
+    crate::bench_instructions::section(root, &exe, &scenario, &mut md)?;
     tolerance_table(root, &mut md)?;
 
     md.push_str("## Against SciPy\n\n");

@@ -14,20 +14,26 @@ use crate::reproduce::path;
 /// gear.
 fn grid(count: u32) -> String {
     format!(
-        "sampling = \"grid\"\n[[axis]]\nkey = \"aircraft.sink_speed\"\nstart = 1.0\nstop = 4.0\ncount = {count}\n[[axis]]\nkey = \"control.yield_stress\"\nstart = 0.0\nstop = 50e3\ncount = {count}\n"
+        "sampling = \"grid\"\n[[axis]]\nkey = \"aircraft.sink_speed\"\nstart = 1.0\nstop = 4.0\ncount = {count}\n[[axis]]\nkey = \"control.yield_stress\"\nstart = 0.0\nstop = 45e3\ncount = {count}\n"
     )
 }
 
 /// Columns of `results.csv` that are not compared across tolerances: the index, the axes, the
-/// status, and the energy residual, which measures the integration itself.
-const NOT_COMPARED: [&str; 6] = [
+/// status, the energy residual, which measures the integration itself, and the names of the
+/// branch-sensitive metrics (read on their own).
+const NOT_COMPARED: [&str; 7] = [
     "index",
     "aircraft.sink_speed",
     "control.yield_stress",
     "status",
     "error",
     "energy_residual_max",
+    BRANCH_SENSITIVE,
 ];
+
+/// The column naming, `;`-joined, the metrics of a landing that hang on a decision taken within
+/// the integration's error (docs/model.md, "Branch-sensitive metrics").
+const BRANCH_SENSITIVE: &str = "branch_sensitive";
 
 /// Wall time [s] and peak memory [KB] of one `touchdown sweep` of `study` on `threads`, with
 /// `--set` overrides.
@@ -79,14 +85,29 @@ fn median(v: &mut [f64]) -> f64 {
     v[v.len() / 2]
 }
 
-/// The compared columns of a `results.csv`, by name, one value per row (`true`/`false` as 1/0).
-fn columns(file: &Path) -> Result<BTreeMap<String, Vec<f64>>> {
+/// The compared columns of a `results.csv`, by name, one value per row (`true`/`false` as 1/0),
+/// and each row's branch-sensitive metrics.
+struct Columns {
+    values: BTreeMap<String, Vec<f64>>,
+    flagged: Vec<Vec<String>>,
+}
+
+fn columns(file: &Path) -> Result<Columns> {
     let mut reader = csv::Reader::from_path(file).with_context(|| format!("read {file:?}"))?;
     let header: Vec<String> = reader.headers()?.iter().map(str::to_string).collect();
     let mut out: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+    let mut flagged = Vec::new();
     for record in reader.records() {
         let record = record?;
+        let mut names = Vec::new();
         for (name, field) in header.iter().zip(record.iter()) {
+            if name == BRANCH_SENSITIVE {
+                names = field
+                    .split(';')
+                    .filter(|n| !n.is_empty())
+                    .map(str::to_string)
+                    .collect();
+            }
             if NOT_COMPARED.contains(&name.as_str()) {
                 continue;
             }
@@ -99,27 +120,36 @@ fn columns(file: &Path) -> Result<BTreeMap<String, Vec<f64>>> {
             };
             out.entry(name.clone()).or_default().push(value);
         }
+        flagged.push(names);
     }
-    Ok(out)
+    Ok(Columns {
+        values: out,
+        flagged,
+    })
 }
 
 /// Per compared column, the landings whose value deviates from the reference's by more than
-/// 0.1 % (a flag: differs), and the worst relative deviation; and the landings with any.
+/// 0.1 % (a flag: differs) where the run does not name the metric branch-sensitive, and the
+/// worst such relative deviation; the landings with any; the landings the run flags.
 struct Deviations {
     beyond: BTreeMap<String, (usize, f64)>,
     landings: usize,
+    flagged: usize,
 }
 
 fn deviations(run: &Path, reference: &Path) -> Result<Deviations> {
     let (run, reference) = (columns(run)?, columns(reference)?);
-    let rows = reference.values().next().map_or(0, Vec::len);
+    let rows = reference.values.values().next().map_or(0, Vec::len);
     let mut any = vec![false; rows];
     let mut beyond = BTreeMap::new();
-    for (name, want) in &reference {
-        let got = run.get(name).context(format!("no column {name}"))?;
+    for (name, want) in &reference.values {
+        let got = run.values.get(name).context(format!("no column {name}"))?;
         let mut count = 0;
         let mut worst = 0.0_f64;
         for (i, (&a, &b)) in got.iter().zip(want).enumerate() {
+            if run.flagged.get(i).is_some_and(|names| names.contains(name)) {
+                continue;
+            }
             let scale = b.abs();
             let d = if scale > 0.0 {
                 (a - b).abs() / scale
@@ -137,6 +167,7 @@ fn deviations(run: &Path, reference: &Path) -> Result<Deviations> {
     Ok(Deviations {
         beyond,
         landings: any.iter().filter(|&&a| a).count(),
+        flagged: run.flagged.iter().filter(|names| !names.is_empty()).count(),
     })
 }
 
@@ -163,7 +194,7 @@ pub fn section(root: &Path, exe: &Path, md: &mut String) -> Result<()> {
     }
     let (one, two) = (median(&mut one), median(&mut two));
     md.push_str(&format!(
-        "\n## Design studies\n\n`/usr/bin/time -f \"%e %M\" touchdown sweep study.toml --quiet --no-plots` with\n`RAYON_NUM_THREADS` 1 and 2, three runs each in alternation (medians), on a 100 x 100 grid of\nthe default gear: sink speed 1-4 m/s by yield stress 0-50 kPa, default tolerances, no history\n(the study file is written to `target/bench-sweep/study.toml`).\n\n| threads | 10 000 landings | per landing |\n|---:|---:|---:|\n| 1 | {one:.2} s | {:.0} µs |\n| 2 | {two:.2} s | {:.0} µs |\n\n2 threads against 1: {:.2}x. Peak memory of any run: {:.1} MB.\n",
+        "\n## Design studies\n\n`/usr/bin/time -f \"%e %M\" touchdown sweep study.toml --quiet --no-plots` with\n`RAYON_NUM_THREADS` 1 and 2, three runs each in alternation (medians), on a 100 x 100 grid of\nthe default gear: sink speed 1-4 m/s by yield stress 0-45 kPa, default tolerances, no history\n(the study file is written to `target/bench-sweep/study.toml`).\n\n| threads | 10 000 landings | per landing |\n|---:|---:|---:|\n| 1 | {one:.2} s | {:.0} µs |\n| 2 | {two:.2} s | {:.0} µs |\n\n2 threads against 1: {:.2}x. Peak memory of any run: {:.1} MB.\n",
         one * 100.0,
         two * 100.0,
         one / two,
@@ -195,7 +226,7 @@ fn tolerance_table(exe: &Path, study: &Path, dir: &Path, md: &mut String) -> Res
     };
     let reference = dir.join("rtol-1e-11");
     sweep_once(exe, study, &reference, "2", &sets(1e-11, 1e-13))?;
-    md.push_str("\nThe same grid at looser tolerances (`--set simulation.rtol=<rtol> --set simulation.atol=1e-9`,\n2 threads, one run each), every landing against itself at rtol 1e-11, atol 1e-13: the landings\nwith any metric of `results.csv` (all but `energy_residual_max`) beyond 0.1 %, and per metric\nthe landings beyond it and the worst relative deviation.\n\n| rtol | 10 000 landings | 10^6 at this rate | landings beyond 0.1 % | metrics beyond 0.1 %: landings (worst) |\n|---:|---:|---:|---:|---|\n");
+    md.push_str("\nThe same grid at looser tolerances (`--set simulation.rtol=<rtol> --set simulation.atol=1e-9`,\n2 threads, one run each), every landing against itself at rtol 1e-11, atol 1e-13: the landings\nthat flag a metric `branch_sensitive` (docs/model.md), the landings with any metric of\n`results.csv` they do not flag (all but `energy_residual_max`) beyond 0.1 %, and per metric the\nlandings beyond it and the worst relative deviation. The target: none beyond, at most 1 % flagged.\n\n| rtol | 10 000 landings | 10^6 at this rate | flagged | landings beyond 0.1 % | metrics beyond 0.1 %: landings (worst) |\n|---:|---:|---:|---:|---:|---|\n");
     for rtol in RTOLS {
         let out = dir.join(format!("rtol-{rtol:e}"));
         let (t, _) = sweep_once(exe, study, &out, "2", &sets(rtol, 1e-9))?;
@@ -212,8 +243,9 @@ fn tolerance_table(exe: &Path, study: &Path, dir: &Path, md: &mut String) -> Res
             named.join(", ")
         };
         md.push_str(&format!(
-            "| {rtol:.0e} | {t:.2} s | {:.0} s | {} | {named} |\n",
+            "| {rtol:.0e} | {t:.2} s | {:.0} s | {} | {} | {named} |\n",
             t * 100.0,
+            d.flagged,
             d.landings
         ));
     }

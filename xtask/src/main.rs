@@ -11,11 +11,12 @@
 //!   test of this package, so `cargo test --workspace` runs it).
 //! - `reproduce [--check]`: regenerate the README's seed comparison (tables and figures) by
 //!   running the `touchdown` command itself; `--check` fails if the committed ones are stale.
-//! - `bench [--studies | --python]`: the criterion benchmarks, the SciPy baseline, the
-//!   design-study figures and the Python package's costs, written to BENCHMARKS.md;
-//!   `--studies` and `--python` print their section alone.
+//! - `bench [--studies | --python | --instructions]`: the criterion benchmarks, the SciPy
+//!   baseline, the instruction counts per landing (callgrind), the design-study figures and the
+//!   Python package's costs, written to BENCHMARKS.md; each option prints its section alone.
 
 mod bench;
+mod bench_instructions;
 mod bench_study;
 mod reproduce;
 mod tidy;
@@ -61,10 +62,18 @@ fn main() -> Result<()> {
                 print!("{md}");
                 Ok(())
             }
-            Some(other) => bail!("bench takes only --studies or --python, got {other}"),
+            Some("--instructions") => {
+                let exe = reproduce::build_cli(&root)?;
+                let default_toml = bench::default_scenario_file(&root, &exe)?;
+                let mut md = String::new();
+                bench_instructions::section(&root, &exe, &default_toml, &mut md)
+            }
+            Some(other) => {
+                bail!("bench takes only --studies, --python or --instructions, got {other}")
+            }
         },
         _ => bail!(
-            "usage: cargo xtask <ci | checks | tidy | reproduce [--check] | bench [--studies | --python]>"
+            "usage: cargo xtask <ci | checks | tidy | reproduce [--check] | bench [--studies | --python | --instructions]>"
         ),
     }
 }

@@ -13,6 +13,10 @@ impl Control for Off {
     fn yield_stress(&self, _measurement: &Measurement) -> f64 {
         0.0
     }
+
+    fn constant(&self) -> Option<f64> {
+        Some(0.0)
+    }
 }
 
 /// A constant yield stress for the whole landing.
@@ -33,6 +37,10 @@ impl Constant {
 impl Control for Constant {
     fn yield_stress(&self, _measurement: &Measurement) -> f64 {
         self.yield_stress
+    }
+
+    fn constant(&self) -> Option<f64> {
+        Some(self.yield_stress)
     }
 }
 

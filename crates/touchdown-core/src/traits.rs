@@ -213,6 +213,12 @@ pub trait Control {
     /// The yield stress [Pa] the law commands at this measurement; never negative.
     fn yield_stress(&self, measurement: &Measurement) -> f64;
 
+    /// The yield stress [Pa] of a law that commands the same at every measurement, so that an
+    /// integrator may skip the law in its right-hand side; `None` (the default) for the others.
+    fn constant(&self) -> Option<f64> {
+        None
+    }
+
     /// Sample period [s] of a digital controller; `None` for a continuous one.
     fn sample_period(&self) -> Option<f64> {
         None
@@ -286,6 +292,7 @@ forward!(Lift {
 });
 forward!(Control {
     fn yield_stress(&self, measurement: &Measurement) -> f64;
+    fn constant(&self) -> Option<f64>;
     fn sample_period(&self) -> Option<f64>;
     fn applied(&self, hold: &Hold, time: f64) -> f64;
     fn breakpoints(&self) -> &[f64];

@@ -398,6 +398,12 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
         sanitize(self.control.yield_stress(&self.measurement(t, y)))
     }
 
+    /// The yield stress [Pa] of a control law that commands the same at every instant, as
+    /// [`Gear::yield_stress`] gives it; `None` for the others.
+    pub fn constant_yield_stress(&self) -> Option<f64> {
+        self.control.constant().map(sanitize)
+    }
+
     /// The valve force while stroking in `direction` at `rate` [m/s]: the valve law, continued
     /// at its breakaway value `breakaway` [N] past `ṡ = 0`.
     fn hydraulic_force(

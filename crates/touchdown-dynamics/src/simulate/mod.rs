@@ -166,6 +166,9 @@ struct Driver<'a, G, D, T, L, C, F> {
     breakpoints: Vec<f64>,
     /// A sampled controller's period [s] and its current hold.
     period: Option<f64>,
+    /// The yield stress of a continuous law that commands the same throughout: the law is
+    /// not called in the right-hand side.
+    fixed_yield_stress: Option<f64>,
     hold: Option<Hold>,
     /// Index of the next sample instant `k · period`.
     next_sample: u64,
@@ -263,6 +266,10 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             burst: (0.0, 0),
             breakpoints,
             period,
+            fixed_yield_stress: period
+                .is_none()
+                .then(|| gear.constant_yield_stress())
+                .flatten(),
             rate_cache: None,
             hold: None,
             next_sample: 1,

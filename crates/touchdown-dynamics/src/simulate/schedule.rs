@@ -12,6 +12,9 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// The yield stress applied at `(t, y)` [Pa]: the sampled command's held response, or the
     /// continuous law's.
     pub(super) fn applied_yield_stress(&self, t: f64, y: &Full) -> f64 {
+        if let Some(tau) = self.fixed_yield_stress {
+            return tau;
+        }
         match &self.hold {
             Some(hold) => self.gear.control().applied(hold, t),
             None => self.gear.yield_stress(t, &Self::mech(y)),

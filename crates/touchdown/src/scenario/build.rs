@@ -3,7 +3,7 @@
 //! that still refuses one is reported under the section it builds.
 
 use touchdown_control::{Actuated, Actuator, Constant, ForceTarget, Hook, Off};
-use touchdown_core::{Control, Damper, Lift, ParamError, Rheology, Tyre};
+use touchdown_core::{Control, ParamError, Rheology};
 use touchdown_dynamics::{Aircraft, Gear, Settings, SpinUp, Stops};
 use touchdown_friction::Coulomb;
 use touchdown_gas::Polytropic;
@@ -13,6 +13,7 @@ use touchdown_tyre::{LinearTyre, TableTyre};
 use touchdown_valve::{MeteringPin, MrValve, Orifice};
 
 use super::check::{Problem, Problems};
+use super::parts::{ScenarioLift, ScenarioTyre, ScenarioValve};
 use super::sections::{
     ActuatorSpec, ControlSpec, DEFAULT_MAX_FIELD, FluidSpec, FrictionSpec, LiftSpec, StopsSpec,
     Switching, TyreSpec, ValveSpec,
@@ -57,12 +58,12 @@ pub(super) fn gear(s: &Scenario) -> Result<DynGear, Error> {
     let aircraft = Aircraft::new(a.upper_mass, a.lower_mass, a.sink_speed, a.gravity)
         .map_err(refused("aircraft"))?;
     let weight = aircraft.total_weight();
-    let lift: Box<dyn Lift + Send + Sync> = match &s.lift {
-        LiftSpec::Seed {} => Box::new(TanhLift::seed(weight).map_err(refused("lift"))?),
+    let lift = match &s.lift {
+        LiftSpec::Seed {} => ScenarioLift::Seed(TanhLift::seed(weight).map_err(refused("lift"))?),
         LiftSpec::Constant { ratio } => {
-            Box::new(ConstantLift::new(weight, *ratio).map_err(refused("lift"))?)
+            ScenarioLift::Constant(ConstantLift::new(weight, *ratio).map_err(refused("lift"))?)
         }
-        LiftSpec::Table { times, ratios } => Box::new(
+        LiftSpec::Table { times, ratios } => ScenarioLift::Table(
             TableLift::new(weight, times.clone(), ratios.clone()).map_err(refused("lift"))?,
         ),
     };
@@ -130,7 +131,7 @@ fn gas_spring(s: &Scenario) -> Result<Polytropic, Error> {
 }
 
 /// The valve (a fresh one each call: the laws that invert the valve need their own).
-fn damper(s: &Scenario) -> Result<Box<dyn Damper + Send + Sync>, Error> {
+fn damper(s: &Scenario) -> Result<ScenarioValve, Error> {
     Ok(match s.valve.clone() {
         ValveSpec::MeteringPin {
             hydraulic_area,
@@ -139,7 +140,7 @@ fn damper(s: &Scenario) -> Result<Box<dyn Damper + Send + Sync>, Error> {
             recoil_area,
             discharge_coefficient,
             density,
-        } => Box::new(
+        } => ScenarioValve::MeteringPin(
             MeteringPin::new(
                 hydraulic_area,
                 strokes,
@@ -157,19 +158,29 @@ fn damper(s: &Scenario) -> Result<Box<dyn Damper + Send + Sync>, Error> {
             gap,
             diameter,
         } => {
-            let rheology: Box<dyn Rheology + Send + Sync> = match s.fluid {
-                Some(FluidSpec::Newtonian { viscosity }) => {
-                    Box::new(Newtonian::new(viscosity).map_err(refused("fluid"))?)
-                }
-                Some(FluidSpec::Bingham { viscosity }) => {
-                    Box::new(Bingham::new(viscosity).map_err(refused("fluid"))?)
-                }
+            let dims = [
+                hydraulic_area,
+                inactive_length,
+                active_length,
+                gap,
+                diameter,
+            ];
+            match s.fluid {
+                Some(FluidSpec::Newtonian { viscosity }) => ScenarioValve::MrNewtonian(mr_valve(
+                    Newtonian::new(viscosity).map_err(refused("fluid"))?,
+                    dims,
+                )?),
+                Some(FluidSpec::Bingham { viscosity }) => ScenarioValve::MrBingham(mr_valve(
+                    Bingham::new(viscosity).map_err(refused("fluid"))?,
+                    dims,
+                )?),
                 Some(FluidSpec::HerschelBulkley {
                     consistency,
                     flow_index,
-                }) => Box::new(
+                }) => ScenarioValve::MrHerschelBulkley(mr_valve(
                     HerschelBulkley::new(consistency, flow_index).map_err(refused("fluid"))?,
-                ),
+                    dims,
+                )?),
                 None => {
                     return Err(Error::Invalid(Problems(vec![Problem {
                         key: "fluid".into(),
@@ -177,18 +188,7 @@ fn damper(s: &Scenario) -> Result<Box<dyn Damper + Send + Sync>, Error> {
                         related: Vec::new(),
                     }])));
                 }
-            };
-            Box::new(
-                MrValve::new(
-                    rheology,
-                    hydraulic_area,
-                    inactive_length,
-                    active_length,
-                    gap,
-                    diameter,
-                )
-                .map_err(refused("valve"))?,
-            )
+            }
         }
         ValveSpec::Orifice {
             hydraulic_area,
@@ -196,7 +196,7 @@ fn damper(s: &Scenario) -> Result<Box<dyn Damper + Send + Sync>, Error> {
             recoil_area,
             discharge_coefficient,
             density,
-        } => Box::new(
+        } => ScenarioValve::Orifice(
             Orifice::new(
                 hydraulic_area,
                 area,
@@ -207,6 +207,27 @@ fn damper(s: &Scenario) -> Result<Box<dyn Damper + Send + Sync>, Error> {
             .map_err(refused("valve"))?,
         ),
     })
+}
+
+/// An MR valve of `fluid` with its hydraulic area, inactive and active lengths, gap and
+/// diameter.
+fn mr_valve<R: Rheology>(fluid: R, dims: [f64; 5]) -> Result<MrValve<R>, Error> {
+    let [
+        hydraulic_area,
+        inactive_length,
+        active_length,
+        gap,
+        diameter,
+    ] = dims;
+    MrValve::new(
+        fluid,
+        hydraulic_area,
+        inactive_length,
+        active_length,
+        gap,
+        diameter,
+    )
+    .map_err(refused("valve"))
 }
 
 /// The control law with its actuator. The hooks and the force target always run through
@@ -282,60 +303,4 @@ fn actuator(a: &ActuatorSpec, control: &ControlSpec) -> Result<Actuator<FieldCur
         a.fail_time,
     )
     .map_err(&refused)
-}
-
-/// The tyre a scenario chose: a closed set dispatched by a match, so the tyre stays inlined in
-/// the right-hand side.
-#[derive(Debug, Clone, PartialEq)]
-pub enum ScenarioTyre {
-    /// `model = "linear"`.
-    Linear(LinearTyre),
-    /// `model = "table"`.
-    Table(TableTyre),
-}
-
-macro_rules! each_tyre {
-    ($self:ident, $t:ident => $e:expr) => {
-        match $self {
-            ScenarioTyre::Linear($t) => $e,
-            ScenarioTyre::Table($t) => $e,
-        }
-    };
-}
-
-impl Tyre for ScenarioTyre {
-    #[inline]
-    fn force(&self, deflection: f64, rate: f64) -> f64 {
-        each_tyre!(self, t => t.force(deflection, rate))
-    }
-
-    #[inline]
-    fn contact_force(&self, deflection: f64, rate: f64) -> f64 {
-        each_tyre!(self, t => t.contact_force(deflection, rate))
-    }
-
-    #[inline]
-    fn contact_margin(&self, deflection: f64, rate: f64) -> f64 {
-        each_tyre!(self, t => t.contact_margin(deflection, rate))
-    }
-
-    #[inline]
-    fn stored_energy(&self, deflection: f64) -> f64 {
-        each_tyre!(self, t => t.stored_energy(deflection))
-    }
-
-    #[inline]
-    fn deflection_segment(&self, deflection: f64, rate: f64) -> usize {
-        each_tyre!(self, t => t.deflection_segment(deflection, rate))
-    }
-
-    #[inline]
-    fn kink_margin(&self, segment: usize, deflection: f64) -> f64 {
-        each_tyre!(self, t => t.kink_margin(segment, deflection))
-    }
-
-    #[inline]
-    fn has_kinks(&self) -> bool {
-        each_tyre!(self, t => t.has_kinks())
-    }
 }

@@ -11,6 +11,7 @@ mod build;
 mod check;
 mod overrides;
 mod parse;
+mod parts;
 pub mod sections;
 mod units;
 mod validate;
@@ -18,18 +19,18 @@ mod validate;
 use std::sync::LazyLock;
 
 use serde::{Deserialize, Serialize};
-use touchdown_core::{Control, Damper, Lift};
+use touchdown_core::Control;
 use touchdown_dynamics::{Gear, Settings};
 use touchdown_friction::Coulomb;
 use touchdown_gas::Polytropic;
 
-pub use build::ScenarioTyre;
 pub(crate) use check::{Checker, between, positive};
 pub use check::{Problem, Problems, Value};
 pub use overrides::Override;
 pub use overrides::applied as overrides_applied;
 pub(crate) use overrides::with_numbers;
 pub use parse::{MAX_FILE_BYTES, from_toml, read, read_bounded};
+pub use parts::{ScenarioLift, ScenarioTyre, ScenarioValve};
 pub use sections::*;
 pub use units::{axis_label, unit_of};
 pub use validate::{MAX_ATOL_PER_STROKE, MAX_EVENTS, MAX_SAMPLES, MAX_STEPS, MAX_TABLE_LEN};
@@ -40,14 +41,16 @@ use crate::Error;
 pub const DEFAULT_SCENARIO: &str = include_str!("../default.toml");
 
 /// A gear whose parts were chosen at run time. The gas spring and the friction have one model
-/// each, so they stay concrete, and the tyre is a closed enum (both inline into the right-hand side); the valve,
-/// lift and control law are chosen at run time. A built gear is `Send + Sync`: design studies
-/// may share or move gears across threads.
+/// each, so they stay concrete; the valve (with its fluid), the tyre and the lift are closed
+/// enums ([`ScenarioValve`], [`ScenarioTyre`], [`ScenarioLift`]), so all of them inline into
+/// the right-hand side; the control law is a trait object (a constant one is not called while
+/// integrating, see `Control::constant`). A built gear is `Send + Sync`: design studies may
+/// share or move gears across threads.
 pub type DynGear = Gear<
     Polytropic,
-    Box<dyn Damper + Send + Sync>,
+    ScenarioValve,
     ScenarioTyre,
-    Box<dyn Lift + Send + Sync>,
+    ScenarioLift,
     Box<dyn Control + Send + Sync>,
     Coulomb,
 >;
