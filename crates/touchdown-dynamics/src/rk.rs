@@ -97,11 +97,13 @@ impl<const N: usize> Step<N> {
 }
 
 /// Take one Dormand-Prince step of size `h` from `(t0, y0)` with `f0 = f(t0, y0)`.
-/// The error scale of component `i` is `atol[i] + rtol max(|y0_i|, |y1_i|)`; a component with
-/// an infinite `atol[i]` is integrated but left out of the error norm (an integral that no
-/// step decision should depend on).
-pub fn step<const N: usize>(
-    f: &mut impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+/// The right-hand side reads the first `M` components of the state (`M = N` for a system that
+/// reads all): the rest are integrals no stage depends on, carried along but not formed at the
+/// stages. The error scale of component `i` is `atol[i] + rtol max(|y0_i|, |y1_i|)`; a
+/// component with an infinite `atol[i]` is integrated but left out of the error norm (an
+/// integral that no step decision should depend on).
+pub fn step<const N: usize, const M: usize>(
+    f: &mut impl FnMut(f64, &SVector<f64, M>) -> SVector<f64, N>,
     t0: f64,
     y0: &SVector<f64, N>,
     f0: &SVector<f64, N>,
@@ -109,20 +111,30 @@ pub fn step<const N: usize>(
     rtol: f64,
     atol: &SVector<f64, N>,
 ) -> Step<N> {
+    const { assert!(M <= N, "the stages read at most the whole state") };
+    let head = |v: &SVector<f64, N>| -> SVector<f64, M> { v.fixed_rows::<M>(0).into_owned() };
     let k1 = f0;
-    let k2 = f(t0 + C2 * h, &(y0 + k1 * (h * A21)));
-    let k3 = f(t0 + C3 * h, &(y0 + (k1 * A31 + k2 * A32) * h));
-    let k4 = f(t0 + C4 * h, &(y0 + (k1 * A41 + k2 * A42 + k3 * A43) * h));
+    let (y0m, k1m) = (head(y0), head(k1));
+    let k2 = f(t0 + C2 * h, &(y0m + k1m * (h * A21)));
+    let k2m = head(&k2);
+    let k3 = f(t0 + C3 * h, &(y0m + (k1m * A31 + k2m * A32) * h));
+    let k3m = head(&k3);
+    let k4 = f(
+        t0 + C4 * h,
+        &(y0m + (k1m * A41 + k2m * A42 + k3m * A43) * h),
+    );
+    let k4m = head(&k4);
     let k5 = f(
         t0 + C5 * h,
-        &(y0 + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h),
+        &(y0m + (k1m * A51 + k2m * A52 + k3m * A53 + k4m * A54) * h),
     );
+    let k5m = head(&k5);
     let k6 = f(
         t0 + h,
-        &(y0 + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h),
+        &(y0m + (k1m * A61 + k2m * A62 + k3m * A63 + k4m * A64 + k5m * A65) * h),
     );
     let y1 = y0 + (k1 * A71 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
-    let k7 = f(t0 + h, &y1);
+    let k7 = f(t0 + h, &head(&y1));
     let err = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
     let mut sum = 0.0;
     let mut controlled = 0_u32;

@@ -28,7 +28,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         let at = |theta: f64| {
             let y = step.interpolate(theta);
             let t = step.t0 + theta * step.h;
-            let (f, ev) = self.rhs(mode, t, &y);
+            let (f, ev) = self.rhs(mode, t, &Self::mech(&y));
             (t, y, f, ev)
         };
         let mut found: [Option<f64>; 4] = [None; 4];
@@ -157,7 +157,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 mode,
                 y_ahead.stroke(),
                 y_ahead.stroke_rate(),
-                self.applied_yield_stress(t + delta, &y_ahead),
+                self.applied_yield_stress(t + delta, &Self::mech(&y_ahead)),
             )
         };
         let strut_rate = (ahead - ev.forces.strut) / delta;

@@ -315,16 +315,22 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
 
     /// The gear's evaluation in `mode` at `(t, y)`: forces and the mechanical derivative.
     fn evaluate(&self, mode: Mode, t: f64, y: &Full) -> Evaluation {
-        let tau = self.applied_yield_stress(t, y);
-        self.gear
-            .evaluate_in_contact(mode, self.on_ground, self.in_stop, t, &Self::mech(y), tau)
+        self.evaluate_motion(mode, t, &Self::mech(y))
     }
 
-    /// The full right-hand side in `mode`.
-    fn rhs(&self, mode: Mode, t: f64, y: &Full) -> (Full, Evaluation) {
-        let ev = self.evaluate(mode, t, y);
+    /// [`Driver::evaluate`] from the motion alone, all the gear reads.
+    fn evaluate_motion(&self, mode: Mode, t: f64, x: &State) -> Evaluation {
+        let tau = self.applied_yield_stress(t, x);
+        self.gear
+            .evaluate_in_contact(mode, self.on_ground, self.in_stop, t, x, tau)
+    }
+
+    /// The full right-hand side in `mode` at the motion `x`: the energy integrals' rates are
+    /// functions of the motion, so no stage forms them.
+    fn rhs(&self, mode: Mode, t: f64, x: &State) -> (Full, Evaluation) {
+        let ev = self.evaluate_motion(mode, t, x);
         let d = ev.derivative;
-        let rate = y.stroke_rate();
+        let rate = x[V_U] - x[V_L];
         let valve_power = if mode.is_locked() {
             0.0
         } else {
@@ -336,8 +342,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             d[X_L],
             d[V_L],
             valve_power,
-            ev.forces.tyre * y[V_L],
-            ev.forces.lift * y[V_U],
+            ev.forces.tyre * x[V_L],
+            ev.forces.lift * x[V_U],
             ev.forces.stop * rate,
         ]);
         (full, ev)
@@ -481,7 +487,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// Start a phase at the current point: its right-hand side, the point observed for the
     /// metrics (and recorded, after a transition, as the events' rows), the guards armed.
     fn begin_phase(&mut self, after_transition: bool) -> Phase {
-        let (f0, ev) = self.rhs(self.mode, self.t, &self.y);
+        let (f0, ev) = self.rhs(self.mode, self.t, &Self::mech(&self.y));
         self.evaluations += 1;
         if after_transition {
             self.record(self.t, &self.y.clone(), &ev.clone(), Point::Event);
@@ -504,9 +510,9 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         let mode = self.mode;
         let mut count = 0;
         let mut last = None;
-        let mut f = |t: f64, y: &Full| {
+        let mut f = |t: f64, x: &State| {
             count += 1;
-            let (d, e) = self.rhs(mode, t, y);
+            let (d, e) = self.rhs(mode, t, x);
             last = Some(e);
             d
         };

@@ -3,21 +3,22 @@
 
 use touchdown_core::{Control, Damper, Friction, GasSpring, Hold, Lift, Tyre};
 
-use super::{Driver, Full};
+use super::Driver;
+use crate::gear::State;
 use crate::settings::SolveError;
 
 impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     Driver<'_, G, D, T, L, C, F>
 {
-    /// The yield stress applied at `(t, y)` [Pa]: the sampled command's held response, or the
+    /// The yield stress applied at `(t, x)` [Pa]: the sampled command's held response, or the
     /// continuous law's.
-    pub(super) fn applied_yield_stress(&self, t: f64, y: &Full) -> f64 {
+    pub(super) fn applied_yield_stress(&self, t: f64, x: &State) -> f64 {
         if let Some(tau) = self.fixed_yield_stress {
             return tau;
         }
         match &self.hold {
             Some(hold) => self.gear.control().applied(hold, t),
-            None => self.gear.yield_stress(t, &Self::mech(y)),
+            None => self.gear.yield_stress(t, x),
         }
     }
 
