@@ -1,6 +1,6 @@
-//! `cargo xtask bench`: runs the criterion benchmarks and the SciPy baseline, and writes
-//! BENCHMARKS.md from their output (medians, ratios, the machine), so no figure there is typed
-//! by hand.
+//! `cargo xtask bench`: runs the criterion benchmarks, the SciPy baseline and the compiled peer
+//! (diffsol), and writes BENCHMARKS.md from their output (medians, ratios, the machine), so no
+//! figure there is typed by hand.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -157,19 +157,39 @@ fn baseline_args(repeat: u32, rtol: f64, atol: f64, max_step: f64) -> [String; 8
 }
 
 fn baseline(script: &Path, scenario: &Path, args: &[String]) -> Result<Value> {
-    let out = Command::new("python3")
-        .arg(path(script)?)
+    let mut command = Command::new("python3");
+    command.arg(path(script)?);
+    peer_output(command, scenario, args, "the SciPy baseline")
+}
+
+/// Run the compiled peer (`benches/examples/diffsol_peer.rs`) on `scenario` with the SciPy
+/// baseline's `args` less `--max-step` (diffsol's explicit solver has no step bound); its JSON.
+fn compiled_peer(root: &Path, scenario: &Path, args: &[String]) -> Result<Value> {
+    let command = Command::new(root.join("target/release/examples/diffsol_peer"));
+    let args: Vec<String> = args
+        .chunks(2)
+        .filter(|pair| pair[0] != "--max-step")
+        .flatten()
+        .cloned()
+        .collect();
+    peer_output(command, scenario, &args, "the diffsol peer")
+}
+
+fn peer_output(
+    mut command: Command,
+    scenario: &Path,
+    args: &[String],
+    name: &str,
+) -> Result<Value> {
+    let out = command
         .arg(path(scenario)?)
         .args(args)
         .output()
-        .context("run the SciPy baseline")?;
+        .with_context(|| format!("run {name}"))?;
     if !out.status.success() {
-        bail!(
-            "SciPy baseline failed: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        bail!("{name} failed: {}", String::from_utf8_lossy(&out.stderr));
     }
-    serde_json::from_slice(&out.stdout).context("parse the baseline's output")
+    serde_json::from_slice(&out.stdout).with_context(|| format!("parse the output of {name}"))
 }
 
 /// Make sure SciPy is importable, installing it with pip if it is not.
@@ -224,12 +244,13 @@ fn equal_accuracy(
     rtols.sort_by(|a, b| b.total_cmp(a));
     md.push_str("\n### At equal accuracy\n\n");
     md.push_str(&format!(
-        "Each solver over the tolerance sweep (atol {:e}, max_step {:e}), every metric against\ntouchdown's landing at rtol 1e-11, atol 1e-13; touchdown's times are the `dynamics/tolerance`\nmedians (with the 1 ms history), SciPy's the medians of 3 runs of\n`benches/scipy/baseline.py default.toml --repeat 3 --rtol <rtol> --atol {:e} --max-step {:e}`.\n\n",
-        tol.atol, tol.max_step, tol.atol, tol.max_step
+        "Each solver over the tolerance sweep (atol {:e}, max_step {:e}), every metric against\ntouchdown's landing at rtol 1e-11, atol 1e-13; touchdown's times are the `dynamics/tolerance`\nmedians (with the 1 ms history), SciPy's the medians of 3 runs of\n`benches/scipy/baseline.py default.toml --repeat 3 --rtol <rtol> --atol {:e} --max-step {:e}`,\nthe compiled peer's the medians of 5 runs of `cargo run --release -p touchdown-benches --example\ndiffsol_peer -- default.toml --repeat 5 --rtol <rtol> --atol {:e}` (diffsol 0.20.3, its explicit\nTsitouras 5(4) solver with root finding and no step bound; the model, guards and restarts\nof the SciPy baseline, the peaks read off the same 0.1 ms output grid).\n\n",
+        tol.atol, tol.max_step, tol.atol, tol.max_step, tol.atol
     ));
-    md.push_str("| rtol | touchdown: worst deviation | time | SciPy: worst deviation | time with metrics | inside `solve_ivp` |\n|---:|---:|---:|---:|---:|---:|\n");
+    md.push_str("| rtol | touchdown: worst deviation | time | SciPy: worst deviation | time with metrics | inside `solve_ivp` | diffsol: worst deviation | evaluations | time with metrics | inside its steps |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     let mut ours_first: Option<(f64, f64)> = None;
     let mut scipy_first: Option<(f64, f64, f64)> = None;
+    let mut peer_first: Option<(f64, f64, f64)> = None;
     for rtol in rtols {
         let run = &swept[&format!("{rtol:e}")];
         let (ours_worst, ours_key) = worst_deviation(run, converged)?;
@@ -239,11 +260,22 @@ fn equal_accuracy(
         let (scipy_worst, scipy_key) = worst_deviation(&scipy, converged)?;
         let whole = number(&scipy, "median_seconds")? * 1e9;
         let solve = number(&scipy, "median_solve_seconds")? * 1e9;
+        let peer = compiled_peer(
+            root,
+            scenario,
+            &baseline_args(5, rtol, tol.atol, tol.max_step),
+        )?;
+        let (peer_worst, peer_key) = worst_deviation(&peer, converged)?;
+        let peer_whole = number(&peer, "median_seconds")? * 1e9;
+        let peer_steps = number(&peer, "median_solve_seconds")? * 1e9;
         md.push_str(&format!(
-            "| {rtol:.0e} | {ours_worst:.1e} ({ours_key}) | {} | {scipy_worst:.1e} ({scipy_key}) | {} | {} |\n",
+            "| {rtol:.0e} | {ours_worst:.1e} ({ours_key}) | {} | {scipy_worst:.1e} ({scipy_key}) | {} | {} | {peer_worst:.1e} ({peer_key}) | {} | {} | {} |\n",
             duration(ours_time),
             duration(whole),
-            duration(solve)
+            duration(solve),
+            peer["evaluations"],
+            duration(peer_whole),
+            duration(peer_steps)
         ));
         if ours_worst <= TARGET && ours_first.is_none() {
             ours_first = Some((rtol, ours_time));
@@ -251,17 +283,32 @@ fn equal_accuracy(
         if scipy_worst <= TARGET && scipy_first.is_none() {
             scipy_first = Some((rtol, whole, solve));
         }
+        if peer_worst <= TARGET && peer_first.is_none() {
+            peer_first = Some((rtol, peer_whole, peer_steps));
+        }
     }
-    match (ours_first, scipy_first) {
-        (Some((r_ours, ours)), Some((r_scipy, whole, solve))) => md.push_str(&format!(
-            "\nLoosest tolerance of the sweep with every metric within 0.1 %: touchdown rtol {r_ours:.0e} ({}),\nSciPy rtol {r_scipy:.0e} ({} with its metrics, {} inside `solve_ivp`): {:.0}x and {:.0}x.\n",
-            duration(ours),
-            duration(whole),
-            duration(solve),
-            whole / ours,
-            solve / ours
-        )),
-        _ => md.push_str("\nOne of the two does not reach 0.1 % within the sweep.\n"),
+    let Some((r_ours, ours)) = ours_first else {
+        md.push_str("\ntouchdown does not reach 0.1 % within the sweep.\n");
+        return Ok(());
+    };
+    md.push_str(&format!(
+        "\nLoosest tolerance of the sweep with every metric within 0.1 %: touchdown rtol {r_ours:.0e} ({}).\n",
+        duration(ours)
+    ));
+    for (name, first, inner) in [
+        ("SciPy", scipy_first, "inside `solve_ivp`"),
+        ("diffsol", peer_first, "inside its steps"),
+    ] {
+        match first {
+            Some((r, whole, part)) => md.push_str(&format!(
+                "{name}: rtol {r:.0e}, {} with its metrics ({:.1}x touchdown's time), {} {inner} ({:.1}x).\n",
+                duration(whole),
+                whole / ours,
+                duration(part),
+                part / ours
+            )),
+            None => md.push_str(&format!("{name} does not reach 0.1 % within the sweep.\n")),
+        }
     }
     Ok(())
 }
@@ -315,6 +362,7 @@ pub fn python_section(root: &Path, default_toml: &Path, md: &mut String) -> Resu
 pub fn run(root: &Path) -> Result<()> {
     crate::cargo(root, &["bench", "--package", "touchdown-benches"])?;
     let exe = crate::reproduce::build_cli(root)?;
+    crate::reproduce::build_release(root, "touchdown-benches", &["--example", "diffsol_peer"])?;
     let scenario = default_scenario_file(root, &exe)?;
     let ours_dir = root.join("target/bench-run");
     touchdown(&exe, &["run", path(&scenario)?, "--out", path(&ours_dir)?])?;
@@ -473,7 +521,7 @@ pub fn run(root: &Path) -> Result<()> {
     crate::bench_instructions::section(root, &exe, &scenario, &mut md)?;
     tolerance_table(root, &mut md)?;
 
-    md.push_str("## Against SciPy\n\n");
+    md.push_str("## Against SciPy and a compiled peer\n\n");
     md.push_str(&format!("`touchdown scenario > default.toml; python3 benches/scipy/baseline.py default.toml {}`\n(needs `pip install scipy`; `cargo xtask bench` installs it when missing).\n\n", scipy_args.join(" ")));
     md.push_str("`benches/scipy/baseline.py` integrates the same model (the same modes, guards and impacts, each switch a\n");
     md.push_str("terminal `solve_ivp` event with a restart) with `solve_ivp(method=\"RK45\")` at the same tolerances\n");
