@@ -8,9 +8,11 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use touchdown::dynamics::{Direction, Metrics, Mode, Settings, State, simulate};
+use touchdown::dynamics::{Direction, Metrics, Mode, Settings, State};
 use touchdown::scenario::ControlSpec;
-use touchdown::{Scenario, Simulation, simulate as simulate_scenario, simulate_batch};
+use touchdown::{
+    Scenario, Simulation, simulate as simulate_scenario, simulate_batch, simulate_gear,
+};
 
 fn rhs(c: &mut Criterion) {
     let scenario = Scenario::default();
@@ -139,7 +141,7 @@ fn tolerance(c: &mut Criterion) {
             ..scenario.settings().unwrap()
         };
         group.bench_function(format!("rtol={rtol:.0e}"), |b| {
-            b.iter(|| simulate(black_box(&gear), black_box(&settings)).unwrap())
+            b.iter(|| simulate_gear(black_box(&gear), black_box(&settings)).unwrap())
         });
     }
     group.finish();
@@ -151,7 +153,7 @@ fn landing(c: &mut Criterion) {
     let settings = scenario.settings().unwrap();
     let mut group = c.benchmark_group("dynamics/landing");
     group.bench_function("reference_25kPa_1s", |b| {
-        b.iter(|| simulate(black_box(&gear), black_box(&settings)).unwrap())
+        b.iter(|| simulate_gear(black_box(&gear), black_box(&settings)).unwrap())
     });
     // Metrics only: a design study that reads the located events, not a history.
     let metrics_only = Settings {
@@ -159,11 +161,11 @@ fn landing(c: &mut Criterion) {
         ..settings
     };
     group.bench_function("reference_25kPa_1s_metrics_only", |b| {
-        b.iter(|| simulate(black_box(&gear), black_box(&metrics_only)).unwrap())
+        b.iter(|| simulate_gear(black_box(&gear), black_box(&metrics_only)).unwrap())
     });
     let inactive = scenario.inactive().gear().unwrap();
     group.bench_function("reference_inactive_1s", |b| {
-        b.iter(|| simulate(black_box(&inactive), &settings).unwrap())
+        b.iter(|| simulate_gear(black_box(&inactive), &settings).unwrap())
     });
     group.finish();
 }

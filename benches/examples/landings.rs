@@ -3,7 +3,8 @@
 //! a scenario file to land instead of the default, or is `compiled-out`: the default gear built
 //! from concrete part types with no friction, no tables, rigid stops and no spin-up, so that
 //! none of those parts exists in the compiled landing (`touchdown::DynGear` chooses its parts at
-//! run time; the two must cost the same). For counting the instructions of one landing under
+//! run time, and `touchdown::simulate` runs the common composition through concrete types: the
+//! two must cost the same). For counting the instructions of one landing under
 //! callgrind, where wall-clock time on a shared machine is too noisy: the count of `N = 2` minus
 //! that of `N = 1` is one landing.
 
@@ -103,7 +104,14 @@ fn main() {
     let total = if which.as_deref() == Some("compiled-out") {
         land(&compiled_out(&scenario), &settings, runs)
     } else {
-        land(&scenario.gear().unwrap(), &settings, runs)
+        // As `touchdown::simulate` runs it: the common composition through its concrete types.
+        let gear = scenario.gear().unwrap();
+        (0..runs)
+            .map(|_| {
+                let run = touchdown::simulate_gear(&gear, &settings).unwrap();
+                run.metrics.strut_force_max
+            })
+            .sum()
     };
     println!("{total}");
 }

@@ -182,7 +182,7 @@ pub fn section(root: &Path, exe: &Path, default_toml: &Path, md: &mut String) ->
         study / metrics
     ));
     s.push_str(&format!(
-        "Targets: the default landing with its metrics at most {} ({}), a study landing at most\n{} ({}); a gear without friction, tables, elastic stops or spin-up costs what it costs\nwith them compiled out (`compiled-out` builds the default gear from concrete part types with\nnone of them: {:+.1} %).\n\n",
+        "Targets: the default landing with its metrics at most {} ({}), a study landing at most\n{} ({}); a gear without friction, tables, elastic stops or spin-up costs what it costs\nwith them compiled out (`compiled-out` builds the default gear from concrete part types with\nnone of them): {:+.1} %. Each landing runs as `touchdown::simulate` runs it: the common\ncomposition (an MR valve with a Bingham fluid, the linear tyre, the tanh lift, no friction)\nthrough its concrete types, any other through the scenario's part enums, which the friction\nand table-tyre rows pay beside their part.\n\n",
         millions(DEFAULT_TARGET),
         if metrics <= DEFAULT_TARGET { "met" } else { "not met" },
         millions(STUDY_TARGET),

@@ -276,6 +276,8 @@ forward!(GasSpring {
     fn stiffness(&self, stroke: f64) -> f64;
     fn energy(&self, stroke: f64) -> f64;
     fn stroke_limit(&self) -> f64;
+    fn pneumatic_area(&self) -> Option<f64>;
+    fn extended_volume(&self) -> Option<f64>;
 });
 forward!(Tyre {
     fn force(&self, deflection: f64, rate: f64) -> f64;
@@ -324,5 +326,42 @@ mod tests {
         approx::assert_relative_eq!(boxed.force(1.0), 3.0);
         approx::assert_relative_eq!(by_ref.force(1.0), 4.0);
         assert!(boxed.breakpoints().is_empty());
+    }
+
+    /// A gas spring with its optional geometry: what the pressure and compression-ratio
+    /// metrics read.
+    struct Chamber;
+    impl GasSpring for Chamber {
+        fn force(&self, _stroke: f64) -> f64 {
+            1.0
+        }
+        fn stiffness(&self, _stroke: f64) -> f64 {
+            0.0
+        }
+        fn energy(&self, _stroke: f64) -> f64 {
+            0.0
+        }
+        fn stroke_limit(&self) -> f64 {
+            0.3
+        }
+        fn pneumatic_area(&self) -> Option<f64> {
+            Some(0.01)
+        }
+        fn extended_volume(&self) -> Option<f64> {
+            Some(0.002)
+        }
+    }
+
+    #[test]
+    fn methods_with_a_default_forward_too() {
+        fn geometry<G: GasSpring>(gas: &G) -> (Option<f64>, Option<f64>) {
+            (gas.pneumatic_area(), gas.extended_volume())
+        }
+        let by_ref: &dyn GasSpring = &Chamber;
+        let boxed: Box<dyn GasSpring> = Box::new(Chamber);
+        let want = (Some(0.01), Some(0.002));
+        assert_eq!(geometry(&by_ref), want);
+        assert_eq!(geometry(&boxed), want);
+        assert_eq!(geometry(&&Chamber), want);
     }
 }

@@ -314,6 +314,30 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
         }
     }
 
+    /// This gear borrowed, with `damper`, `tyre` and `lift` in place of its own and without
+    /// friction: how a front end that holds its parts as enums runs a composition it recognises
+    /// through concrete types, so that the right-hand side has no dispatch on them. The caller
+    /// passes what its own parts are, and only where its friction is none.
+    pub fn borrowed_as<D2, T2, L2>(
+        &self,
+        damper: D2,
+        tyre: T2,
+        lift: L2,
+    ) -> Gear<&G, D2, T2, L2, &C, NoFriction> {
+        Gear {
+            aircraft: self.aircraft,
+            gas: &self.gas,
+            damper,
+            tyre,
+            lift,
+            control: &self.control,
+            friction: NoFriction,
+            stops: self.stops,
+            spin_up: self.spin_up,
+            inverse_masses: self.inverse_masses,
+        }
+    }
+
     /// The same gear with `stops`.
     pub fn with_stops(self, stops: Stops) -> Self {
         Self { stops, ..self }

@@ -119,7 +119,20 @@ impl Error {
 /// Build and simulate a scenario.
 pub fn simulate(scenario: &Scenario) -> Result<Simulation, Error> {
     let (settings, gear) = scenario.build()?;
-    Ok(touchdown_dynamics::simulate(&gear, &settings)?)
+    simulate_gear(&gear, &settings)
+}
+
+/// Simulate a built gear as [`simulate`] does: a gear of the common composition
+/// ([`scenario::CommonGear`]) runs through its concrete types, the same arithmetic without the
+/// dispatch on parts it does not have; any other through the scenario's part enums.
+pub fn simulate_gear(
+    gear: &DynGear,
+    settings: &touchdown_dynamics::Settings,
+) -> Result<Simulation, Error> {
+    Ok(match scenario::as_common(gear) {
+        Some(common) => touchdown_dynamics::simulate(&common, settings)?,
+        None => touchdown_dynamics::simulate(gear, settings)?,
+    })
 }
 
 /// Simulate a scenario for its metrics, recording no history (one sample at the end): the

@@ -30,7 +30,7 @@ pub use overrides::Override;
 pub use overrides::applied as overrides_applied;
 pub(crate) use overrides::with_numbers;
 pub use parse::{MAX_FILE_BYTES, from_toml, read, read_bounded};
-pub use parts::{ScenarioLift, ScenarioTyre, ScenarioValve};
+pub use parts::{CommonGear, ScenarioLift, ScenarioTyre, ScenarioValve, as_common};
 pub use sections::*;
 pub use units::{axis_label, unit_of};
 pub use validate::{MAX_ATOL_PER_STROKE, MAX_EVENTS, MAX_SAMPLES, MAX_STEPS, MAX_TABLE_LEN};

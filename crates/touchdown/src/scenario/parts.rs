@@ -156,3 +156,25 @@ impl Lift for ScenarioLift {
         each_lift!(self, l => l.breakpoints())
     }
 }
+
+/// The most common composition, the default's (an MR valve with a Bingham fluid, the linear
+/// tyre, the tanh lift, no strut friction), with its parts' types known at build time.
+pub type CommonGear<'a> = touchdown_dynamics::Gear<
+    &'a touchdown_gas::Polytropic,
+    &'a MrValve<Bingham>,
+    &'a LinearTyre,
+    &'a TanhLift,
+    &'a Box<dyn touchdown_core::Control + Send + Sync>,
+>;
+
+/// `gear` as a [`CommonGear`] when it is one: a landing of this composition then runs with no
+/// dispatch on its parts, as fast as with the others compiled out; any other runs as built.
+pub fn as_common(gear: &super::DynGear) -> Option<CommonGear<'_>> {
+    let (ScenarioValve::MrBingham(valve), ScenarioTyre::Linear(tyre), ScenarioLift::Seed(lift)) =
+        (gear.damper(), gear.tyre(), gear.lift())
+    else {
+        return None;
+    };
+    (*gear.friction() == touchdown_friction::Coulomb::none())
+        .then(|| gear.borrowed_as(valve, tyre, lift))
+}

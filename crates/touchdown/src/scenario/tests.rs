@@ -248,7 +248,7 @@ fn a_document_table_with_overrides_is_the_text_with_them() {
         &[],
         &["aircraft.sink_speed=2.5", "aircraft.upper_mass=900"],
         &["friction={ model = \"coulomb\", force = 800.0 }"],
-        &["valve.model=orifice"],
+        &["fluid={ model = \"herschel-bulkley\", consistency = 0.1, flow_index = 0.9 }"],
         &[
             "simulation.output_interval=2e-3",
             "control.yield_stress=0.1",
@@ -267,6 +267,33 @@ fn a_document_table_with_overrides_is_the_text_with_them() {
             (Ok(a), Ok(b)) => assert_eq!(a, b, "{overrides:?}"),
             (Err(_), Err(_)) => {}
             (a, b) => panic!("{overrides:?}: from the text {a:?}, from the table {b:?}"),
+        }
+    }
+}
+
+#[test]
+fn the_common_composition_runs_through_concrete_types_with_the_same_landing() {
+    // The default gear, at other values and with elastic stops, is the common composition;
+    // friction or another tyre, valve or lift leaves it, and the enums run it.
+    let common: &[&[&str]] = &[
+        &[],
+        &["aircraft.sink_speed=3.9", "control.yield_stress=0.0"],
+        &["stops={ model = \"elastic\", stiffness = 5e7, damping = 2e4 }"],
+    ];
+    let other: &[&[&str]] = &[
+        &["friction={ model = \"coulomb\", force = 800.0 }"],
+        &["fluid={ model = \"herschel-bulkley\", consistency = 0.1, flow_index = 0.9 }"],
+        &["lift={ model = \"constant\", ratio = 1.0 }"],
+    ];
+    for (cases, is_common) in [(common, true), (other, false)] {
+        for overrides in cases {
+            let overrides: Vec<Override> = overrides.iter().map(|o| o.parse().unwrap()).collect();
+            let s = Scenario::from_toml_with(DEFAULT_SCENARIO, &overrides).unwrap();
+            let (settings, gear) = s.build().unwrap();
+            assert_eq!(as_common(&gear).is_some(), is_common, "{overrides:?}");
+            let through_enums = touchdown_dynamics::simulate(&gear, &settings).unwrap();
+            // Bit for bit: the same arithmetic, without the dispatch.
+            assert_eq!(crate::simulate(&s).unwrap(), through_enums, "{overrides:?}");
         }
     }
 }
