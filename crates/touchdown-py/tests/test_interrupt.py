@@ -6,8 +6,11 @@ import subprocess
 import sys
 import time
 
+# The child takes Ctrl-C as an interactive Python does, whatever its parent left: a process
+# started in the background of a non-interactive shell inherits SIGINT ignored.
 CODE = """
-import sys, time, touchdown
+import signal, sys, time, touchdown
+signal.signal(signal.SIGINT, signal.default_int_handler)
 spec = {"sampling": "grid", "axis": [
     {"key": "aircraft.sink_speed", "start": 1.0, "stop": 4.0, "count": 1000},
     {"key": "control.yield_stress", "start": 0.0, "stop": 5e4, "count": 1000}]}
