@@ -14,64 +14,40 @@
 use touchdown::Scenario;
 use touchdown::control::Constant;
 use touchdown::core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
-use touchdown::dynamics::{Aircraft, Gear, Settings, simulate};
+use touchdown::dynamics::{Gear, Settings, simulate};
 use touchdown::gas::Polytropic;
 use touchdown::lift::TanhLift;
 use touchdown::rheology::Bingham;
-use touchdown::scenario::{ControlSpec, FluidSpec, LiftSpec, TyreSpec, ValveSpec};
+use touchdown::scenario::{ControlSpec, ScenarioLift, ScenarioTyre, ScenarioValve};
 use touchdown::tyre::LinearTyre;
 use touchdown::valve::MrValve;
 
 /// The default scenario's gear with every part's type known at build time.
 type CompiledOut = Gear<Polytropic, MrValve<Bingham>, LinearTyre, TanhLift, Constant>;
 
+/// The parts of the default scenario's built gear, unwrapped from the scenario's enums, with a
+/// constant law in place of the boxed one.
 fn compiled_out(s: &Scenario) -> CompiledOut {
-    let a = &s.aircraft;
-    let aircraft = Aircraft::new(a.upper_mass, a.lower_mass, a.sink_speed, a.gravity).unwrap();
-    let g = &s.gas;
-    let gas = Polytropic::new(g.area, g.pressure, g.volume, g.polytropic_index, g.stroke).unwrap();
-    let (
-        ValveSpec::Mr {
-            hydraulic_area,
-            inactive_length,
-            active_length,
-            gap,
-            diameter,
-        },
-        Some(FluidSpec::Bingham { viscosity }),
-    ) = (s.valve.clone(), s.fluid)
+    let gear = s.gear().unwrap();
+    let (ScenarioValve::MrBingham(valve), ScenarioTyre::Linear(tyre), ScenarioLift::Seed(lift)) =
+        (gear.damper(), gear.tyre(), gear.lift())
     else {
-        panic!("compiled-out is the default gear: an MR valve with a Bingham fluid");
+        panic!(
+            "compiled-out is the default gear: an MR valve with a Bingham fluid, a linear tyre, the seed's lift"
+        );
     };
-    let fluid = Bingham::new(viscosity).unwrap();
-    let valve = MrValve::new(
-        fluid,
-        hydraulic_area,
-        inactive_length,
-        active_length,
-        gap,
-        diameter,
-    )
-    .unwrap();
-    let TyreSpec::Linear {
-        stiffness,
-        damping,
-        tension,
-    } = s.tyre
-    else {
-        panic!("compiled-out has a linear tyre");
-    };
-    let tyre = LinearTyre::new(stiffness, damping, tension).unwrap();
-    assert!(
-        matches!(s.lift, LiftSpec::Seed {}),
-        "compiled-out has the seed's lift"
-    );
-    let lift = TanhLift::seed(aircraft.total_weight()).unwrap();
     let ControlSpec::Constant { yield_stress } = s.control else {
         panic!("compiled-out has a constant yield stress");
     };
     let control = Constant::new(yield_stress).unwrap();
-    Gear::new(aircraft, gas, valve, tyre, lift, control)
+    Gear::new(
+        *gear.aircraft(),
+        *gear.gas(),
+        valve.clone(),
+        *tyre,
+        *lift,
+        control,
+    )
 }
 
 fn land<G, D, T, L, C, F>(gear: &Gear<G, D, T, L, C, F>, settings: &Settings, runs: usize) -> f64

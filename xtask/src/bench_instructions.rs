@@ -155,32 +155,24 @@ pub fn section(root: &Path, exe: &Path, default_toml: &Path, md: &mut String) ->
     s.push_str("## Instructions per landing\n\n");
     s.push_str("Counted by callgrind, so they do not depend on the machine's load. A landing is the count of\n`cargo run --release -p touchdown-benches --example landings 2 <interval> [scenario]` less that\nof `... landings 1 ...`; a study landing is the count of `RAYON_NUM_THREADS=1 touchdown sweep\nstudy.toml --quiet` on a grid of 20 sink speeds (1-4 m/s) by 40 yield stresses (0-45 kPa) less\nthat on 20 by 20, over 400 (the study files are written to `target/bench-instructions/`).\n\n");
     s.push_str("| landing | instructions | against the default |\n|---|---:|---:|\n");
-    s.push_str(&format!(
-        "| default, 1 ms history | {} | {:.3}x |\n",
-        millions(history),
-        history / metrics
-    ));
-    s.push_str(&format!(
-        "| default, metrics only | {} | 1x |\n",
-        millions(metrics)
-    ));
-    s.push_str(&format!(
-        "| default with its absent parts compiled out (`landings 2 10 compiled-out`) | {} | {:.3}x |\n",
-        millions(compiled_out),
-        compiled_out / metrics
-    ));
-    for (name, count) in &parts {
+    let mut row = |name: &str, count: f64| {
         s.push_str(&format!(
-            "| default + {name} | {} | {:.3}x |\n",
-            millions(*count),
+            "| {name} | {} | {:.3}x |\n",
+            millions(count),
             count / metrics
         ));
+    };
+    row("default, 1 ms history", history);
+    row("default, metrics only", metrics);
+    row(
+        "default with its absent parts compiled out (`landings 2 10 compiled-out`)",
+        compiled_out,
+    );
+    for (name, count) in &parts {
+        row(&format!("default + {name}"), *count);
     }
-    s.push_str(&format!(
-        "| a study landing (the grid above, no history) | {} | {:.3}x |\n\n",
-        millions(study),
-        study / metrics
-    ));
+    row("a study landing (the grid above, no history)", study);
+    s.push('\n');
     s.push_str(&format!(
         "Targets: the default landing with its metrics at most {} ({}), a study landing at most\n{} ({}); a gear without friction, tables, elastic stops or spin-up costs what it costs\nwith them compiled out (`compiled-out` builds the default gear from concrete part types with\nnone of them): {:+.1} %. Each landing runs as `touchdown::simulate` runs it: the common\ncomposition (an MR valve with a Bingham fluid, the linear tyre, the tanh lift, no friction)\nthrough its concrete types, any other through the scenario's part enums, which the friction\nand table-tyre rows pay beside their part.\n\n",
         millions(DEFAULT_TARGET),
