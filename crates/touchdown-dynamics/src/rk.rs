@@ -96,20 +96,73 @@ impl<const N: usize> Step<N> {
     }
 }
 
-/// Take one Dormand-Prince step of size `h` from `(t0, y0)` with `f0 = f(t0, y0)`.
+/// How a trial step's error is measured: component `i` against `atol[i] + rtol m_i`, where
+/// `m_i` is the largest magnitude at the step's two ends among the components of `i`'s group.
+///
+/// Components that measure one kind of quantity of one motion (the two masses' velocities)
+/// share a group, so that one of them passing through zero does not shrink its error scale to
+/// `atol` while the other still moves: the wheel's velocity crossing zero in its hop would
+/// otherwise hold the steps to a fraction of what the motion needs. A component with an
+/// infinite `atol[i]` is integrated but left out of the norm (an integral that no step decision
+/// should depend on).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerance<const N: usize> {
+    rtol: f64,
+    atol: SVector<f64, N>,
+    group: [usize; N],
+}
+
+impl<const N: usize> Tolerance<N> {
+    /// Every component scaled by its own magnitude (Hairer's `atol + rtol max(|y0|, |y1|)`).
+    pub fn componentwise(rtol: f64, atol: SVector<f64, N>) -> Self {
+        Self::grouped(rtol, atol, std::array::from_fn(|i| i))
+    }
+
+    /// Components with the same `group[i]` share their magnitude; a group index out of range
+    /// makes its component a group of its own.
+    pub fn grouped(rtol: f64, atol: SVector<f64, N>, group: [usize; N]) -> Self {
+        let group = std::array::from_fn(|i| if group[i] < N { group[i] } else { i });
+        Self { rtol, atol, group }
+    }
+
+    /// The relative tolerance.
+    pub fn rtol(&self) -> f64 {
+        self.rtol
+    }
+
+    /// The RMS of the error `err` over the controlled components, scaled at the ends `y0`, `y1`.
+    fn norm(&self, err: &SVector<f64, N>, y0: &SVector<f64, N>, y1: &SVector<f64, N>) -> f64 {
+        let mut magnitude = [0.0_f64; N];
+        for i in 0..N {
+            let g = self.group[i];
+            magnitude[g] = magnitude[g].max(y0[i].abs().max(y1[i].abs()));
+        }
+        let mut sum = 0.0;
+        let mut controlled = 0_u32;
+        for i in 0..N {
+            // A component of infinite tolerance rides along uncontrolled.
+            if self.atol[i].is_finite() {
+                let sc = self.atol[i] + self.rtol * magnitude[self.group[i]];
+                sum += (err[i] / sc).powi(2);
+                controlled += 1;
+            }
+        }
+        (sum / f64::from(controlled.max(1))).sqrt()
+    }
+}
+
+/// Take one Dormand-Prince step of size `h` from `(t0, y0)` with `f0 = f(t0, y0)`, its error
+/// measured by `tol`.
 /// The right-hand side reads the first `M` components of the state (`M = N` for a system that
 /// reads all): the rest are integrals no stage depends on, carried along but not formed at the
-/// stages. The error scale of component `i` is `atol[i] + rtol max(|y0_i|, |y1_i|)`; a
-/// component with an infinite `atol[i]` is integrated but left out of the error norm (an
-/// integral that no step decision should depend on).
+/// stages.
 pub fn step<const N: usize, const M: usize>(
     f: &mut impl FnMut(f64, &SVector<f64, M>) -> SVector<f64, N>,
     t0: f64,
     y0: &SVector<f64, N>,
     f0: &SVector<f64, N>,
     h: f64,
-    rtol: f64,
-    atol: &SVector<f64, N>,
+    tol: &Tolerance<N>,
 ) -> Step<N> {
     const { assert!(M <= N, "the stages read at most the whole state") };
     let head = |v: &SVector<f64, N>| -> SVector<f64, M> { v.fixed_rows::<M>(0).into_owned() };
@@ -136,17 +189,7 @@ pub fn step<const N: usize, const M: usize>(
     let y1 = y0 + (k1 * A71 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
     let k7 = f(t0 + h, &head(&y1));
     let err = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
-    let mut sum = 0.0;
-    let mut controlled = 0_u32;
-    for i in 0..N {
-        // A component of infinite tolerance rides along uncontrolled.
-        if atol[i].is_finite() {
-            let sc = atol[i] + rtol * y0[i].abs().max(y1[i].abs());
-            sum += (err[i] / sc).powi(2);
-            controlled += 1;
-        }
-    }
-    let error = (sum / f64::from(controlled.max(1))).sqrt();
+    let error = tol.norm(&err, y0, &y1);
     let ydiff = y1 - y0;
     let bspl = k1 * h - ydiff;
     let dense = [
@@ -258,7 +301,7 @@ mod tests {
     #[test]
     fn fifth_order_and_dense_output_on_the_oscillator() {
         let mut f = |_t: f64, y: &Vector2<f64>| Vector2::new(y[1], -y[0]);
-        let atol = Vector2::repeat(1e-12);
+        let tol = Tolerance::componentwise(1e-12, Vector2::repeat(1e-12));
         let run = |n: usize, f: &mut dyn FnMut(f64, &Vector2<f64>) -> Vector2<f64>| {
             let h = 1.0 / n as f64;
             let (mut t, mut y) = (0.0, Vector2::new(1.0, 0.0));
@@ -266,7 +309,7 @@ mod tests {
             for _ in 0..n {
                 let f0 = f(t, &y);
                 let mut g = |t: f64, y: &Vector2<f64>| f(t, y);
-                let s = step(&mut g, t, &y, &f0, h, 1e-12, &atol);
+                let s = step(&mut g, t, &y, &f0, h, &tol);
                 let ym = s.interpolate(0.37);
                 mid_error = mid_error.max((ym[0] - (t + 0.37 * h).cos()).abs());
                 t += h;
@@ -290,12 +333,57 @@ mod tests {
         let mut f = |t: f64, _y: &Vector2<f64>| Vector2::new(t.powi(3), 0.0);
         let y0 = Vector2::zeros();
         let f0 = f(0.0, &y0);
-        let s = step(&mut f, 0.0, &y0, &f0, 1.0, 1e-9, &Vector2::repeat(1e-9));
+        let tol = Tolerance::componentwise(1e-9, Vector2::repeat(1e-9));
+        let s = step(&mut f, 0.0, &y0, &f0, 1.0, &tol);
         assert_relative_eq!(s.y1[0], 0.25, max_relative = 1e-14);
         assert!(s.error < 1e-3);
         assert_relative_eq!(s.at(0.5)[0], 0.5_f64.powi(4) / 4.0, max_relative = 1e-12);
         assert_relative_eq!(step_factor(0.0), 5.0);
         assert_relative_eq!(step_factor(f64::NAN), 0.2);
+    }
+
+    #[test]
+    fn a_group_shares_its_largest_magnitude() {
+        // y = (sin t, 3 cos t) over a step across t = π: the first component passes through
+        // zero, where its own scale is about atol; grouped, it is measured against the second.
+        let mut f = |t: f64, _y: &Vector2<f64>| Vector2::new(t.cos(), -3.0 * t.sin());
+        let (t0, h) = (std::f64::consts::PI - 0.02, 0.04);
+        let y0 = Vector2::new(t0.sin(), 3.0 * t0.cos());
+        let f0 = f(t0, &y0);
+        let atol = Vector2::repeat(1e-12);
+        let own = step(
+            &mut f,
+            t0,
+            &y0,
+            &f0,
+            h,
+            &Tolerance::componentwise(1e-6, atol),
+        );
+        let shared = step(
+            &mut f,
+            t0,
+            &y0,
+            &f0,
+            h,
+            &Tolerance::grouped(1e-6, atol, [0, 0]),
+        );
+        assert_eq!(own.y1, shared.y1);
+        assert!(
+            shared.error < 0.1 * own.error,
+            "{} vs {}",
+            shared.error,
+            own.error
+        );
+        // A group index out of range is a group of its own.
+        let stray = step(
+            &mut f,
+            t0,
+            &y0,
+            &f0,
+            h,
+            &Tolerance::grouped(1e-6, atol, [7, 1]),
+        );
+        assert_eq!(stray.error.to_bits(), own.error.to_bits());
     }
 
     #[test]

@@ -136,7 +136,8 @@ where
 struct Driver<'a, G, D, T, L, C, F> {
     gear: &'a Gear<G, D, T, L, C, F>,
     settings: &'a Settings,
-    atol: Full,
+    /// The two velocities share their scale; displacements and energy integrals have their own.
+    tolerance: rk::Tolerance<8>,
     force_tol: f64,
     t: f64,
     y: Full,
@@ -217,6 +218,13 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             atol[i] = settings.atol * energy_scale;
         }
         atol[STOP_WORK] = f64::INFINITY;
+        // The wheel's velocity is measured against the larger of the two speeds: passing through
+        // zero in its hop, it would otherwise hold the steps to a fraction of what the motion
+        // needs. The displacements keep their own scales: the tyre's deflection is a tenth of
+        // the sprung mass's travel, and the tyre's work hangs on it.
+        let group = [
+            X_U, V_U, X_L, V_U, VALVE_WORK, TYRE_WORK, LIFT_WORK, STOP_WORK,
+        ];
         let y0 = gear.initial_state();
         let mut y = Full::zeros();
         y.fixed_rows_mut::<4>(0).copy_from(&y0);
@@ -233,7 +241,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         Self {
             gear,
             settings,
-            atol,
+            tolerance: rk::Tolerance::grouped(settings.rtol, atol, group),
             force_tol: 1e-10 * (a.total_weight() + gear.gas().force(0.0)),
             t: 0.0,
             y,
@@ -516,7 +524,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             last = Some(e);
             d
         };
-        let s = rk::step(&mut f, t0, y0, f0, h, self.settings.rtol, &self.atol);
+        let s = rk::step(&mut f, t0, y0, f0, h, &self.tolerance);
         self.evaluations += count;
         let end = last.unwrap_or_else(|| self.evaluate(mode, s.t1(), &s.y1));
         (s, end)

@@ -75,8 +75,9 @@ pub(super) struct ForeAft {
     z: Axle,
     h: f64,
     control: rk::Controller,
-    rtol: f64,
-    atol: Axle,
+    /// Each component against its own magnitude: the axle's and the wheel's states are of
+    /// different kinds.
+    tolerance: rk::Tolerance<6>,
     /// The grip's guard has risen clear of its slack since the grip began: only then does a
     /// fall to zero count.
     armed: bool,
@@ -133,8 +134,7 @@ impl ForeAft {
             z,
             h: 1.0e-4,
             control: rk::Controller::default(),
-            rtol,
-            atol: tol,
+            tolerance: rk::Tolerance::componentwise(rtol, tol),
             armed: false,
             pieces: Vec::new(),
             events: Vec::new(),
@@ -429,7 +429,7 @@ impl ForeAft {
         normal: &dyn Fn(f64) -> f64,
     ) -> rk::Step<6> {
         let mut f = |t: f64, z: &Axle| self.rhs(grip, t, z, normal);
-        let s = rk::step(&mut f, t0, z0, f0, h, self.rtol, &self.atol);
+        let s = rk::step(&mut f, t0, z0, f0, h, &self.tolerance);
         self.evaluations += 6;
         s
     }
