@@ -77,6 +77,21 @@ pub trait GasSpring {
     /// Work [J] done on the gas from full extension to `stroke`: `∫₀ˢ F ds`.
     fn energy(&self, stroke: f64) -> f64;
 
+    /// [`GasSpring::stiffness`] at `stroke` [m] where the caller already has the force,
+    /// `force` = [`GasSpring::force`]`(stroke)` [N]: a spring whose stiffness follows from its
+    /// force takes it from there instead of solving its law again.
+    fn stiffness_at_force(&self, stroke: f64, force: f64) -> f64 {
+        let _ = force;
+        self.stiffness(stroke)
+    }
+
+    /// [`GasSpring::energy`] at `stroke` [m] from the force there, as
+    /// [`GasSpring::stiffness_at_force`]; equal to it within round-off of `force · stroke`.
+    fn energy_at_force(&self, stroke: f64, force: f64) -> f64 {
+        let _ = force;
+        self.energy(stroke)
+    }
+
     /// Total stroke `S_tot` [m]: the strut moves in `[0, S_tot]`.
     fn stroke_limit(&self) -> f64;
 
@@ -275,6 +290,8 @@ forward!(GasSpring {
     fn force(&self, stroke: f64) -> f64;
     fn stiffness(&self, stroke: f64) -> f64;
     fn energy(&self, stroke: f64) -> f64;
+    fn stiffness_at_force(&self, stroke: f64, force: f64) -> f64;
+    fn energy_at_force(&self, stroke: f64, force: f64) -> f64;
     fn stroke_limit(&self) -> f64;
     fn pneumatic_area(&self) -> Option<f64>;
     fn extended_volume(&self) -> Option<f64>;
@@ -341,6 +358,12 @@ mod tests {
         fn energy(&self, _stroke: f64) -> f64 {
             0.0
         }
+        fn stiffness_at_force(&self, _stroke: f64, force: f64) -> f64 {
+            2.0 * force
+        }
+        fn energy_at_force(&self, _stroke: f64, force: f64) -> f64 {
+            3.0 * force
+        }
         fn stroke_limit(&self) -> f64 {
             0.3
         }
@@ -363,5 +386,13 @@ mod tests {
         assert_eq!(geometry(&by_ref), want);
         assert_eq!(geometry(&boxed), want);
         assert_eq!(geometry(&&Chamber), want);
+        fn from_force<G: GasSpring>(gas: &G) -> (f64, f64) {
+            (
+                gas.stiffness_at_force(0.1, 5.0),
+                gas.energy_at_force(0.1, 5.0),
+            )
+        }
+        assert_eq!(from_force(&by_ref), (10.0, 15.0));
+        assert_eq!(from_force(&boxed), (10.0, 15.0));
     }
 }

@@ -450,7 +450,18 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
     /// The strut force [N] of a stroking strut at `stroke` [m], `rate` [m/s] and yield stress
     /// `tau` [Pa] (in a locked mode, the gas force alone: the rest is a constraint force).
     pub fn strut_force(&self, mode: Mode, stroke: f64, rate: f64, tau: f64) -> f64 {
-        let gas = self.gas.force(stroke);
+        self.strut_force_with_gas(mode, stroke, rate, tau, self.gas.force(stroke))
+    }
+
+    /// [`Gear::strut_force`] with the gas force `gas` [N] at `stroke` given.
+    pub fn strut_force_with_gas(
+        &self,
+        mode: Mode,
+        stroke: f64,
+        rate: f64,
+        tau: f64,
+        gas: f64,
+    ) -> f64 {
         match mode {
             Mode::Stroking(direction) => {
                 let tau = sanitize(tau);

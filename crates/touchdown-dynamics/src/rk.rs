@@ -70,9 +70,25 @@ impl<const N: usize> Step<N> {
         self.t0 + self.h
     }
 
+    /// State at `t0`.
+    pub fn start(&self) -> &SVector<f64, N> {
+        &self.dense[0]
+    }
+
     /// Dense output at `t0 + θ h`, `θ ∈ [0, 1]`, 4th order.
     pub fn interpolate(&self, theta: f64) -> SVector<f64, N> {
         let [r1, r2, r3, r4, r5] = &self.dense;
+        let s = 1.0 - theta;
+        r1 + (r2 + (r3 + (r4 + r5 * s) * theta) * s) * theta
+    }
+
+    /// The first `M` components of the dense output at `t0 + θ h` (the motion, where the rest
+    /// are integrals a caller does not need there).
+    #[inline]
+    pub fn interpolate_head<const M: usize>(&self, theta: f64) -> SVector<f64, M> {
+        const { assert!(M <= N, "a head of at most the whole state") };
+        let head = |v: &SVector<f64, N>| -> SVector<f64, M> { v.fixed_rows::<M>(0).into_owned() };
+        let [r1, r2, r3, r4, r5] = self.dense.each_ref().map(head);
         let s = 1.0 - theta;
         r1 + (r2 + (r3 + (r4 + r5 * s) * theta) * s) * theta
     }
@@ -97,11 +113,12 @@ impl<const N: usize> Step<N> {
 }
 
 /// How a trial step's error is measured: component `i` against `atol[i] + rtol m_i`, where
-/// `m_i` is the largest magnitude at the step's two ends among the components of `i`'s group.
+/// `m_i` is the larger magnitude at the step's two ends of component `i` and of the component it
+/// shares its scale with (itself unless [`Tolerance::shared`] says otherwise).
 ///
-/// Components that measure one kind of quantity of one motion (the two masses' velocities)
-/// share a group, so that one of them passing through zero does not shrink its error scale to
-/// `atol` while the other still moves: the wheel's velocity crossing zero in its hop would
+/// Two components that measure one kind of quantity of one motion (the two masses' velocities)
+/// share their scale, so that one of them passing through zero does not shrink its error scale
+/// to `atol` while the other still moves: the wheel's velocity crossing zero in its hop would
 /// otherwise hold the steps to a fraction of what the motion needs. A component with an
 /// infinite `atol[i]` is integrated but left out of the norm (an integral that no step decision
 /// should depend on).
@@ -109,20 +126,32 @@ impl<const N: usize> Step<N> {
 pub struct Tolerance<const N: usize> {
     rtol: f64,
     atol: SVector<f64, N>,
-    group: [usize; N],
+    /// The component each one takes the larger magnitude with (itself for its own).
+    partner: [usize; N],
+    /// The number of components in the norm, those of finite `atol`.
+    controlled: f64,
 }
 
 impl<const N: usize> Tolerance<N> {
     /// Every component scaled by its own magnitude (Hairer's `atol + rtol max(|y0|, |y1|)`).
     pub fn componentwise(rtol: f64, atol: SVector<f64, N>) -> Self {
-        Self::grouped(rtol, atol, std::array::from_fn(|i| i))
+        let controlled = atol.iter().filter(|a| **a < f64::INFINITY).count().max(1);
+        Self {
+            rtol,
+            atol,
+            partner: std::array::from_fn(|i| i),
+            controlled: controlled as f64,
+        }
     }
 
-    /// Components with the same `group[i]` share their magnitude; a group index out of range
-    /// makes its component a group of its own.
-    pub fn grouped(rtol: f64, atol: SVector<f64, N>, group: [usize; N]) -> Self {
-        let group = std::array::from_fn(|i| if group[i] < N { group[i] } else { i });
-        Self { rtol, atol, group }
+    /// Components `i` and `j` scaled by the larger of their magnitudes; indices out of range
+    /// change nothing.
+    pub fn shared(mut self, i: usize, j: usize) -> Self {
+        if i < N && j < N {
+            self.partner[i] = j;
+            self.partner[j] = i;
+        }
+        self
     }
 
     /// The relative tolerance.
@@ -132,24 +161,25 @@ impl<const N: usize> Tolerance<N> {
 
     /// The RMS of the error `err` over the controlled components, scaled at the ends `y0`, `y1`.
     fn norm(&self, err: &SVector<f64, N>, y0: &SVector<f64, N>, y1: &SVector<f64, N>) -> f64 {
-        let mut magnitude = [0.0_f64; N];
-        for i in 0..N {
-            let g = self.group[i];
-            magnitude[g] = magnitude[g].max(y0[i].abs().max(y1[i].abs()));
-        }
+        // Plain comparisons rather than `f64::max`: a NaN end counts as no magnitude (its error
+        // is NaN and rejects the step anyway), and the loops stay a few instructions.
+        let larger = |a: f64, b: f64| if a > b { a } else { b };
+        let magnitude: [f64; N] = std::array::from_fn(|i| larger(y0[i].abs(), y1[i].abs()));
         let mut sum = 0.0;
-        let mut controlled = 0_u32;
         for i in 0..N {
             // A component of infinite tolerance rides along uncontrolled.
-            if self.atol[i].is_finite() {
-                let sc = self.atol[i] + self.rtol * magnitude[self.group[i]];
-                sum += (err[i] / sc).powi(2);
-                controlled += 1;
+            if self.atol[i] < f64::INFINITY {
+                let m = larger(magnitude[i], magnitude[self.partner[i] % N]);
+                let q = err[i] / (self.atol[i] + self.rtol * m);
+                sum += q * q;
             }
         }
-        (sum / f64::from(controlled.max(1))).sqrt()
+        (sum / self.controlled).sqrt()
     }
 }
+
+/// Right-hand-side evaluations in one step (the first stage is the last step's end).
+pub const EVALUATIONS: usize = 6;
 
 /// Take one Dormand-Prince step of size `h` from `(t0, y0)` with `f0 = f(t0, y0)`, its error
 /// measured by `tol`.
@@ -343,46 +373,21 @@ mod tests {
     }
 
     #[test]
-    fn a_group_shares_its_largest_magnitude() {
+    fn shared_components_take_the_larger_magnitude() {
         // y = (sin t, 3 cos t) over a step across t = π: the first component passes through
-        // zero, where its own scale is about atol; grouped, it is measured against the second.
+        // zero, where its own scale is about atol; shared, it is measured against the second.
         let mut f = |t: f64, _y: &Vector2<f64>| Vector2::new(t.cos(), -3.0 * t.sin());
         let (t0, h) = (std::f64::consts::PI - 0.02, 0.04);
         let y0 = Vector2::new(t0.sin(), 3.0 * t0.cos());
         let f0 = f(t0, &y0);
-        let atol = Vector2::repeat(1e-12);
-        let own = step(
-            &mut f,
-            t0,
-            &y0,
-            &f0,
-            h,
-            &Tolerance::componentwise(1e-6, atol),
-        );
-        let shared = step(
-            &mut f,
-            t0,
-            &y0,
-            &f0,
-            h,
-            &Tolerance::grouped(1e-6, atol, [0, 0]),
-        );
+        let own_scale = Tolerance::componentwise(1e-6, Vector2::repeat(1e-12));
+        let own = step(&mut f, t0, &y0, &f0, h, &own_scale);
+        let shared = step(&mut f, t0, &y0, &f0, h, &own_scale.shared(0, 1));
         assert_eq!(own.y1, shared.y1);
-        assert!(
-            shared.error < 0.1 * own.error,
-            "{} vs {}",
-            shared.error,
-            own.error
-        );
-        // A group index out of range is a group of its own.
-        let stray = step(
-            &mut f,
-            t0,
-            &y0,
-            &f0,
-            h,
-            &Tolerance::grouped(1e-6, atol, [7, 1]),
-        );
+        let ratio = shared.error / own.error;
+        assert!(ratio < 0.1, "{} vs {}", shared.error, own.error);
+        // An index out of range changes nothing.
+        let stray = step(&mut f, t0, &y0, &f0, h, &own_scale.shared(0, 7));
         assert_eq!(stray.error.to_bits(), own.error.to_bits());
     }
 

@@ -148,6 +148,29 @@ impl GasSpring for Polytropic {
         }
     }
 
+    fn stiffness_at_force(&self, stroke: f64, force: f64) -> f64 {
+        // n F A / V(s): the stiffness without the law's `ln` and `exp`.
+        if stroke <= self.stroke {
+            force * self.index * self.area / (self.volume - self.area * stroke)
+        } else {
+            self.stiffness(stroke)
+        }
+    }
+
+    fn energy_at_force(&self, stroke: f64, force: f64) -> f64 {
+        // p0 V0 ((V0/V)^(n-1) - 1) / (n - 1), with (V0/V)^(n-1) = F V / (A p0 V0). The
+        // difference loses digits as the stroke vanishes, but only of an energy that vanishes
+        // with it: the error stays at round-off of p0 V0 / (n - 1).
+        let m = self.index - 1.0;
+        if stroke <= self.stroke && stroke >= 0.0 && m != 0.0 {
+            let ratio_power =
+                force * (1.0 - self.area_per_volume * stroke) / (self.area * self.pressure);
+            self.pressure * self.volume * (ratio_power - 1.0) / m
+        } else {
+            self.energy(stroke)
+        }
+    }
+
     fn stroke_limit(&self) -> f64 {
         self.stroke
     }
@@ -244,6 +267,25 @@ mod tests {
             prop_assert!(gas.force(s1) > gas.force(s0));
             prop_assert!((fd_force - gas.stiffness(mid)).abs() <= 1e-5 * gas.stiffness(mid));
             prop_assert!((fd_energy - gas.force(mid)).abs() <= 1e-7 * gas.force(mid));
+        }
+
+        /// Over the same struts and strokes from -0.1 S_tot to 1.5 S_tot (both continuations):
+        /// the stiffness and the energy from the force equal those from the stroke, the stiffness
+        /// to 1e-14 and the energy to round-off of `p0 V0 / (n - 1)`.
+        #[test]
+        fn stiffness_and_energy_from_the_force_are_the_laws(
+            n in 1.0..1.4_f64, frac in -0.1..1.5_f64, spare in 1.05..5.0_f64, area in 1e-3..0.05_f64,
+        ) {
+            let stroke = 0.3;
+            let (p0, v0) = (6.6e5, spare * area * stroke);
+            let gas = Polytropic::new(area, p0, v0, n, stroke).unwrap();
+            let s = frac * stroke;
+            let force = gas.force(s);
+            let k = gas.stiffness(s);
+            prop_assert!((gas.stiffness_at_force(s, force) - k).abs() <= 1e-14 * k);
+            let e = gas.energy(s);
+            let round_off = 1e-14 * (p0 * v0 / (n - 1.0).max(1e-3) + e.abs());
+            prop_assert!((gas.energy_at_force(s, force) - e).abs() <= round_off);
         }
     }
 }

@@ -5,6 +5,7 @@ use roots::{Convergency, find_root_regula_falsi};
 use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
 use super::{Driver, Full, Strut, V_L, X_L};
+use crate::gear::State;
 use crate::gear::{Direction, Evaluation, Mode};
 use crate::rk;
 
@@ -62,7 +63,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     pub(super) fn guards(&self, mode: Mode, on_ground: bool, y: &Full, ev: &Evaluation) -> Guards {
         let f = &ev.forces;
         let never = (Guard::Never, f64::INFINITY);
-        let state = |kind| (kind, self.state_guard(kind, mode, on_ground, y));
+        let motion = Self::mech(y);
+        let state = |kind| (kind, self.state_guard(kind, mode, on_ground, &motion));
         let (first, second) = match mode {
             Mode::LockedTop => (
                 (Guard::Breakout, f.elastic + f.breakaway - f.locking),
@@ -99,7 +101,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
 
     /// The value of a guard of the state alone ([`Guard::of_state_alone`]); infinite for the
     /// others.
-    pub(super) fn state_guard(&self, kind: Guard, mode: Mode, on_ground: bool, y: &Full) -> f64 {
+    pub(super) fn state_guard(&self, kind: Guard, mode: Mode, on_ground: bool, y: &State) -> f64 {
         let stroke = y.stroke();
         match (kind, mode) {
             (Guard::RateZero, Mode::Stroking(dir)) => dir.sign() * (y.stroke_rate()),
@@ -176,7 +178,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         offsets: &[f64; SLOTS],
     ) -> Option<(usize, f64)> {
         const INSIDE: [f64; 3] = [0.25, 0.5, 0.75];
-        let mut inside: [Option<Full>; 3] = [None; 3];
+        // The guards of the state alone read the motion only.
+        let mut inside: [Option<State>; 3] = [None; 3];
         let mut best: Option<(usize, f64)> = None;
         for slot in 0..SLOTS {
             let (kind, offset) = (before[slot].0, offsets[slot]);
@@ -190,7 +193,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 Some((1.0, g1))
             } else if state_only {
                 INSIDE.iter().enumerate().find_map(|(i, &theta)| {
-                    let y = *inside[i].get_or_insert_with(|| step.interpolate(theta));
+                    let y = *inside[i].get_or_insert_with(|| step.interpolate_head(theta));
                     let g = self.state_guard(kind, self.mode, self.on_ground, &y) + offset;
                     (g <= 0.0).then_some((theta, g))
                 })
@@ -217,10 +220,11 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             };
             let value = |u: f64| {
                 let theta = u * theta_end;
-                let y = step.interpolate(theta);
                 if state_only {
+                    let y = step.interpolate_head(theta);
                     return self.state_guard(kind, self.mode, self.on_ground, &y) + offset;
                 }
+                let y = step.interpolate(theta);
                 let ev = self.evaluate(self.mode, step.t0 + theta * step.h, &y);
                 self.guards(self.mode, self.on_ground, &y, &ev)[slot].1 + offset
             };

@@ -24,7 +24,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         ev1: &Evaluation,
     ) {
         let mode = self.mode;
-        let y0 = step.interpolate(0.0);
+        let y0 = *step.start();
         let at = |theta: f64| {
             let y = step.interpolate(theta);
             let t = step.t0 + theta * step.h;
@@ -36,7 +36,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         let (v0, v1) = (y0[V_U], step.y1[V_U]);
         if v0 > 0.0 && v1 <= 0.0 {
             found[0] = Some(locate(
-                &|th| step.interpolate(th)[V_U],
+                &|th| step.interpolate_component(th, V_U),
                 v0,
                 v1,
                 PEAK_THETA_TOL,
@@ -153,11 +153,17 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         let ahead = if mode.is_locked() {
             self.evaluate(mode, t + delta, &y_ahead).forces.strut
         } else {
-            self.gear.strut_force(
+            // The gas force ahead from its stiffness: its error, of the stroke step squared, is
+            // far below the difference's own.
+            let (stroke, gas) = (y.stroke(), ev.forces.gas);
+            let stiffness = self.gear.gas().stiffness_at_force(stroke, gas);
+            let gas_ahead = gas + stiffness * (y_ahead.stroke() - stroke);
+            self.gear.strut_force_with_gas(
                 mode,
                 y_ahead.stroke(),
                 y_ahead.stroke_rate(),
                 self.applied_yield_stress(t + delta, &Self::mech(&y_ahead)),
+                gas_ahead,
             )
         };
         let strut_rate = (ahead - ev.forces.strut) / delta;

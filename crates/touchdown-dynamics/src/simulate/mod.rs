@@ -68,6 +68,16 @@ impl Strut for Full {
     }
 }
 
+impl Strut for State {
+    fn stroke(&self) -> f64 {
+        self[X_U] - self[X_L]
+    }
+
+    fn stroke_rate(&self) -> f64 {
+        self[V_U] - self[V_L]
+    }
+}
+
 /// Events closer in time than this fraction of the duration count as one burst.
 const BURST_WINDOW: f64 = 1e-11;
 /// Events in one burst beyond which the solve reports chatter.
@@ -218,13 +228,6 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             atol[i] = settings.atol * energy_scale;
         }
         atol[STOP_WORK] = f64::INFINITY;
-        // The wheel's velocity is measured against the larger of the two speeds: passing through
-        // zero in its hop, it would otherwise hold the steps to a fraction of what the motion
-        // needs. The displacements keep their own scales: the tyre's deflection is a tenth of
-        // the sprung mass's travel, and the tyre's work hangs on it.
-        let group = [
-            X_U, V_U, X_L, V_U, VALVE_WORK, TYRE_WORK, LIFT_WORK, STOP_WORK,
-        ];
         let y0 = gear.initial_state();
         let mut y = Full::zeros();
         y.fixed_rows_mut::<4>(0).copy_from(&y0);
@@ -241,7 +244,11 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         Self {
             gear,
             settings,
-            tolerance: rk::Tolerance::grouped(settings.rtol, atol, group),
+            // The wheel's velocity is measured against the larger of the two speeds: passing
+            // through zero in its hop, it would otherwise hold the steps to a fraction of what
+            // the motion needs. The displacements keep their own scales: the tyre's deflection
+            // is a tenth of the sprung mass's travel, and the tyre's work hangs on it.
+            tolerance: rk::Tolerance::componentwise(settings.rtol, atol).shared(V_U, V_L),
             force_tol: 1e-10 * (a.total_weight() + gear.gas().force(0.0)),
             t: 0.0,
             y,
@@ -516,16 +523,14 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// evaluated there, so its forces come for free).
     fn step(&mut self, t0: f64, y0: &Full, f0: &Full, h: f64) -> (rk::Step<8>, Evaluation) {
         let mode = self.mode;
-        let mut count = 0;
         let mut last = None;
         let mut f = |t: f64, x: &State| {
-            count += 1;
             let (d, e) = self.rhs(mode, t, x);
             last = Some(e);
             d
         };
         let s = rk::step(&mut f, t0, y0, f0, h, &self.tolerance);
-        self.evaluations += count;
+        self.evaluations += rk::EVALUATIONS;
         let end = last.unwrap_or_else(|| self.evaluate(mode, s.t1(), &s.y1));
         (s, end)
     }

@@ -107,7 +107,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         }
         self.t = step.t1();
         self.y = step.y1;
-        self.check_energy(&step.y1);
+        self.check_energy(&step.y1, ev1.forces.gas);
         let y1 = self.y;
         self.observe(self.t, &y1, ev1);
         Ok(())
@@ -125,14 +125,14 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         match point {
             Point::Sample => self.push_sample(sample),
             Point::BeforeImpact => {
-                self.check_energy(y);
+                self.check_energy(y, ev.forces.gas);
                 self.push_sample(Sample {
                     row: Row::BeforeImpact,
                     ..sample
                 });
             }
             Point::Event => {
-                self.check_energy(y);
+                self.check_energy(y, ev.forces.gas);
                 for i in self.events_recorded.min(self.events.len())..self.events.len() {
                     let kind = self.events[i].kind;
                     self.push_sample(Sample {
@@ -187,20 +187,21 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         }
     }
 
-    /// Track the largest energy residual, at step ends and event points.
-    pub(super) fn check_energy(&mut self, y: &Full) {
-        let residual = self.residual(y);
+    /// Track the largest energy residual, at step ends and event points, where the gas force
+    /// `gas_force` [N] is at hand.
+    pub(super) fn check_energy(&mut self, y: &Full, gas_force: f64) {
+        let gas = self.gear.gas().energy_at_force(y.stroke(), gas_force);
+        let residual = self.residual(y, gas);
         self.tracker.residual_max = self.tracker.residual_max.max(residual.abs());
     }
 
-    /// The account's terms that close it, summed: everything the touch-down energy went into,
-    /// and the friction's work [J].
-    fn booked(&self, y: &Full) -> (f64, f64) {
+    /// The account's terms that close it, summed with the gas energy `gas` [J]: everything the
+    /// touch-down energy went into, and the friction's work [J].
+    fn booked(&self, y: &Full, gas: f64) -> (f64, f64) {
         let a = self.gear.aircraft();
         let (m_u, m_l, g) = (a.upper_mass(), a.lower_mass(), a.gravity());
         let kinetic = 0.5 * (m_u * y[V_U] * y[V_U] + m_l * y[V_L] * y[V_L]);
         let potential = -g * (m_u * y[X_U] + m_l * y[X_L]);
-        let gas = self.gear.gas().energy(y.stroke());
         let friction_work = self.friction_work_at(y);
         let total = kinetic
             + potential
@@ -215,13 +216,14 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         (total, friction_work)
     }
 
-    /// The imbalance over the energy scale at `y` (with spin-up, plus the fore-aft account's
-    /// over its own): what each step checks, without the rest of the account.
-    fn residual(&self, y: &Full) -> f64 {
+    /// The imbalance over the energy scale at `y` with the gas energy `gas` [J] (with spin-up,
+    /// plus the fore-aft account's over its own): what each step checks, without the rest of
+    /// the account.
+    fn residual(&self, y: &Full, gas: f64) -> f64 {
         let a = self.gear.aircraft();
         let initial = a.touchdown_energy();
         let scale = initial.max(a.total_weight() * self.gear.stroke_limit());
-        let vertical = (self.booked(y).0 - initial) / scale;
+        let vertical = (self.booked(y, gas).0 - initial) / scale;
         match &self.fore_aft {
             None => vertical,
             Some(fa) => vertical + fa.residual(),
@@ -236,12 +238,13 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             self.gear
                 .stops()
                 .stored_energy(self.in_stop, y.stroke(), self.gear.stroke_limit());
-        let (_, friction_work) = self.booked(y);
+        let gas = self.gear.gas().energy(y.stroke());
+        let (_, friction_work) = self.booked(y, gas);
         EnergyAccount {
             initial_kinetic: a.touchdown_energy(),
             kinetic: 0.5 * (m_u * y[V_U] * y[V_U] + m_l * y[V_L] * y[V_L]),
             potential: -g * (m_u * y[X_U] + m_l * y[X_L]),
-            gas: self.gear.gas().energy(y.stroke()),
+            gas,
             tyre_stored,
             lift_work: y[LIFT_WORK],
             valve_dissipation: y[VALVE_WORK],
@@ -252,7 +255,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             stop_stored,
             stop_dissipation: y[STOP_WORK] - stop_stored,
             fore_aft: self.fore_aft.as_ref().map(|fa| fa.energy()),
-            residual: self.residual(y),
+            residual: self.residual(y, gas),
         }
     }
 }

@@ -430,7 +430,7 @@ impl ForeAft {
     ) -> rk::Step<6> {
         let mut f = |t: f64, z: &Axle| self.rhs(grip, t, z, normal);
         let s = rk::step(&mut f, t0, z0, f0, h, &self.tolerance);
-        self.evaluations += 6;
+        self.evaluations += rk::EVALUATIONS;
         s
     }
 
