@@ -110,7 +110,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// spring's energy, the valve's dissipation, the friction's work and an elastic stop's.
     /// The efficiency's numerator, from the same strut force as its peak.
     pub(super) fn strut_work(&self, y: &Full) -> f64 {
-        self.gear.gas().energy(y.stroke()) + y[VALVE_WORK] + self.friction_work_at(y) + y[STOP_WORK]
+        let gas = self.gear.gas().energy(y.stroke());
+        gas + y[VALVE_WORK] + self.friction_work_at(y, gas) + y[STOP_WORK]
     }
 
     /// Rates of change [N/s] of the tyre force and the strut force along the flow at `(t, y)`

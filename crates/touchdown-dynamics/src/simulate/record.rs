@@ -202,7 +202,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         let (m_u, m_l, g) = (a.upper_mass(), a.lower_mass(), a.gravity());
         let kinetic = 0.5 * (m_u * y[V_U] * y[V_U] + m_l * y[V_L] * y[V_L]);
         let potential = -g * (m_u * y[X_U] + m_l * y[X_L]);
-        let friction_work = self.friction_work_at(y);
+        let friction_work = self.friction_work_at(y, gas);
         let total = kinetic
             + potential
             + gas

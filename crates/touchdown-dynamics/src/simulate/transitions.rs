@@ -179,23 +179,20 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         self.stick_margin = 0.0;
         self.phase_rate_max = 0.0;
         self.phase_steps = 0;
-        self.friction_work = self.friction_work_at(&self.y);
-        self.friction_phase = (!mode.is_locked()).then(|| {
-            let s = self.y.stroke();
-            (s, self.gear.gas().energy(s))
-        });
+        let s = self.y.stroke();
+        let gas = self.gear.gas().energy(s);
+        self.friction_work = self.friction_work_at(&self.y, gas);
+        self.friction_phase = (!mode.is_locked()).then_some((s, gas));
         self.mode = mode;
     }
 
-    /// The friction's work [J] up to the state `y` of the phase under way: the closed phases
-    /// and this one.
-    pub(super) fn friction_work_at(&self, y: &Full) -> f64 {
+    /// The friction's work [J] up to the state `y` of the phase under way, where the gas
+    /// energy is `gas` [J]: the closed phases and this one.
+    pub(super) fn friction_work_at(&self, y: &Full, gas: f64) -> f64 {
         match self.friction_phase {
             Some((s0, e0)) => {
-                let s = y.stroke();
-                let travel = s - s0;
-                let gas_work = self.gear.gas().energy(s) - e0;
-                self.friction_work + self.gear.friction().work(travel, gas_work)
+                let travel = y.stroke() - s0;
+                self.friction_work + self.gear.friction().work(travel, gas - e0)
             }
             None => self.friction_work,
         }
