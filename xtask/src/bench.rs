@@ -251,6 +251,8 @@ fn equal_accuracy(
     let mut ours_first: Option<(f64, f64)> = None;
     let mut scipy_first: Option<(f64, f64, f64)> = None;
     let mut peer_first: Option<(f64, f64, f64)> = None;
+    // Per rtol: touchdown's time, the peer's steps' time, its worst deviation and metric.
+    let mut side_by_side: Vec<(f64, f64, f64, f64, String)> = Vec::new();
     for rtol in rtols {
         let run = &swept[&format!("{rtol:e}")];
         let (ours_worst, ours_key) = worst_deviation(run, converged)?;
@@ -276,6 +278,13 @@ fn equal_accuracy(
             peer["evaluations"],
             duration(peer_whole),
             duration(peer_steps)
+        ));
+        side_by_side.push((
+            rtol,
+            ours_time,
+            peer_steps,
+            peer_worst,
+            peer_key.to_string(),
         ));
         if ours_worst <= TARGET && ours_first.is_none() {
             ours_first = Some((rtol, ours_time));
@@ -310,7 +319,49 @@ fn equal_accuracy(
             None => md.push_str(&format!("{name} does not reach 0.1 % within the sweep.\n")),
         }
     }
+    if let Some((_, whole, steps)) = peer_first {
+        md.push_str(&peer_verdict(r_ours, ours, whole, steps, &side_by_side));
+    }
     Ok(())
+}
+
+/// The aim of at least 3x the compiled peer's speed at equal accuracy, met or not, and where
+/// the peer wins: its steps against touchdown's whole landing at the same rtol, and the peer's
+/// worst metric at touchdown's loosest rtol that holds 0.1 %.
+fn peer_verdict(
+    r_ours: f64,
+    ours: f64,
+    peer_whole: f64,
+    peer_steps: f64,
+    side_by_side: &[(f64, f64, f64, f64, String)],
+) -> String {
+    const AIM: f64 = 3.0;
+    let verdict = |ratio: f64| if ratio >= AIM { "met" } else { "not met" };
+    let (with_metrics, steps_only) = (peer_whole / ours, peer_steps / ours);
+    let mut out = format!(
+        "\nThe aim, touchdown at least {AIM:.0}x faster than the compiled peer at equal accuracy: {with_metrics:.1}x against the peer with its metrics ({}), {steps_only:.1}x against its steps alone ({}).",
+        verdict(with_metrics),
+        verdict(steps_only)
+    );
+    let same: Vec<String> = side_by_side
+        .iter()
+        .map(|(r, t, p, ..)| format!("{r:.0e}: {:.2}x", p / t))
+        .collect();
+    out.push_str(&format!(
+        " Where the peer wins: its steps alone cost about what touchdown's whole landing costs at the same rtol (the peer's steps over touchdown's landing, {}).",
+        same.join(", ")
+    ));
+    if let Some((_, _, _, worst, key)) = side_by_side
+        .iter()
+        .find(|row| row.0.to_bits() == r_ours.to_bits())
+    {
+        out.push_str(&format!(
+            " touchdown leads at equal accuracy because its located metrics hold 0.1 % at rtol {r_ours:.0e}, where the peer's {key} is off by {:.1} %.",
+            100.0 * worst
+        ));
+    }
+    out.push('\n');
+    out
 }
 
 /// The embedded default scenario as `touchdown scenario` prints it, in

@@ -28,7 +28,7 @@ pub(crate) use check::{Checker, between, positive};
 pub use check::{Problem, Problems, Value};
 pub use overrides::Override;
 pub use overrides::applied as overrides_applied;
-pub(crate) use overrides::with_numbers;
+pub(crate) use overrides::{with_numbers, with_numbers_from};
 pub use parse::{MAX_FILE_BYTES, from_toml, read, read_bounded};
 pub use parts::{CommonGear, ScenarioLift, ScenarioTyre, ScenarioValve, as_common};
 pub use sections::*;

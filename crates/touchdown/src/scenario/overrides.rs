@@ -112,6 +112,62 @@ pub(crate) fn with_numbers<'a>(
         })
 }
 
+/// [`with_numbers`] from `typed`, what it gives for `table` with no values: only the sections the values
+/// touch are read again, each from its own table, so that a study's landing does not read the
+/// whole scenario. A key outside an existing section, or any error, takes [`with_numbers`]'s
+/// path, which gives the same scenario and the error's message.
+pub(crate) fn with_numbers_from<'a>(
+    typed: &super::Scenario,
+    table: &toml::Table,
+    values: impl IntoIterator<Item = (&'a str, f64)> + Clone,
+    blame: &str,
+) -> Result<super::Scenario, Error> {
+    match sections_set(typed, table, values.clone()) {
+        Some(scenario) => Ok(scenario),
+        None => with_numbers(table, values, blame),
+    }
+}
+
+/// `typed` with the sections of `values`' keys read again from `table`'s, the values set.
+fn sections_set<'a>(
+    typed: &super::Scenario,
+    table: &toml::Table,
+    values: impl IntoIterator<Item = (&'a str, f64)>,
+) -> Option<super::Scenario> {
+    let mut sections: Vec<(&str, toml::Table)> = Vec::new();
+    for (key, value) in values {
+        let (section, rest) = key.split_once('.')?;
+        let i = match sections.iter().position(|(name, _)| *name == section) {
+            Some(i) => i,
+            None => {
+                sections.push((section, table.get(section)?.as_table()?.clone()));
+                sections.len() - 1
+            }
+        };
+        set(&mut sections[i].1, rest, toml::Value::Float(value)).ok()?;
+    }
+    let mut s = typed.clone();
+    for (section, t) in sections {
+        let v = toml::Value::Table(t);
+        match section {
+            "aircraft" => s.aircraft = v.try_into().ok()?,
+            "lift" => s.lift = v.try_into().ok()?,
+            "gas" => s.gas = v.try_into().ok()?,
+            "valve" => s.valve = v.try_into().ok()?,
+            "fluid" => s.fluid = Some(v.try_into().ok()?),
+            "control" => s.control = v.try_into().ok()?,
+            "actuator" => s.actuator = Some(v.try_into().ok()?),
+            "stops" => s.stops = v.try_into().ok()?,
+            "friction" => s.friction = Some(v.try_into().ok()?),
+            "tyre" => s.tyre = v.try_into().ok()?,
+            "spin_up" => s.spin_up = Some(v.try_into().ok()?),
+            "simulation" => s.simulation = v.try_into().ok()?,
+            _ => return None,
+        }
+    }
+    Some(s)
+}
+
 /// `text` with `overrides` applied, as TOML text (the same text when there are none).
 pub fn applied(text: &str, overrides: &[Override]) -> Result<String, Error> {
     if overrides.is_empty() {
@@ -140,6 +196,45 @@ mod tests {
         assert!("no-equals".parse::<Override>().is_err());
         assert!("a..b=1".parse::<Override>().is_err());
         assert!("=1".parse::<Override>().is_err());
+    }
+
+    /// Every number of the default scenario and of the spin-up example, each changed by a
+    /// tenth, two at a time across sections: the sections read alone give the scenario the
+    /// whole table gives.
+    #[test]
+    fn sections_read_alone_give_the_whole_tables_scenario() {
+        let texts = [
+            crate::scenario::DEFAULT_SCENARIO,
+            include_str!("../../../../scenarios/spin-up.toml"),
+        ];
+        for text in texts {
+            let table: toml::Table = text.parse().unwrap();
+            let typed = with_numbers(&table, [], "t").unwrap();
+            let mut numbers = Vec::new();
+            for (section, value) in &table {
+                for (key, v) in value.as_table().into_iter().flatten() {
+                    if let Some(x) = v.as_float() {
+                        numbers.push((format!("{section}.{key}"), 1.1 * x + 0.1));
+                    }
+                }
+            }
+            assert!(numbers.len() > 10, "{} numbers", numbers.len());
+            for pair in numbers.windows(2) {
+                let values = pair.iter().map(|(k, v)| (k.as_str(), *v));
+                let whole = with_numbers(&table, values.clone(), "t").unwrap();
+                assert!(sections_set(&typed, &table, values.clone()).is_some());
+                assert_eq!(
+                    with_numbers_from(&typed, &table, values, "t").unwrap(),
+                    whole
+                );
+            }
+        }
+        // A key the scenario does not take: the whole table's error.
+        let table: toml::Table = crate::scenario::DEFAULT_SCENARIO.parse().unwrap();
+        let typed = with_numbers(&table, [], "t").unwrap();
+        let bad = [("aircraft.wingspan", 1.0)];
+        let e = with_numbers_from(&typed, &table, bad, "t").unwrap_err();
+        assert_eq!(e, with_numbers(&table, bad, "t").unwrap_err());
     }
 
     #[test]

@@ -103,6 +103,9 @@ pub struct Study {
     base_text: String,
     /// The base scenario as a table, for overrides.
     base: toml::Table,
+    /// The base table as read, with no key set ([`crate::scenario::with_numbers`] of none): a
+    /// landing reads again only the sections its axes set.
+    typed: Option<Scenario>,
     /// Its points, each computed from its index.
     points: Points,
     /// SHA-256 of the study and of the base scenario, in hex.
@@ -172,6 +175,7 @@ impl Study {
             .spin_up
             .is_some();
         let base: toml::Table = from_toml(&base_text)?;
+        let typed = crate::scenario::with_numbers(&base, [], "scenario").ok();
         let points = Points::new(&spec)?;
         if let Some(slurm) = &spec.slurm {
             slurm.check()?;
@@ -196,6 +200,7 @@ impl Study {
             spec,
             base_text,
             base,
+            typed,
             points,
             hash,
             spin_up,
@@ -282,7 +287,13 @@ impl Study {
     pub fn scenario(&self, index: u64) -> Result<Scenario, Error> {
         let point = self.point(index);
         let keys = self.spec.axes.iter().map(|a| a.key.as_str());
-        crate::scenario::with_numbers(&self.base, keys.zip(point), "scenario")
+        let values = keys.zip(point);
+        match &self.typed {
+            Some(typed) => {
+                crate::scenario::with_numbers_from(typed, &self.base, values, "scenario")
+            }
+            None => crate::scenario::with_numbers(&self.base, values, "scenario"),
+        }
     }
 
     /// Run point `index`, recording no history (one sample at the end): the metrics are
