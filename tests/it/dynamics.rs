@@ -691,3 +691,24 @@ fn a_strut_at_its_band_edge_at_an_unresolved_rate_comes_to_rest() {
         assert!(run.metrics.energy_residual_max < 1e-6, "{:?}", run.energy);
     }
 }
+
+/// A strut that strokes into a stiff elastic stop has its first-stroke peak there. The rate
+/// that locates the peak once left the stop's force out of the force a step ahead, and found a
+/// zero while the force still rose: 0.19 % below the peak at rtol 1e-11, with a history row
+/// above it.
+#[test]
+fn a_peak_inside_an_elastic_stop_is_located_with_the_stops_force() {
+    let text = include_str!("fixtures/orifice-into-an-elastic-stop.toml");
+    let s = touchdown::Scenario::from_toml(text).unwrap();
+    let run = touchdown::simulate(&s).unwrap();
+    assert!(run.events.iter().any(|e| e.kind == EventKind::Bottoming));
+    let mut tight = s.clone();
+    tight.simulation.rtol = 1e-11;
+    tight.simulation.atol = 1e-13;
+    let reference = touchdown::simulate(&tight).unwrap();
+    let (got, want) = (
+        run.metrics.strut_force_max,
+        reference.metrics.strut_force_max,
+    );
+    assert!((got - want).abs() <= 1e-5 * want, "{got} vs {want}");
+}

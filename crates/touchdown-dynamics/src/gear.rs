@@ -450,13 +450,15 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
     /// The strut force [N] of a stroking strut at `stroke` [m], `rate` [m/s] and yield stress
     /// `tau` [Pa] (in a locked mode, the gas force alone: the rest is a constraint force).
     pub fn strut_force(&self, mode: Mode, stroke: f64, rate: f64, tau: f64) -> f64 {
-        self.strut_force_with_gas(mode, stroke, rate, tau, self.gas.force(stroke))
+        self.strut_force_in_contact(mode, None, stroke, rate, tau, self.gas.force(stroke))
     }
 
-    /// [`Gear::strut_force`] with the gas force `gas` [N] at `stroke` given.
-    pub fn strut_force_with_gas(
+    /// [`Gear::strut_force`] in contact with the elastic stop `stop` (its force included, as
+    /// the evaluation includes it), with the gas force `gas` [N] at `stroke` given.
+    pub fn strut_force_in_contact(
         &self,
         mode: Mode,
+        stop: Option<Stop>,
         stroke: f64,
         rate: f64,
         tau: f64,
@@ -467,7 +469,10 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
                 let tau = sanitize(tau);
                 let breakaway = self.damper.breakaway_force(tau);
                 let friction = direction.sign() * self.friction.force(gas);
-                gas + self.hydraulic_force(direction, stroke, rate, tau, breakaway) + friction
+                let (stop_force, _) = self.stops.force(stop, stroke, rate, self.stroke_limit());
+                gas + self.hydraulic_force(direction, stroke, rate, tau, breakaway)
+                    + friction
+                    + stop_force
             }
             _ => gas,
         }

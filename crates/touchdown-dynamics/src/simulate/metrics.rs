@@ -159,8 +159,9 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             let (stroke, gas) = (y.stroke(), ev.forces.gas);
             let stiffness = self.gear.gas().stiffness_at_force(stroke, gas);
             let gas_ahead = gas + stiffness * (y_ahead.stroke() - stroke);
-            self.gear.strut_force_with_gas(
+            self.gear.strut_force_in_contact(
                 mode,
+                self.in_stop,
                 y_ahead.stroke(),
                 y_ahead.stroke_rate(),
                 self.applied_yield_stress(t + delta, &Self::mech(&y_ahead)),
