@@ -154,11 +154,6 @@ impl<const N: usize> Tolerance<N> {
         self
     }
 
-    /// The relative tolerance.
-    pub fn rtol(&self) -> f64 {
-        self.rtol
-    }
-
     /// The RMS of the error `err` over the controlled components, scaled at the ends `y0`, `y1`.
     fn norm(&self, err: &SVector<f64, N>, y0: &SVector<f64, N>, y1: &SVector<f64, N>) -> f64 {
         // Plain comparisons rather than `f64::max`: a NaN end counts as no magnitude (its error
@@ -169,7 +164,7 @@ impl<const N: usize> Tolerance<N> {
         for i in 0..N {
             // A component of infinite tolerance rides along uncontrolled.
             if self.atol[i] < f64::INFINITY {
-                let m = larger(magnitude[i], magnitude[self.partner[i] % N]);
+                let m = larger(magnitude[i], magnitude[self.partner[i]]);
                 let q = err[i] / (self.atol[i] + self.rtol * m);
                 sum += q * q;
             }

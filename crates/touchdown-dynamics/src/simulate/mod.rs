@@ -58,22 +58,15 @@ trait Strut {
     fn stroke_rate(&self) -> f64;
 }
 
-impl Strut for Full {
+/// The motion alone (`State`) and the integrated vector (`Full`) both lead with the motion.
+impl<const N: usize> Strut for SVector<f64, N> {
     fn stroke(&self) -> f64 {
+        const { assert!(N >= 4, "the motion's four components lead") };
         self[X_U] - self[X_L]
     }
 
     fn stroke_rate(&self) -> f64 {
-        self[V_U] - self[V_L]
-    }
-}
-
-impl Strut for State {
-    fn stroke(&self) -> f64 {
-        self[X_U] - self[X_L]
-    }
-
-    fn stroke_rate(&self) -> f64 {
+        const { assert!(N >= 4, "the motion's four components lead") };
         self[V_U] - self[V_L]
     }
 }
