@@ -10,7 +10,7 @@
 //! breakout force `F_g(0) + F_b` (`F_b` the valve's breakaway force `2F_τ`), stroking,
 //! stuck (pre-yield: `ṡ = 0` while `|F_lock - F_g| <= F_b`, `F_lock` the force that keeps
 //! `s̈ = 0`), and locked at the bottom stop. [`simulate`] integrates each mode with an
-//! adaptive Dormand-Prince 5(4) step ([`rk`]), locates every switch (breakout, stick, slip,
+//! adaptive Tsitouras 5(4) step ([`rk`]), locates every switch (breakout, stick, slip,
 //! reversal, top-out, bottoming, rebound, tyre lift-off and contact) on the dense output with
 //! Illinois regula falsi, redoes the step up to it, and applies it: a stop is a plastic impact that
 //! keeps momentum. Nothing is regularised.

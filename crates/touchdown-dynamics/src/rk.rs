@@ -1,5 +1,10 @@
-//! Dormand-Prince 5(4) with its 4th-order dense output (Hairer, Nørsett & Wanner, *Solving
-//! Ordinary Differential Equations I*, §II.5 and §II.6), as a single-step kernel.
+//! Tsitouras 5(4) with its 4th-order dense output (Ch. Tsitouras, "Runge-Kutta pairs of order
+//! 5(4) satisfying only the first column simplifying assumption", *Computers & Mathematics with
+//! Applications* 62 (2011) 770-775), as a single-step kernel.
+//!
+//! Like Dormand-Prince 5(4) it takes seven stages, the last the first of the next step, and its
+//! interpolant needs no further stage; its principal error is smaller, so a landing takes fewer
+//! steps at one tolerance (docs/model.md, "Step-size control").
 //!
 //! The kernel takes one trial step and reports its error norm; the caller owns step-size
 //! control and the loop, because the hybrid driver must cut steps at events, redo them, and
@@ -7,42 +12,55 @@
 
 use nalgebra::SVector;
 
-const C2: f64 = 1.0 / 5.0;
-const C3: f64 = 3.0 / 10.0;
-const C4: f64 = 4.0 / 5.0;
-const C5: f64 = 8.0 / 9.0;
-const A21: f64 = 1.0 / 5.0;
-const A31: f64 = 3.0 / 40.0;
-const A32: f64 = 9.0 / 40.0;
-const A41: f64 = 44.0 / 45.0;
-const A42: f64 = -56.0 / 15.0;
-const A43: f64 = 32.0 / 9.0;
-const A51: f64 = 19372.0 / 6561.0;
-const A52: f64 = -25360.0 / 2187.0;
-const A53: f64 = 64448.0 / 6561.0;
-const A54: f64 = -212.0 / 729.0;
-const A61: f64 = 9017.0 / 3168.0;
-const A62: f64 = -355.0 / 33.0;
-const A63: f64 = 46732.0 / 5247.0;
-const A64: f64 = 49.0 / 176.0;
-const A65: f64 = -5103.0 / 18656.0;
-const A71: f64 = 35.0 / 384.0;
-const A73: f64 = 500.0 / 1113.0;
-const A74: f64 = 125.0 / 192.0;
-const A75: f64 = -2187.0 / 6784.0;
-const A76: f64 = 11.0 / 84.0;
-const E1: f64 = 71.0 / 57600.0;
-const E3: f64 = -71.0 / 16695.0;
-const E4: f64 = 71.0 / 1920.0;
-const E5: f64 = -17253.0 / 339200.0;
-const E6: f64 = 22.0 / 525.0;
-const E7: f64 = -1.0 / 40.0;
-const D1: f64 = -12715105075.0 / 11282082432.0;
-const D3: f64 = 87487479700.0 / 32700410799.0;
-const D4: f64 = -10690763975.0 / 1880347072.0;
-const D5: f64 = 701980252875.0 / 199316789632.0;
-const D6: f64 = -1453857185.0 / 822651844.0;
-const D7: f64 = 69997945.0 / 29380423.0;
+const C2: f64 = 0.161;
+const C3: f64 = 0.327;
+const C4: f64 = 0.9;
+const C5: f64 = 0.980_025_540_904_509_7;
+const A21: f64 = 0.161;
+const A31: f64 = -0.008_480_655_492_356_989;
+const A32: f64 = 0.335_480_655_492_357;
+const A41: f64 = 2.897_153_057_105_493_5;
+const A42: f64 = -6.359_448_489_975_075;
+const A43: f64 = 4.362_295_432_869_581_5;
+const A51: f64 = 5.325_864_828_439_257;
+const A52: f64 = -11.748_883_564_062_828;
+const A53: f64 = 7.495_539_342_889_836_5;
+const A54: f64 = -0.092_495_066_361_755_25;
+const A61: f64 = 5.861_455_442_946_42;
+const A62: f64 = -12.920_969_317_847_11;
+const A63: f64 = 8.159_367_898_576_159;
+const A64: f64 = -0.071_584_973_281_401;
+const A65: f64 = -0.028_269_050_394_068_383;
+const A71: f64 = 0.096_460_766_818_065_23;
+const A72: f64 = 0.01;
+const A73: f64 = 0.479_889_650_414_499_6;
+const A74: f64 = 1.379_008_574_103_742;
+const A75: f64 = -3.290_069_515_436_081;
+const A76: f64 = 2.324_710_524_099_774;
+/// The 5th-order weights less the embedded 4th-order ones.
+const E1: f64 = 0.001_780_011_052_225_777;
+const E2: f64 = 0.000_816_434_459_656_746_9;
+const E3: f64 = -0.007_880_878_010_261_995;
+const E4: f64 = 0.144_711_007_173_262_9;
+const E5: f64 = -0.582_357_165_452_555_2;
+const E6: f64 = 0.458_082_105_929_186_97;
+const E7: f64 = -1.0 / 66.0;
+/// The interpolant's weights `b_i(θ) = Σ_j R_ij θ^j`: `R_i1` is 1 for the first stage and 0
+/// for the rest; the `θ⁴` column is what brings `y(1)` to the step's end exactly.
+const R12: f64 = -2.763_706_197_274_826;
+const R13: f64 = 2.913_255_461_821_912_6;
+const R22: f64 = 0.131_7;
+const R23: f64 = -0.223_4;
+const R32: f64 = 3.930_296_236_894_751_6;
+const R33: f64 = -5.941_033_872_131_505;
+const R42: f64 = -12.411_077_166_933_676;
+const R43: f64 = 30.338_188_630_282_32;
+const R52: f64 = 37.509_313_416_511_04;
+const R53: f64 = -88.178_904_894_766_4;
+const R62: f64 = -27.896_526_289_197_286;
+const R63: f64 = 65.091_894_674_793_66;
+const R72: f64 = 1.5;
+const R73: f64 = -4.0;
 
 /// The embedded pair's order for step-size control (the error estimate is of order 4).
 pub const ERROR_ORDER: f64 = 5.0;
@@ -61,6 +79,7 @@ pub struct Step<const N: usize> {
     pub f1: SVector<f64, N>,
     /// RMS error norm relative to the tolerances.
     pub error: f64,
+    /// The interpolant's coefficients of `θ⁰ … θ⁴`.
     dense: [SVector<f64, N>; 5],
 }
 
@@ -77,9 +96,8 @@ impl<const N: usize> Step<N> {
 
     /// Dense output at `t0 + θ h`, `θ ∈ [0, 1]`, 4th order.
     pub fn interpolate(&self, theta: f64) -> SVector<f64, N> {
-        let [r1, r2, r3, r4, r5] = &self.dense;
-        let s = 1.0 - theta;
-        r1 + (r2 + (r3 + (r4 + r5 * s) * theta) * s) * theta
+        let [p0, p1, p2, p3, p4] = &self.dense;
+        p0 + (p1 + (p2 + (p3 + p4 * theta) * theta) * theta) * theta
     }
 
     /// The first `M` components of the dense output at `t0 + θ h` (the motion, where the rest
@@ -88,17 +106,15 @@ impl<const N: usize> Step<N> {
     pub fn interpolate_head<const M: usize>(&self, theta: f64) -> SVector<f64, M> {
         const { assert!(M <= N, "a head of at most the whole state") };
         let head = |v: &SVector<f64, N>| -> SVector<f64, M> { v.fixed_rows::<M>(0).into_owned() };
-        let [r1, r2, r3, r4, r5] = self.dense.each_ref().map(head);
-        let s = 1.0 - theta;
-        r1 + (r2 + (r3 + (r4 + r5 * s) * theta) * s) * theta
+        let [p0, p1, p2, p3, p4] = self.dense.each_ref().map(head);
+        p0 + (p1 + (p2 + (p3 + p4 * theta) * theta) * theta) * theta
     }
 
     /// Component `i` of the dense output at `t0 + θ h`: one polynomial of [`Step::interpolate`].
     #[inline]
     pub fn interpolate_component(&self, theta: f64, i: usize) -> f64 {
-        let [r1, r2, r3, r4, r5] = &self.dense;
-        let s = 1.0 - theta;
-        r1[i] + (r2[i] + (r3[i] + (r4[i] + r5[i] * s) * theta) * s) * theta
+        let [p0, p1, p2, p3, p4] = &self.dense;
+        p0[i] + (p1[i] + (p2[i] + (p3[i] + p4[i] * theta) * theta) * theta) * theta
     }
 
     /// Dense output at time `t` [s] within the step.
@@ -176,7 +192,7 @@ impl<const N: usize> Tolerance<N> {
 /// Right-hand-side evaluations in one step (the first stage is the last step's end).
 pub const EVALUATIONS: usize = 6;
 
-/// Take one Dormand-Prince step of size `h` from `(t0, y0)` with `f0 = f(t0, y0)`, its error
+/// Take one Tsitouras step of size `h` from `(t0, y0)` with `f0 = f(t0, y0)`, its error
 /// measured by `tol`.
 /// The right-hand side reads the first `M` components of the state (`M = N` for a system that
 /// reads all): the rest are integrals no stage depends on, carried along but not formed at the
@@ -211,19 +227,15 @@ pub fn step<const N: usize, const M: usize>(
         t0 + h,
         &(y0m + (k1m * A61 + k2m * A62 + k3m * A63 + k4m * A64 + k5m * A65) * h),
     );
-    let y1 = y0 + (k1 * A71 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
+    let y1 = y0 + (k1 * A71 + k2 * A72 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
     let k7 = f(t0 + h, &head(&y1));
-    let err = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
+    let err = (k1 * E1 + k2 * E2 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
     let error = tol.norm(&err, y0, &y1);
-    let ydiff = y1 - y0;
-    let bspl = k1 * h - ydiff;
-    let dense = [
-        *y0,
-        ydiff,
-        bspl,
-        ydiff - k7 * h - bspl,
-        (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h,
-    ];
+    let p1 = k1 * h;
+    let p2 = (k1 * R12 + k2 * R22 + k3 * R32 + k4 * R42 + k5 * R52 + k6 * R62 + k7 * R72) * h;
+    let p3 = (k1 * R13 + k2 * R23 + k3 * R33 + k4 * R43 + k5 * R53 + k6 * R63 + k7 * R73) * h;
+    let p4 = (y1 - y0) - p1 - p2 - p3;
+    let dense = [*y0, p1, p2, p3, p4];
     Step {
         t0,
         h,

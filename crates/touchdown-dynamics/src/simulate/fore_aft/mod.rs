@@ -4,7 +4,7 @@
 //! The drag does not load the vertical model, so the fore-aft motion is driven by it alone:
 //! the normal load `N(t)` is the tyre force on the vertical step's dense output. Each accepted
 //! piece of the vertical motion (a step, or a step cut at a switch) is crossed by one or more
-//! Dormand-Prince sub-steps of the fore-aft state that never cross its ends, so every jump of
+//! Runge-Kutta sub-steps of the fore-aft state that never cross its ends, so every jump of
 //! the normal load (a lift-off, an impact) falls between sub-steps. Inside a piece the grip's
 //! switches are located like the strut's: spin-up (`v_s` reaching zero) and skid (the rolling
 //! tyre's drag reaching `μ_s N`), each on the dense output, the sub-step redone up to it.

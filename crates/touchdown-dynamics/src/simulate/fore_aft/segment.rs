@@ -1,4 +1,4 @@
-//! A piece of the fore-aft motion: a Dormand-Prince step with its dense output (a sliding
+//! A piece of the fore-aft motion: a Runge-Kutta step with its dense output (a sliding
 //! tyre, whose drag follows the normal load), or the closed form of a free damped oscillator
 //! (a rolling tyre, or none on the ground: the motion is then linear with constant
 //! coefficients and does not depend on the load).
@@ -11,7 +11,7 @@ use crate::spin_up::SpinUp;
 /// any fraction of it.
 #[derive(Debug, Clone)]
 pub(super) enum Segment {
-    /// A Dormand-Prince step.
+    /// A Runge-Kutta step.
     Numeric(rk::Step<6>),
     /// The closed-form motion over `[t0, t0 + h]`.
     Free(Free),
