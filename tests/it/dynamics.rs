@@ -615,7 +615,7 @@ proptest! {
         let stops = |stop| run.impacts.iter().any(|i| i.stop == stop);
         prop_assert_eq!(m.bottomed, stops(touchdown_dynamics::Stop::Bottom));
         prop_assert_eq!(m.topped_out, stops(touchdown_dynamics::Stop::Top));
-        prop_assert_eq!(m.bottomed, run.warnings.iter().any(|w| w.kind == touchdown_dynamics::WarningKind::Bottomed));
+        prop_assert_eq!(m.bottomed, run.warnings().iter().any(|w| w.kind == touchdown_dynamics::WarningKind::Bottomed));
         let lost: f64 = run.impacts.iter().map(|i| i.energy_lost).sum();
         let scale = run.energy.initial_kinetic;
         prop_assert!((lost - run.energy.impact_loss).abs() <= 1e-12 * scale,
@@ -643,7 +643,7 @@ fn a_bottoming_landing_reports_the_load_on_the_stop() {
         .find(|i| i.stop == touchdown_dynamics::Stop::Bottom)
         .unwrap();
     assert!(bottom.relative_velocity > 0.0 && bottom.impulse > 0.0);
-    let kinds: Vec<_> = run.warnings.iter().map(|w| w.kind).collect();
+    let kinds: Vec<_> = run.warnings().iter().map(|w| w.kind).collect();
     assert!(kinds.contains(&touchdown_dynamics::WarningKind::Bottomed));
     assert!(kinds.contains(&touchdown_dynamics::WarningKind::EfficiencyOnStop));
 }

@@ -127,7 +127,7 @@ pub fn yes_no(flag: bool) -> String {
 
 /// The warning lines printed after a table: `warning (<label>, <kind>): <message>`.
 pub fn warning_lines(label: &str, run: &Simulation) -> String {
-    run.warnings
+    run.warnings()
         .iter()
         .map(|w| {
             let kind = w.kind.name();

@@ -440,14 +440,21 @@ pub struct Simulation {
     pub evaluations: usize,
     /// Impacts at the stops, in time order.
     pub impacts: Vec<Impact>,
-    /// What an engineer must read before signing the result, in time order.
-    pub warnings: Vec<Warning>,
+    /// The simulated time [s] (the time of an energy-residual warning).
+    pub duration: f64,
     /// The gas spring's pneumatic area [m²], if it has one: a sample's gas pressure is its gas
     /// force over it.
     pub pneumatic_area: Option<f64>,
 }
 
 impl Simulation {
+    /// What an engineer must read before signing the result, in time order. Derived from the
+    /// metrics, events and impacts when asked for: a study that records metrics alone does
+    /// not format sentences it never shows.
+    pub fn warnings(&self) -> Vec<Warning> {
+        findings::warnings(&self.metrics, &self.events, &self.impacts, self.duration)
+    }
+
     /// The gas pressure [Pa] of a sample, for a spring with a pneumatic area (NaN otherwise).
     pub fn gas_pressure(&self, sample: &Sample) -> f64 {
         self.pneumatic_area

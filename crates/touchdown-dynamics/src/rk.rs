@@ -255,7 +255,24 @@ pub fn step_factor(error: f64) -> f64 {
     if !error.is_finite() {
         return 0.2;
     }
-    (0.9 * error.powf(-1.0 / ERROR_ORDER)).clamp(0.2, 5.0)
+    (0.9 * inverse_fifth_root(error)).clamp(0.2, 5.0)
+}
+
+/// `x^(-1/5)` for a positive finite `x`, to about 1e-13: the controller takes one per step,
+/// and the general `powf` costs three times its instructions.
+fn inverse_fifth_root(x: f64) -> f64 {
+    if !(f64::MIN_POSITIVE..f64::INFINITY).contains(&x) {
+        return x.powf(-1.0 / ERROR_ORDER);
+    }
+    // The exponent's bits scaled by -1/5 (within 13 %), then five Newton steps on
+    // y⁻⁵ = x, each squaring the relative error times 3: 0.13, 5e-2, 8e-3, 2e-4, 1e-7, 3e-14.
+    const BIAS: f64 = (1023_u64 << 52) as f64;
+    let mut y = f64::from_bits((1.2 * BIAS - 0.2 * x.to_bits() as f64) as u64);
+    for _ in 0..5 {
+        let y2 = y * y;
+        y *= 1.2 - 0.2 * x * (y2 * y2 * y);
+    }
+    y
 }
 
 /// `0.01^(-1/5)`: the root of the smallest error the prediction of the next step counts.
@@ -300,7 +317,7 @@ impl Controller {
         // A step cut short of the proposal (at a stop, by `max_step`) says nothing of the trend.
         let cut = self.proposed.is_some_and(|p| h < p);
         // error^(-1/5), taken once: the standard factor and the prediction both use it.
-        let root = (error > 0.0 && error.is_finite()).then(|| error.powf(-1.0 / ERROR_ORDER));
+        let root = (error > 0.0 && error.is_finite()).then(|| inverse_fifth_root(error));
         let mut factor = root.map_or_else(|| step_factor(error), |r| (0.9 * r).clamp(0.2, 5.0));
         if let (Some(r), Some((h_prev, r_prev)), false) = (root, self.accepted, cut) {
             // 0.9 (h / h_prev) (error_prev / error²)^(1/5)
@@ -396,6 +413,19 @@ mod tests {
         // An index out of range changes nothing.
         let stray = step(&mut f, t0, &y0, &f0, h, &own_scale.shared(0, 7));
         assert_eq!(stray.error.to_bits(), own.error.to_bits());
+    }
+
+    #[test]
+    fn inverse_fifth_root_matches_the_power() {
+        // Errors a step reports, from a vanishing one to an overflowing trial.
+        for i in 0..=4000 {
+            let x = 10f64.powf(-300.0 + 0.15 * f64::from(i)) * (1.0 + 0.37 * f64::from(i % 7));
+            let y = inverse_fifth_root(x);
+            assert_relative_eq!(y, x.powf(-0.2), max_relative = 1e-13);
+        }
+        assert!(inverse_fifth_root(f64::NAN).is_nan());
+        assert!(inverse_fifth_root(f64::INFINITY) == 0.0);
+        assert!(inverse_fifth_root(1e-310).is_finite());
     }
 
     #[test]

@@ -370,7 +370,7 @@ pub fn events(run: &Simulation) -> Value {
 /// The warnings as JSON: `{kind, time, message}` each.
 pub fn warnings(run: &Simulation) -> Value {
     Value::Array(
-        run.warnings
+        run.warnings()
             .iter()
             .map(|w| json!({ "kind": w.kind.name(), "time": w.time, "message": w.message }))
             .collect(),

@@ -20,7 +20,7 @@ mod wheel;
 use nalgebra::SVector;
 use touchdown_core::{Control, Damper, Friction, GasSpring, Hold, Lift, Tyre};
 
-use crate::findings::{self, Impact, Stop};
+use crate::findings::{Impact, Stop};
 use crate::gear::{Direction, Evaluation, Gear, Mode, State};
 use crate::rk;
 use crate::settings::{Settings, SolveError};
@@ -569,12 +569,6 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             .fore_aft
             .as_ref()
             .map_or((0, 0, 0), |fa| (fa.steps, fa.rejected, fa.evaluations));
-        let warnings = findings::warnings(
-            &metrics,
-            &self.events,
-            &self.impacts,
-            self.settings.duration,
-        );
         Simulation {
             samples: self.samples,
             events: self.events,
@@ -584,7 +578,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             rejected_steps: self.rejected + wheel_rejected,
             evaluations: self.evaluations + wheel_evaluations,
             impacts: self.impacts,
-            warnings,
+            duration: self.settings.duration,
             pneumatic_area: gas.pneumatic_area(),
         }
     }
