@@ -259,15 +259,16 @@ pub fn step_factor(error: f64) -> f64 {
 }
 
 /// `x^(-1/5)` for a positive finite `x`, to about 1e-13: the controller takes one per step,
-/// and the general `powf` costs three times its instructions.
+/// and the general `powf` costs about twice its instructions.
 fn inverse_fifth_root(x: f64) -> f64 {
     if !(f64::MIN_POSITIVE..f64::INFINITY).contains(&x) {
         return x.powf(-1.0 / ERROR_ORDER);
     }
-    // The exponent's bits scaled by -1/5 (within 13 %), then five Newton steps on
-    // y⁻⁵ = x, each squaring the relative error times 3: 0.13, 5e-2, 8e-3, 2e-4, 1e-7, 3e-14.
-    const BIAS: f64 = (1023_u64 << 52) as f64;
-    let mut y = f64::from_bits((1.2 * BIAS - 0.2 * x.to_bits() as f64) as u64);
+    // The bits of a float are about `2^52 (log2 x + 1023)`: scaling them by -1/5 about the
+    // bias gives `x^(-1/5)` within 8 %. Five Newton steps on `y⁻⁵ = x` follow, each leaving
+    // about three times the square of the relative error: 2e-2, 1e-3, 3e-6, 3e-11, 1e-16.
+    const BIAS: u64 = 1023 << 52;
+    let mut y = f64::from_bits(BIAS + BIAS / 5 - x.to_bits() / 5);
     for _ in 0..5 {
         let y2 = y * y;
         y *= 1.2 - 0.2 * x * (y2 * y2 * y);
@@ -413,6 +414,37 @@ mod tests {
         // An index out of range changes nothing.
         let stray = step(&mut f, t0, &y0, &f0, h, &own_scale.shared(0, 7));
         assert_eq!(stray.error.to_bits(), own.error.to_bits());
+    }
+
+    #[test]
+    fn interpolant_meets_the_steps_ends() {
+        // A nonlinear system over a step of 0.3: the interpolant starts at y0 and ends at y1 to
+        // rounding, so a guard read off it agrees with the step's end.
+        let mut f =
+            |t: f64, y: &Vector2<f64>| Vector2::new(y[1] * t.cos() + 0.1 * y[0] * y[0], -y[0]);
+        let y0 = Vector2::new(1.0, 0.5);
+        let f0 = f(0.2, &y0);
+        let tol = Tolerance::componentwise(1e-6, Vector2::repeat(1e-9));
+        let s = step(&mut f, 0.2, &y0, &f0, 0.3, &tol);
+        assert_eq!(s.interpolate(0.0), y0);
+        assert_eq!(*s.start(), y0);
+        for i in 0..2 {
+            assert_relative_eq!(
+                s.interpolate(1.0)[i],
+                s.y1[i],
+                max_relative = 4.0 * f64::EPSILON
+            );
+            assert_relative_eq!(
+                s.interpolate_component(1.0, i),
+                s.y1[i],
+                max_relative = 4.0 * f64::EPSILON
+            );
+        }
+        assert_relative_eq!(
+            s.at(0.5)[0],
+            s.interpolate(1.0)[0],
+            max_relative = 4.0 * f64::EPSILON
+        );
     }
 
     #[test]
