@@ -129,22 +129,30 @@ fn report_precision() {
     }
 }
 
-/// The default landing at each tolerance of the sweep.
+/// The default landing at each tolerance of the sweep, with its 1 ms history and with its
+/// metrics alone (as a solver compared with it computes them: no history).
 fn tolerance(c: &mut Criterion) {
     report_precision();
     let scenario = Scenario::default();
     let gear = scenario.gear().unwrap();
-    let mut group = c.benchmark_group("dynamics/tolerance");
-    for rtol in TOLERANCES {
-        let settings = Settings {
-            rtol,
-            ..scenario.settings().unwrap()
-        };
-        group.bench_function(format!("rtol={rtol:.0e}"), |b| {
-            b.iter(|| simulate_gear(black_box(&gear), black_box(&settings)).unwrap())
-        });
+    let defaults = scenario.settings().unwrap();
+    for (name, output_interval) in [
+        ("dynamics/tolerance", defaults.output_interval),
+        ("dynamics/tolerance_metrics_only", defaults.duration),
+    ] {
+        let mut group = c.benchmark_group(name);
+        for rtol in TOLERANCES {
+            let settings = Settings {
+                rtol,
+                output_interval,
+                ..defaults
+            };
+            group.bench_function(format!("rtol={rtol:.0e}"), |b| {
+                b.iter(|| simulate_gear(black_box(&gear), black_box(&settings)).unwrap())
+            });
+        }
+        group.finish();
     }
-    group.finish();
 }
 
 fn landing(c: &mut Criterion) {

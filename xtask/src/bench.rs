@@ -244,10 +244,10 @@ fn equal_accuracy(
     rtols.sort_by(|a, b| b.total_cmp(a));
     md.push_str("\n### At equal accuracy\n\n");
     md.push_str(&format!(
-        "Each solver over the tolerance sweep (atol {:e}, max_step {:e}), every metric against\ntouchdown's landing at rtol 1e-11, atol 1e-13; touchdown's times are the `dynamics/tolerance`\nmedians (with the 1 ms history), SciPy's the medians of 3 runs of\n`benches/scipy/baseline.py default.toml --repeat 3 --rtol <rtol> --atol {:e} --max-step {:e}`,\nthe compiled peer's the medians of 5 runs of `cargo run --release -p touchdown-benches --example\ndiffsol_peer -- default.toml --repeat 5 --rtol <rtol> --atol {:e}` (diffsol 0.20.3, its explicit\nTsitouras 5(4) solver with root finding and no step bound; the model, guards and restarts\nof the SciPy baseline, the peaks read off the same 0.1 ms output grid).\n\n",
+        "Each solver over the tolerance sweep (atol {:e}, max_step {:e}), every metric against\ntouchdown's landing at rtol 1e-11, atol 1e-13; touchdown's times are the medians of\n`dynamics/tolerance` (with the 1 ms history) and of `dynamics/tolerance_metrics_only` (its\nmetrics alone, which is what the others compute: they keep no history; the ratios below are\nagainst these), SciPy's the medians of 3 runs of\n`benches/scipy/baseline.py default.toml --repeat 3 --rtol <rtol> --atol {:e} --max-step {:e}`,\nthe compiled peer's the medians of 5 runs of `cargo run --release -p touchdown-benches --example\ndiffsol_peer -- default.toml --repeat 5 --rtol <rtol> --atol {:e}` (diffsol 0.20.3, its explicit\nTsitouras 5(4) solver with root finding and no step bound; the model, guards and restarts\nof the SciPy baseline, the peaks read off the same 0.1 ms output grid).\n\n",
         tol.atol, tol.max_step, tol.atol, tol.max_step, tol.atol
     ));
-    md.push_str("| rtol | touchdown: worst deviation | time | SciPy: worst deviation | time with metrics | inside `solve_ivp` | diffsol: worst deviation | evaluations | time with metrics | inside its steps |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    md.push_str("| rtol | touchdown: worst deviation | time with its history | metrics only | SciPy: worst deviation | time with metrics | inside `solve_ivp` | diffsol: worst deviation | evaluations | time with metrics | inside its steps |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     let mut ours_first: Option<(f64, f64)> = None;
     let mut scipy_first: Option<(f64, f64, f64)> = None;
     let mut peer_first: Option<(f64, f64, f64)> = None;
@@ -256,7 +256,11 @@ fn equal_accuracy(
     for rtol in rtols {
         let run = &swept[&format!("{rtol:e}")];
         let (ours_worst, ours_key) = worst_deviation(run, converged)?;
-        let ours_time = median(root, &format!("dynamics_tolerance/rtol={rtol:.0e}"))?;
+        let with_history = median(root, &format!("dynamics_tolerance/rtol={rtol:.0e}"))?;
+        let ours_time = median(
+            root,
+            &format!("dynamics_tolerance_metrics_only/rtol={rtol:.0e}"),
+        )?;
         let args = baseline_args(3, rtol, tol.atol, tol.max_step);
         let scipy = baseline(script, scenario, &args)?;
         let (scipy_worst, scipy_key) = worst_deviation(&scipy, converged)?;
@@ -271,7 +275,8 @@ fn equal_accuracy(
         let peer_whole = number(&peer, "median_seconds")? * 1e9;
         let peer_steps = number(&peer, "median_solve_seconds")? * 1e9;
         md.push_str(&format!(
-            "| {rtol:.0e} | {ours_worst:.1e} ({ours_key}) | {} | {scipy_worst:.1e} ({scipy_key}) | {} | {} | {peer_worst:.1e} ({peer_key}) | {} | {} | {} |\n",
+            "| {rtol:.0e} | {ours_worst:.1e} ({ours_key}) | {} | {} | {scipy_worst:.1e} ({scipy_key}) | {} | {} | {peer_worst:.1e} ({peer_key}) | {} | {} | {} |\n",
+            duration(with_history),
             duration(ours_time),
             duration(whole),
             duration(solve),
@@ -301,7 +306,7 @@ fn equal_accuracy(
         return Ok(());
     };
     md.push_str(&format!(
-        "\nLoosest tolerance of the sweep with every metric within 0.1 %: touchdown rtol {r_ours:.0e} ({}).\n",
+        "\nLoosest tolerance of the sweep with every metric within 0.1 %: touchdown rtol {r_ours:.0e} ({} with its metrics alone).\n",
         duration(ours)
     ));
     for (name, first, inner) in [
@@ -326,8 +331,8 @@ fn equal_accuracy(
 }
 
 /// The aim of at least 3x the compiled peer's speed at equal accuracy, met or not, and where
-/// the peer wins: its steps against touchdown's whole landing at the same rtol, and the peer's
-/// worst metric at touchdown's loosest rtol that holds 0.1 %.
+/// the peer wins: its steps against touchdown's landing (metrics alone) at the same rtol, and
+/// the peer's worst metric at touchdown's loosest rtol that holds 0.1 %.
 fn peer_verdict(
     r_ours: f64,
     ours: f64,
@@ -348,7 +353,7 @@ fn peer_verdict(
         .map(|(r, t, p, ..)| format!("{r:.0e}: {:.2}x", p / t))
         .collect();
     out.push_str(&format!(
-        " Where the peer wins: its steps alone cost about what touchdown's whole landing costs at the same rtol (the peer's steps over touchdown's landing, {}).",
+        " Where the peer wins: its steps alone cost about what touchdown's landing with its metrics costs at the same rtol (the peer's steps over touchdown's landing, {}).",
         same.join(", ")
     ));
     if let Some((_, _, _, worst, key)) = side_by_side
