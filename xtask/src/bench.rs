@@ -352,8 +352,21 @@ fn peer_verdict(
         .iter()
         .map(|(r, t, p, ..)| format!("{r:.0e}: {:.2}x", p / t))
         .collect();
+    let peer_wins: Vec<String> = side_by_side
+        .iter()
+        .filter(|(_, t, p, ..)| p < t)
+        .map(|(r, ..)| format!("{r:.0e}"))
+        .collect();
+    let lead = if peer_wins.is_empty() {
+        "At no rtol of the sweep do the peer's steps alone cost less than touchdown's landing with its metrics".to_string()
+    } else {
+        format!(
+            "Where the peer wins: its steps alone cost less than touchdown's landing with its metrics at rtol {}",
+            peer_wins.join(", ")
+        )
+    };
     out.push_str(&format!(
-        " Where the peer wins: its steps alone cost about what touchdown's landing with its metrics costs at the same rtol (the peer's steps over touchdown's landing, {}).",
+        " {lead} (the peer's steps over touchdown's landing, {}).",
         same.join(", ")
     ));
     if let Some((_, _, _, worst, key)) = side_by_side
