@@ -616,11 +616,19 @@ mod tests {
                 let stored_rate = spring * v; // d/dt ½ k δ² = k δ δ̇ = spring · ṡ (either stop)
                 let dissipation = force * v - stored_rate;
                 prop_assert!(dissipation >= -1e-9 * (force * v).abs().max(1.0));
-                // The stored energy's rate is the spring force times the rate.
-                let h = 1e-9;
-                let numeric = (stops.stored_energy(Some(stop), s + h * v, limit)
-                    - stops.stored_energy(Some(stop), s - h * v, limit))
-                    / (2.0 * h);
+                // The stored energy's rate is the spring force times the rate. The central
+                // difference is exact on the quadratic but for rounding, so its step is a small
+                // part of the deflection: a fixed step in time loses the difference to the
+                // energy's last digits for a stiff stop and a slow stroke.
+                let deflection = match stop {
+                    Stop::Bottom => s - limit,
+                    Stop::Top => s,
+                };
+                let ds = 1e-6 * (deflection.abs() + 1e-6);
+                let slope = (stops.stored_energy(Some(stop), s + ds, limit)
+                    - stops.stored_energy(Some(stop), s - ds, limit))
+                    / (2.0 * ds);
+                let numeric = slope * v;
                 prop_assert!((numeric - stored_rate).abs() <= 1e-5 * stored_rate.abs().max(1.0));
                 if stops.contact_margin(stop, s, v, limit) > 0.0 {
                     match stop {
