@@ -177,3 +177,34 @@ fn the_energy_account_closes_with_friction_and_elastic_stops() {
     assert!(run.energy.friction_work > 0.0 && run.energy.stop_dissipation > 0.0);
     assert!(run.metrics.energy_residual_max < 1e-6, "{:?}", run.energy);
 }
+
+proptest::proptest! {
+    /// The strut force the peak rates compose (`Gear::strut_force_in_contact`) is the one the
+    /// evaluation integrates, to the bit, for a gear with friction and elastic stops, stroking
+    /// either way, in contact with either stop or none: a part one of them left out would move
+    /// the located peaks off the history's.
+    #[test]
+    fn the_peaks_strut_force_is_the_evaluations(
+        stroke in -0.01..0.31_f64,
+        rate in -5.0..5.0_f64,
+        tau in 0.0..50e3_f64,
+        x_l in 0.0..0.05_f64,
+    ) {
+        use touchdown_dynamics::{Direction, Stop, Stops};
+        let gear = crate::common::mr_gear(tau)
+            .with_friction(Coulomb::new(800.0, 0.02).unwrap())
+            .with_stops(Stops::elastic(5e7, 2e4).unwrap());
+        let y = touchdown_dynamics::State::new(x_l + stroke, rate, x_l, 0.0);
+        // The stroke and rate as the evaluation forms them from the state.
+        let (stroke, rate) = (y[0] - y[2], y[1] - y[3]);
+        for direction in [Direction::Compression, Direction::Extension] {
+            for stop in [None, Some(Stop::Bottom), Some(Stop::Top)] {
+                let mode = Mode::Stroking(direction);
+                let evaluated = gear.evaluate_in_contact(mode, true, stop, 0.1, &y, tau).forces;
+                let composed =
+                    gear.strut_force_in_contact(mode, stop, stroke, rate, tau, evaluated.gas);
+                proptest::prop_assert_eq!(composed.to_bits(), evaluated.strut.to_bits());
+            }
+        }
+    }
+}

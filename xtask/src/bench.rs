@@ -234,7 +234,6 @@ fn equal_accuracy(
     tol: &Tolerances,
     md: &mut String,
 ) -> Result<()> {
-    const TARGET: f64 = 1e-3;
     let metrics = read_json(&root.join("target/criterion/landing_metrics.json"))?;
     let converged = &metrics["converged"];
     let swept = metrics["swept"]
@@ -251,8 +250,7 @@ fn equal_accuracy(
     let mut ours_first: Option<(f64, f64)> = None;
     let mut scipy_first: Option<(f64, f64, f64)> = None;
     let mut peer_first: Option<(f64, f64, f64)> = None;
-    // Per rtol: touchdown's time, the peer's steps' time, its worst deviation and metric.
-    let mut side_by_side: Vec<(f64, f64, f64, f64, String)> = Vec::new();
+    let mut side_by_side: Vec<PeerRow> = Vec::new();
     for rtol in rtols {
         let run = &swept[&format!("{rtol:e}")];
         let (ours_worst, ours_key) = worst_deviation(run, converged)?;
@@ -284,13 +282,13 @@ fn equal_accuracy(
             duration(peer_whole),
             duration(peer_steps)
         ));
-        side_by_side.push((
+        side_by_side.push(PeerRow {
             rtol,
-            ours_time,
+            ours: ours_time,
             peer_steps,
             peer_worst,
-            peer_key.to_string(),
-        ));
+            peer_key: peer_key.to_string(),
+        });
         if ours_worst <= TARGET && ours_first.is_none() {
             ours_first = Some((rtol, ours_time));
         }
@@ -330,6 +328,19 @@ fn equal_accuracy(
     Ok(())
 }
 
+/// Every metric within this of the converged landing counts as equal accuracy [-].
+const TARGET: f64 = 1e-3;
+
+/// One rtol of the sweep beside the compiled peer: touchdown's landing with its metrics alone
+/// and the peer's steps [ns], and the peer's worst metric deviation there.
+struct PeerRow {
+    rtol: f64,
+    ours: f64,
+    peer_steps: f64,
+    peer_worst: f64,
+    peer_key: String,
+}
+
 /// The aim of at least 3x the compiled peer's speed at equal accuracy, met or not, and where
 /// the peer wins: its steps against touchdown's landing (metrics alone) at the same rtol, and
 /// the peer's worst metric at touchdown's loosest rtol that holds 0.1 %.
@@ -338,7 +349,7 @@ fn peer_verdict(
     ours: f64,
     peer_whole: f64,
     peer_steps: f64,
-    side_by_side: &[(f64, f64, f64, f64, String)],
+    side_by_side: &[PeerRow],
 ) -> String {
     const AIM: f64 = 3.0;
     let verdict = |ratio: f64| if ratio >= AIM { "met" } else { "not met" };
@@ -350,12 +361,12 @@ fn peer_verdict(
     );
     let same: Vec<String> = side_by_side
         .iter()
-        .map(|(r, t, p, ..)| format!("{r:.0e}: {:.2}x", p / t))
+        .map(|row| format!("{:.0e}: {:.2}x", row.rtol, row.peer_steps / row.ours))
         .collect();
     let peer_wins: Vec<String> = side_by_side
         .iter()
-        .filter(|(_, t, p, ..)| p < t)
-        .map(|(r, ..)| format!("{r:.0e}"))
+        .filter(|row| row.peer_steps < row.ours)
+        .map(|row| format!("{:.0e}", row.rtol))
         .collect();
     let lead = if peer_wins.is_empty() {
         "At no rtol of the sweep do the peer's steps alone cost less than touchdown's landing with its metrics".to_string()
@@ -369,13 +380,15 @@ fn peer_verdict(
         " {lead} (the peer's steps over touchdown's landing, {}).",
         same.join(", ")
     ));
-    if let Some((_, _, _, worst, key)) = side_by_side
+    // Said only where the peer misses the target at touchdown's loosest rtol.
+    if let Some(row) = side_by_side
         .iter()
-        .find(|row| row.0.to_bits() == r_ours.to_bits())
+        .find(|row| row.rtol.to_bits() == r_ours.to_bits() && row.peer_worst > TARGET)
     {
         out.push_str(&format!(
-            " touchdown leads at equal accuracy because its located metrics hold 0.1 % at rtol {r_ours:.0e}, where the peer's {key} is off by {:.1} %.",
-            100.0 * worst
+            " touchdown leads at equal accuracy because its located metrics hold 0.1 % at rtol {r_ours:.0e}, where the peer's {} is off by {:.1} %.",
+            row.peer_key,
+            100.0 * row.peer_worst
         ));
     }
     out.push('\n');
