@@ -3,6 +3,7 @@
 
 use touchdown_core::{
     Control, FieldResponse, Hold, Measurement, ParamError, check_non_negative, check_positive,
+    elementary,
 };
 
 /// The coil and fluid between a law's command and the valve.
@@ -126,7 +127,7 @@ impl<L: Control, F: FieldResponse> Control for Actuated<L, F> {
         }
         // T dH/dt = H_cmd - H from H(t_k) = H_k: exponential approach in the field domain.
         let (h_k, h_cmd) = (a.field(hold.initial), a.field(command));
-        let decay = (-(time - hold.time).max(0.0) / a.time_constant).exp();
+        let decay = elementary::exp(-(time - hold.time).max(0.0) / a.time_constant);
         a.curve
             .yield_stress(h_cmd + (h_k - h_cmd) * decay)
             .clamp(0.0, a.max_yield_stress)

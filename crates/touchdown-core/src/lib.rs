@@ -1,9 +1,11 @@
 //! Shared vocabulary of the touchdown workspace: the traits every physical part implements, the
 //! plain value types they exchange, and the parameter error their constructors return.
 //!
-//! No algorithms live here; each trait is implemented in its own crate (`touchdown-rheology`,
+//! No physics lives here; each trait is implemented in its own crate (`touchdown-rheology`,
 //! `touchdown-valve`, `touchdown-gas`, `touchdown-tyre`, `touchdown-lift`, `touchdown-control`)
-//! and composed by `touchdown-dynamics`, which depends on these traits only.
+//! and composed by `touchdown-dynamics`, which depends on these traits only. The one algorithm
+//! here is shared arithmetic: [`elementary`], the exponential and logarithm the force laws take
+//! at every stage.
 //!
 //! # Sign conventions (one place for the whole workspace)
 //! - SI units, `f64` everywhere; each item states its unit in brackets.
@@ -38,6 +40,7 @@
 //! # Ok::<(), ParamError>(())
 //! ```
 
+pub mod elementary;
 mod error;
 mod slit;
 mod table;

@@ -205,30 +205,47 @@ pub fn step<const N: usize, const M: usize>(
     h: f64,
     tol: &Tolerance<N>,
 ) -> Step<N> {
+    step_marking_end(&mut |t, x, _| f(t, x), t0, y0, f0, h, tol)
+}
+
+/// [`step`] with a right-hand side told whether it is evaluated at the step's end (the last
+/// stage, reused as the next step's first): a system keeps what it computes beside the rates
+/// only there.
+pub fn step_marking_end<const N: usize, const M: usize>(
+    f: &mut impl FnMut(f64, &SVector<f64, M>, bool) -> SVector<f64, N>,
+    t0: f64,
+    y0: &SVector<f64, N>,
+    f0: &SVector<f64, N>,
+    h: f64,
+    tol: &Tolerance<N>,
+) -> Step<N> {
     const { assert!(M <= N, "the stages read at most the whole state") };
     let head = |v: &SVector<f64, N>| -> SVector<f64, M> { v.fixed_rows::<M>(0).into_owned() };
     let k1 = f0;
     let (y0m, k1m) = (head(y0), head(k1));
-    let k2 = f(t0 + C2 * h, &(y0m + k1m * (h * A21)));
+    let k2 = f(t0 + C2 * h, &(y0m + k1m * (h * A21)), false);
     let k2m = head(&k2);
-    let k3 = f(t0 + C3 * h, &(y0m + (k1m * A31 + k2m * A32) * h));
+    let k3 = f(t0 + C3 * h, &(y0m + (k1m * A31 + k2m * A32) * h), false);
     let k3m = head(&k3);
     let k4 = f(
         t0 + C4 * h,
         &(y0m + (k1m * A41 + k2m * A42 + k3m * A43) * h),
+        false,
     );
     let k4m = head(&k4);
     let k5 = f(
         t0 + C5 * h,
         &(y0m + (k1m * A51 + k2m * A52 + k3m * A53 + k4m * A54) * h),
+        false,
     );
     let k5m = head(&k5);
     let k6 = f(
         t0 + h,
         &(y0m + (k1m * A61 + k2m * A62 + k3m * A63 + k4m * A64 + k5m * A65) * h),
+        false,
     );
     let y1 = y0 + (k1 * A71 + k2 * A72 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
-    let k7 = f(t0 + h, &head(&y1));
+    let k7 = f(t0 + h, &head(&y1), true);
     let err = (k1 * E1 + k2 * E2 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
     let error = tol.norm(&err, y0, &y1);
     let p1 = k1 * h;

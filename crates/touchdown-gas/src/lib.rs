@@ -26,7 +26,7 @@
 //! # Ok::<(), touchdown_core::ParamError>(())
 //! ```
 
-use touchdown_core::{GasSpring, ParamError, check_at_least, check_positive};
+use touchdown_core::{GasSpring, ParamError, check_at_least, check_positive, elementary};
 
 /// A polytropic gas spring. Outside `[0, S_tot]` it is continued smoothly (C¹, linear beyond
 /// `S_tot`) so that an integrator's trial stages stay finite; a strut never rests there.
@@ -100,10 +100,13 @@ impl Polytropic {
         self.volume / (self.volume - self.area * stroke)
     }
 
+    // Inlined into the force law, which every stage evaluates.
+    #[inline(always)]
     fn force_inside(&self, s: f64) -> f64 {
-        // (V0/V)^n as exp(-n ln(1 - A s/V0)): no division, half the instructions of the
-        // general pow, and within a few ulp for the ratios a strut reaches (n ln r < 2).
-        self.area * self.pressure * (-self.index * (1.0 - self.area_per_volume * s).ln()).exp()
+        // (V0/V)^n as exp(-n ln(1 - A s/V0)): no division, a third of the instructions of the
+        // library's pow, and within a few ulp for the ratios a strut reaches (n ln r < 2).
+        let log_volume = elementary::ln(1.0 - self.area_per_volume * s);
+        self.area * self.pressure * elementary::exp(-self.index * log_volume)
     }
 
     fn stiffness_inside(&self, s: f64) -> f64 {

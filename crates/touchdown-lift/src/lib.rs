@@ -22,7 +22,9 @@
 //! # Ok::<(), touchdown_core::ParamError>(())
 //! ```
 
-use touchdown_core::{Lift, ParamError, check_finite, check_non_negative, check_positive};
+use touchdown_core::{
+    Lift, ParamError, check_finite, check_non_negative, check_positive, elementary,
+};
 
 /// The tanh-decaying lift schedule of the seed's eq. 8, generalised.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,7 +68,7 @@ impl Lift for TanhLift {
     fn force(&self, time: f64) -> f64 {
         // r_0 - (r_0 - r_∞) tanh(kt) = r_∞ + (r_0 - r_∞)(1 - tanh(kt)), and 1 - tanh x =
         // 2e / (1 + e) with e = exp(-2x) in (0, 1]: one exp, no cancellation at any t.
-        let e = (-2.0 * self.rate * time.max(0.0)).exp();
+        let e = elementary::exp(-2.0 * self.rate * time.max(0.0));
         self.weight * (self.last + self.decay * (2.0 * e / (1.0 + e)))
     }
 }

@@ -517,12 +517,14 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     fn step(&mut self, t0: f64, y0: &Full, f0: &Full, h: f64) -> (rk::Step<8>, Evaluation) {
         let mode = self.mode;
         let mut last = None;
-        let mut f = |t: f64, x: &State| {
+        let mut f = |t: f64, x: &State, at_end: bool| {
             let (d, e) = self.rhs(mode, t, x);
-            last = Some(e);
+            if at_end {
+                last = Some(e);
+            }
             d
         };
-        let s = rk::step(&mut f, t0, y0, f0, h, &self.tolerance);
+        let s = rk::step_marking_end(&mut f, t0, y0, f0, h, &self.tolerance);
         self.evaluations += rk::EVALUATIONS;
         let end = last.unwrap_or_else(|| self.evaluate(mode, s.t1(), &s.y1));
         (s, end)
