@@ -406,7 +406,14 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 });
             }
             let (t0, y0) = (self.t, self.y);
-            let (trial, ev1) = self.step(t0, &y0, &phase.f0, h_try.max(min_step.min(limit - t0)));
+            let mut ev1 = phase.ev;
+            let trial = self.step(
+                t0,
+                &y0,
+                &phase.f0,
+                h_try.max(min_step.min(limit - t0)),
+                &mut ev1,
+            );
             let accepted = trial.error <= 1.0; // false for NaN too
             if !accepted {
                 self.rejected += 1;
@@ -453,7 +460,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                     let t0 = self.t;
                     let (y0, f_start, ev_start) = (self.y, phase.f0, phase.ev);
                     let mut cut = if t_event > t0 {
-                        self.step(t0, &y0, &f_start, t_event - t0).0
+                        self.step(t0, &y0, &f_start, t_event - t0, &mut ev1)
                     } else {
                         trial.clone()
                     };
@@ -512,22 +519,20 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         }
     }
 
-    /// One trial step in the current mode, with the evaluation at its end (the last stage is
-    /// evaluated there, so its forces come for free).
-    fn step(&mut self, t0: f64, y0: &Full, f0: &Full, h: f64) -> (rk::Step<8>, Evaluation) {
+    /// One trial step in the current mode, with the evaluation at its end written to `end`
+    /// (the last stage is evaluated there, so its forces come for free). The step is returned
+    /// as the integrator builds it, not moved: it is the loop's largest value.
+    fn step(&mut self, t0: f64, y0: &Full, f0: &Full, h: f64, end: &mut Evaluation) -> rk::Step<8> {
         let mode = self.mode;
-        let mut last = None;
+        self.evaluations += rk::EVALUATIONS;
         let mut f = |t: f64, x: &State, at_end: bool| {
             let (d, e) = self.rhs(mode, t, x);
             if at_end {
-                last = Some(e);
+                *end = e;
             }
             d
         };
-        let s = rk::step_marking_end(&mut f, t0, y0, f0, h, &self.tolerance);
-        self.evaluations += rk::EVALUATIONS;
-        let end = last.unwrap_or_else(|| self.evaluate(mode, s.t1(), &s.y1));
-        (s, end)
+        rk::step_marking_end(&mut f, t0, y0, f0, h, &self.tolerance)
     }
 
     fn finish(mut self) -> Simulation {
