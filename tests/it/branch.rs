@@ -38,6 +38,38 @@ fn a_slip_inside_one_step_is_located_at_the_default_tolerance() {
     );
 }
 
+/// Stuck after its first stroke at 1.15 m/s and 2.3 kPa, the strut bounces on its tyre and its
+/// load swings over the band's edge for about a millisecond. At rtol 1e-5 a stuck step spans
+/// 18 ms, the whole swing, and the load at its two ends and at the one before lies well
+/// inside the band: only the load's rates at the step's ends show the swing. The slip is
+/// found and the first stroke ends where the tight tolerance ends it.
+#[test]
+fn a_slip_narrower_than_a_step_is_located_from_the_loads_rates() {
+    let run = |rtol: f64, atol: f64| {
+        let mut s = Scenario::default();
+        s.aircraft.sink_speed = 1.151_515_151_515_151_6;
+        s.control = touchdown::scenario::ControlSpec::Constant {
+            yield_stress: 2_272.727_272_727_272_5,
+        };
+        s.simulation.rtol = rtol;
+        s.simulation.atol = atol;
+        touchdown::simulate_metrics(s).unwrap().metrics
+    };
+    let (loose, tight) = (run(1e-5, 1e-9), run(1e-11, 1e-13));
+    let (a, b) = (
+        loose.first_stroke_end.unwrap(),
+        tight.first_stroke_end.unwrap(),
+    );
+    assert!(
+        b > 0.11,
+        "the tight landing slips on: its first stroke ends at {b}"
+    );
+    assert!(
+        (a / b - 1.0).abs() < 1e-3,
+        "first stroke ends {a} against {b}"
+    );
+}
+
 /// On the boundary between staying stuck and slipping on (found by bisection on the yield
 /// stress), both neighbours are flagged, and the first stroke's end among their metrics; a
 /// landing far from any boundary is not.

@@ -4,7 +4,7 @@
 use roots::{Convergency, find_root_regula_falsi};
 use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
-use super::{Driver, Full, Strut, V_L, X_L};
+use super::{Driver, Full, Strut, V_L, X_L, branch};
 use crate::gear::State;
 use crate::gear::{Direction, Evaluation, Mode};
 use crate::rk;
@@ -170,12 +170,16 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// The first guard that crosses within the step, and when. A guard of the state alone that
     /// is positive at both ends is also checked inside the step, so that a dip below zero and
     /// back (a wheel that touches and leaves within one step) is not missed.
+    /// `rates` are the tyre and strut force rates at the step's two ends, where the phase has
+    /// a force guard.
     pub(super) fn earliest_crossing(
         &self,
         step: &rk::Step<8>,
+        ends: (&Evaluation, &Evaluation),
         before: &Guards,
         after: &Guards,
         offsets: &[f64; SLOTS],
+        rates: Option<([f64; 2], [f64; 2])>,
     ) -> Option<(usize, f64)> {
         const INSIDE: [f64; 3] = [0.25, 0.5, 0.75];
         // The guards of the state alone read the motion only.
@@ -198,10 +202,21 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                     (g <= 0.0).then_some((theta, g))
                 })
             } else {
-                // A load guard costs an evaluation inside the step: only where the parabola
-                // through its last three step ends dips inside this step.
-                self.force_watch
-                    .predicted_dip((step.t0, before[slot].1), (step.t1(), after[slot].1))
+                // A load guard costs an evaluation inside the step: only where the cubic
+                // through its values and rates at the step's ends, or the parabola through its
+                // last three step ends, dips inside this step.
+                let (g0, g1) = (before[slot].1, after[slot].1);
+                rates
+                    .and_then(|(r0, r1)| {
+                        let d0 = branch::force_guard_rate(kind, ends.0, r0[1]);
+                        let d1 = branch::force_guard_rate(kind, ends.1, r1[1]);
+                        branch::hermite_dip(g0, d0, g1, d1, step.h)
+                    })
+                    .map(|theta| step.t0 + theta * step.h)
+                    .or_else(|| {
+                        self.force_watch
+                            .predicted_dip((step.t0, g0), (step.t1(), g1))
+                    })
                     .and_then(|t| {
                         let theta = (t - step.t0) / step.h;
                         let y = step.interpolate(theta);

@@ -23,6 +23,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         ev0: &Evaluation,
         ev1: &Evaluation,
     ) {
+        let (r0, r1) = self.end_rates(step, f0, ev0, ev1);
+        self.end_rate_cache = None;
         let mode = self.mode;
         let y0 = *step.start();
         let at = |theta: f64| {
@@ -48,11 +50,6 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             found[1] = Some(locate(&|th| -at(th).2[V_U], -a0, -a1, PEAK_THETA_TOL));
         }
         // Peaks of tyre and strut force: their rates along the flow from + to -.
-        let r0 = match self.rate_cache {
-            Some((t, r)) if t.to_bits() == step.t0.to_bits() => r,
-            _ => self.force_rates(mode, step.t0, &y0, f0, ev0),
-        };
-        let r1 = self.force_rates(mode, step.t1(), &step.y1, &step.f1, ev1);
         let rate_at = |slot: usize, th: f64| {
             let (t, y, f, ev) = at(th);
             self.force_rates(mode, t, &y, &f, &ev)[slot]
@@ -82,6 +79,29 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         for (t, y, ev) in points.iter().flatten() {
             self.observe(*t, y, ev);
         }
+    }
+
+    /// The tyre and strut force rates at the two ends of `step` (the start's derivative `f0`
+    /// and evaluation `ev0`, the end's `ev1`), each computed once: the start's were the last
+    /// step's end's, and the end's may have been asked for before the step was finished.
+    pub(super) fn end_rates(
+        &mut self,
+        step: &rk::Step<8>,
+        f0: &Full,
+        ev0: &Evaluation,
+        ev1: &Evaluation,
+    ) -> ([f64; 2], [f64; 2]) {
+        let mode = self.mode;
+        let cached = |cache: Option<(f64, [f64; 2])>, t: f64| {
+            cache.and_then(|(at, r)| (at.to_bits() == t.to_bits()).then_some(r))
+        };
+        let r0 = cached(self.rate_cache, step.t0)
+            .unwrap_or_else(|| self.force_rates(mode, step.t0, step.start(), f0, ev0));
+        let r1 = cached(self.end_rate_cache.take(), step.t1())
+            .unwrap_or_else(|| self.force_rates(mode, step.t1(), &step.y1, &step.f1, ev1));
+        self.rate_cache = Some((step.t0, r0));
+        self.end_rate_cache = Some((step.t1(), r1));
+        (r0, r1)
     }
 
     /// Observe a point of the current mode for the metrics, with its history row at hand for

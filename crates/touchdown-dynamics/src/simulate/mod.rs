@@ -166,6 +166,9 @@ struct Driver<'a, G, D, T, L, C, F> {
     burst: (f64, usize),
     /// Force rates at the end of the last accepted step, reused as the next step's start.
     rate_cache: Option<(f64, [f64; 2])>,
+    /// The same at the end of the trial step in hand, where they were needed before the step
+    /// was finished (a locked phase's guard prediction).
+    end_rate_cache: Option<(f64, [f64; 2])>,
     /// Lift and control breakpoints still ahead, latest first.
     breakpoints: Vec<f64>,
     /// A sampled controller's period [s] and its current hold.
@@ -279,6 +282,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 .then(|| gear.constant_yield_stress())
                 .flatten(),
             rate_cache: None,
+            end_rate_cache: None,
             hold: None,
             next_sample: 1,
             tyre_segment: gear.tyre().deflection_segment(0.0, y0[V_L]),
@@ -426,8 +430,17 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             self.steps += 1;
             h = control.accept(h_try, trial.error);
             let new_guards = self.guards(self.mode, self.on_ground, &trial.y1, &ev1);
-            let crossing =
-                self.earliest_crossing(&trial, &phase.guards, &new_guards, &phase.offsets);
+            let rates = branch::force_guard(&phase.guards)
+                .is_some()
+                .then(|| self.end_rates(&trial, &phase.f0, &phase.ev, &ev1));
+            let crossing = self.earliest_crossing(
+                &trial,
+                (&phase.ev, &ev1),
+                &phase.guards,
+                &new_guards,
+                &phase.offsets,
+                rates,
+            );
             if let Some(t) = self.near_dip.take() {
                 self.note_branch(t, branch::Decision::Rest);
             }

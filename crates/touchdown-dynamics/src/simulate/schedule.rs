@@ -39,6 +39,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// settle the mode under the new yield stress.
     pub(super) fn arrive_at_stop(&mut self) -> Result<(), SolveError> {
         self.rate_cache = None;
+        self.end_rate_cache = None;
         while self.breakpoints.last().is_some_and(|&b| b <= self.t) {
             self.breakpoints.pop();
         }

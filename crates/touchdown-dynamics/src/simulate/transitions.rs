@@ -31,6 +31,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// Apply the switch a guard reported, then settle into a consistent mode.
     pub(super) fn transition(&mut self, guard: Guard, ev: &Evaluation) -> Result<(), SolveError> {
         self.rate_cache = None;
+        self.end_rate_cache = None;
         match guard {
             Guard::Breakout => {
                 self.set_mode(Mode::Stroking(Direction::Compression));
