@@ -26,6 +26,15 @@ pub trait Rheology {
         let _ = (slit, flow, yield_stress);
         None
     }
+
+    /// The pressure drop per unit flow [Pa·s/m³] through `slit` at zero applied yield stress,
+    /// where the law is linear there (a Newtonian fluid, a Bingham one); `None` where it is not.
+    /// [`Rheology::slit_pressure_drop`] at zero yield stress is then this times the flow, to the
+    /// bit: a valve's length outside the field takes one product per evaluation.
+    fn linear_slit_resistance(&self, slit: &Slit) -> Option<f64> {
+        let _ = slit;
+        None
+    }
 }
 
 /// The hydraulic part of a strut: the force of the fluid forced through its orifice or valve.
@@ -277,6 +286,7 @@ forward!(Rheology {
     fn slit_flow(&self, slit: &Slit, pressure_drop: f64, yield_stress: f64) -> f64;
     fn slit_yield_pressure(&self, slit: &Slit, yield_stress: f64) -> f64;
     fn slit_pressure_drop(&self, slit: &Slit, flow: f64, yield_stress: f64) -> Option<f64>;
+    fn linear_slit_resistance(&self, slit: &Slit) -> Option<f64>;
 });
 forward!(Damper {
     fn force(&self, rate: f64, yield_stress: f64) -> f64;

@@ -46,6 +46,10 @@ impl Rheology for Bingham {
         let p_mu = self.plastic_viscosity * slit.poiseuille_resistance() * flow.abs();
         Some(buckingham_root(p_tau, p_mu).copysign(flow))
     }
+
+    fn linear_slit_resistance(&self, slit: &Slit) -> Option<f64> {
+        Some(self.plastic_viscosity * slit.poiseuille_resistance())
+    }
 }
 
 /// The physical root `P` of the Buckingham slit cubic `P³ - (3 P_τ + P_μ) P² + 4 P_τ³ = 0`,
@@ -262,6 +266,26 @@ mod tests {
             let dp = fluid.slit_pressure_drop(&slit, q, tau).unwrap();
             let back = fluid.slit_flow(&slit, dp, tau);
             prop_assert!((back - q).abs() <= 1e-9 * q, "{back} vs {q}");
+        }
+
+        /// Without yield stress, the drop is the linear resistance times the flow, to the bit,
+        /// for either fluid, over gaps of 0.1-10 mm, viscosities 1e-3-10 Pa s and flows of
+        /// either sign over eleven decades.
+        #[test]
+        fn linear_resistance_is_the_drop_without_yield(
+            log_gap in -4.0..-2.0_f64, log_mu in -3.0..1.0_f64,
+            log_q in -12.0..-1.0_f64, negative in proptest::bool::ANY,
+        ) {
+            let slit = Slit::annulus(0.05, 10f64.powf(log_gap), 0.024).unwrap();
+            let q = if negative { -1.0 } else { 1.0 } * 10f64.powf(log_q);
+            let mu = 10f64.powf(log_mu);
+            let bingham = Bingham::new(mu).unwrap();
+            let newtonian = crate::Newtonian::new(mu).unwrap();
+            for fluid in [&bingham as &dyn Rheology, &newtonian] {
+                let drop = fluid.slit_pressure_drop(&slit, q, 0.0).unwrap();
+                let linear = fluid.linear_slit_resistance(&slit).unwrap() * q;
+                prop_assert_eq!(drop.to_bits(), linear.to_bits());
+            }
         }
 
         /// Monotone in Bn at fixed P_μ, and in P_μ at fixed P_τ.

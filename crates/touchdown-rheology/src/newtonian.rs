@@ -35,6 +35,10 @@ impl Rheology for Newtonian {
     fn slit_pressure_drop(&self, slit: &Slit, flow: f64, _yield_stress: f64) -> Option<f64> {
         Some(self.viscosity * slit.poiseuille_resistance() * flow)
     }
+
+    fn linear_slit_resistance(&self, slit: &Slit) -> Option<f64> {
+        Some(self.viscosity * slit.poiseuille_resistance())
+    }
 }
 
 #[cfg(test)]

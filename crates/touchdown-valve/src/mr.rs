@@ -14,6 +14,9 @@ pub struct MrValve<R> {
     /// The inactive length's yield pressure [Pa] (the rheology's at zero applied stress: a
     /// fluid may yield with the field off), fixed at construction.
     inactive_yield_pressure: f64,
+    /// The inactive length's pressure drop per unit flow [Pa·s/m³], where the rheology is
+    /// linear at zero applied stress: the drop is then one product.
+    inactive_resistance: Option<f64>,
 }
 
 impl<R: Rheology> MrValve<R> {
@@ -41,12 +44,16 @@ impl<R: Rheology> MrValve<R> {
         let inactive_yield_pressure = inactive
             .as_ref()
             .map_or(0.0, |slit| rheology.slit_yield_pressure(slit, 0.0));
+        let inactive_resistance = inactive
+            .as_ref()
+            .and_then(|slit| rheology.linear_slit_resistance(slit));
         Ok(Self {
             rheology,
             hydraulic_area,
             inactive,
             active: Slit::annulus(diameter, gap, active_length)?,
             inactive_yield_pressure,
+            inactive_resistance,
         })
     }
 
@@ -73,10 +80,11 @@ impl<R: Rheology> MrValve<R> {
     /// Pressure drop [Pa] across the whole valve at stroke rate `rate` [m/s].
     pub fn pressure_drop(&self, rate: f64, yield_stress: f64) -> f64 {
         let flow = self.hydraulic_area * rate;
-        let inactive = self
-            .inactive
-            .as_ref()
-            .map_or(0.0, |slit| slit_drop(&self.rheology, slit, flow, 0.0));
+        let inactive = match (self.inactive_resistance, &self.inactive) {
+            (Some(resistance), _) => resistance * flow,
+            (None, Some(slit)) => slit_drop(&self.rheology, slit, flow, 0.0),
+            (None, None) => 0.0,
+        };
         inactive + slit_drop(&self.rheology, &self.active, flow, yield_stress)
     }
 }
