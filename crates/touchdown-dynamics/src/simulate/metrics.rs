@@ -49,15 +49,42 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         if a0 < 0.0 && a1 >= 0.0 {
             found[1] = Some(locate(&|th| -at(th).2[V_U], -a0, -a1, PEAK_THETA_TOL));
         }
-        // Peaks of tyre and strut force: their rates along the flow from + to -.
+        // Peaks of tyre and strut force: their rates along the flow from + to -, where the
+        // peak could set a maximum.
         let rate_at = |slot: usize, th: f64| {
             let (t, y, f, ev) = at(th);
-            self.force_rates(mode, t, &y, &f, &ev)[slot]
+            if slot == 0 {
+                self.tyre_rate(&y, &f)
+            } else {
+                self.force_rates(mode, t, &y, &f, &ev)[slot]
+            }
         };
-        if r0[0] > 0.0 && r1[0] <= 0.0 && ev0.forces.tyre > 0.0 {
+        let tracker = &self.tracker;
+        let tyre_max = if tracker.rows.tyre.is_some() {
+            tracker.tyre_force_max
+        } else {
+            f64::NEG_INFINITY
+        };
+        let tyre = (ev0.forces.tyre, ev1.forces.tyre);
+        if r0[0] > 0.0
+            && r1[0] <= 0.0
+            && tyre.0 > 0.0
+            && peak_may_exceed(tyre, (r0[0], r1[0]), step.h, tyre_max)
+        {
             found[2] = Some(locate(&|th| rate_at(0, th), r0[0], r1[0], PEAK_THETA_TOL));
         }
-        if r0[1] > 0.0 && r1[1] <= 0.0 {
+        // In the first stroke or a stick that may end it, every peak counts for a metric.
+        let strut_max = if tracker.rows.landing.is_some()
+            && !tracker.first_stroke_open()
+            && tracker.paused.is_none()
+        {
+            tracker.strut_force_peak
+        } else {
+            f64::NEG_INFINITY
+        };
+        let strut = (ev0.forces.strut, ev1.forces.strut);
+        if r0[1] > 0.0 && r1[1] <= 0.0 && peak_may_exceed(strut, (r0[1], r1[1]), step.h, strut_max)
+        {
             // Outside the first stroke, a peak counts for the landing's peak alone.
             found[3] = Some(locate(&|th| rate_at(1, th), r0[1], r1[1], PEAK_THETA_TOL));
         }
@@ -134,6 +161,24 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         gas + y[VALVE_WORK] + self.friction_work_at(y, gas) + y[STOP_WORK]
     }
 
+    /// The time step [s] of the force rates' differences.
+    fn rate_delta(&self) -> f64 {
+        1e-7 * self.settings.duration.min(1.0)
+    }
+
+    /// The tyre force's rate of change [N/s] along the flow at `y` with derivative `f`, by a
+    /// central difference along the motion (zero off the ground).
+    fn tyre_rate(&self, y: &Full, f: &Full) -> f64 {
+        if !self.on_ground {
+            return 0.0;
+        }
+        let delta = self.rate_delta();
+        let tyre = self.gear.tyre();
+        (tyre.contact_force(y[X_L] + delta * f[X_L], y[V_L] + delta * f[V_L])
+            - tyre.contact_force(y[X_L] - delta * f[X_L], y[V_L] - delta * f[V_L]))
+            / (2.0 * delta)
+    }
+
     /// Rates of change [N/s] of the tyre force and the strut force along the flow at `(t, y)`
     /// with derivative `f` and evaluation `ev` there. The tyre's by central differences along
     /// the motion; the strut's, which costs a valve solve per point, by a forward difference
@@ -150,15 +195,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         f: &Full,
         ev: &Evaluation,
     ) -> [f64; 2] {
-        let delta = 1e-7 * self.settings.duration.min(1.0);
-        let tyre = self.gear.tyre();
-        let tyre_rate = if self.on_ground {
-            (tyre.contact_force(y[X_L] + delta * f[X_L], y[V_L] + delta * f[V_L])
-                - tyre.contact_force(y[X_L] - delta * f[X_L], y[V_L] - delta * f[V_L]))
-                / (2.0 * delta)
-        } else {
-            0.0
-        };
+        let delta = self.rate_delta();
+        let tyre_rate = self.tyre_rate(y, f);
         // The first compression stroke's peak is a metric; later ones count for the landing's
         // peak strut force.
         if mode.is_locked() && !self.tracker.first_stroke_open() {
@@ -191,6 +229,22 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         let strut_rate = (ahead - ev.forces.strut) / delta;
         [tyre_rate, strut_rate]
     }
+}
+
+/// Whether a force with `values` and `rates` (`r0 > 0 >= r1`) at the two ends of a step of
+/// `h` [s] may peak inside it above `max`. Between two rates of opposite sign a force that
+/// the step resolves is concave, below its tangents at both ends, so its peak is at most
+/// where they meet. The test allows twice that rise above the larger end: a peak is only left
+/// unlocated where it cannot set a maximum.
+pub(super) fn peak_may_exceed(values: (f64, f64), rates: (f64, f64), h: f64, max: f64) -> bool {
+    let ((f0, f1), (r0, r1)) = (values, rates);
+    // The tangents F0 + r0 t and F1 + r1 (t - h) meet at t; r0 - r1 > 0.
+    let t = ((f1 - f0 - r1 * h) / (r0 - r1)).clamp(0.0, h);
+    let larger = if f0 > f1 { f0 } else { f1 };
+    // At least both ends (up to rounding); NaN anywhere locates.
+    let rise = f0 + r0 * t - larger;
+    let bound = larger + 2.0 * rise;
+    bound.is_nan() || bound >= max
 }
 
 /// Running drop-test metrics.
@@ -386,6 +440,42 @@ impl Tracker {
                 stroke: y.stroke(),
                 work,
             });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::peak_may_exceed;
+    use proptest::prelude::*;
+
+    #[test]
+    fn a_peak_below_the_maximum_is_ruled_out_and_one_above_is_not() {
+        // F = 1 - (t - 0.5)²: ends 0.75, rates ±1, peak 1 at t = 0.5; the tangents meet at 1.25,
+        // a rise of 0.5, allowed twice: 1.75.
+        let (values, rates) = ((0.75, 0.75), (1.0, -1.0));
+        assert!(!peak_may_exceed(values, rates, 1.0, 1.76));
+        assert!(peak_may_exceed(values, rates, 1.0, 1.74));
+        assert!(peak_may_exceed(values, rates, 1.0, 1.0));
+        assert!(peak_may_exceed(values, rates, 1.0, f64::NEG_INFINITY));
+        assert!(peak_may_exceed((f64::NAN, 0.75), rates, 1.0, 1e9));
+    }
+
+    proptest! {
+        /// A sinusoid of amplitude 1-1e6 N about a mean of ±1e6 N, over a step of up to a third
+        /// of its period holding its peak: a maximum below the true peak is never ruled out.
+        #[test]
+        fn a_resolved_peak_above_the_maximum_is_never_ruled_out(
+            amplitude in 1.0..1e6_f64, mean in -1e6..1e6_f64, omega in 1.0..1e3_f64,
+            span in 0.01..2.0_f64, before in 0.01..0.99_f64, below in 1e-9..1.0_f64,
+        ) {
+            let h = span / omega;
+            let phase = std::f64::consts::FRAC_PI_2 - before * span;
+            let force = |t: f64| mean + amplitude * (omega * t + phase).sin();
+            let rate = |t: f64| amplitude * omega * (omega * t + phase).cos();
+            let peak = mean + amplitude;
+            let max = peak - below * amplitude;
+            prop_assert!(peak_may_exceed((force(0.0), force(h)), (rate(0.0), rate(h)), h, max));
         }
     }
 }
