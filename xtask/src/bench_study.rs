@@ -85,8 +85,8 @@ fn median(v: &mut [f64]) -> f64 {
     v[v.len() / 2]
 }
 
-/// The compared columns of a `results.csv`, by name, one value per row (`true`/`false` as 1/0),
-/// and each row's branch-sensitive metrics.
+/// The compared columns of a `results.csv`, by name, one value per row (`true`/`false` as 1/0,
+/// an empty cell as NaN), and each row's branch-sensitive metrics.
 struct Columns {
     values: BTreeMap<String, Vec<f64>>,
     flagged: Vec<Vec<String>>,
@@ -111,7 +111,9 @@ fn columns(file: &Path) -> Result<Columns> {
             if NOT_COMPARED.contains(&name.as_str()) {
                 continue;
             }
+            // An empty cell is a metric the landing does not have (no first stroke's end).
             let value = match field {
+                "" => f64::NAN,
                 "true" => 1.0,
                 "false" => 0.0,
                 v => v
@@ -135,6 +137,7 @@ struct Deviations {
     beyond: BTreeMap<String, (usize, f64)>,
     landings: usize,
     flagged: usize,
+    rows: usize,
 }
 
 fn deviations(run: &Path, reference: &Path) -> Result<Deviations> {
@@ -151,7 +154,13 @@ fn deviations(run: &Path, reference: &Path) -> Result<Deviations> {
                 continue;
             }
             let scale = b.abs();
-            let d = if scale > 0.0 {
+            let d = if a.is_nan() || b.is_nan() {
+                if a.is_nan() && b.is_nan() {
+                    0.0
+                } else {
+                    f64::INFINITY
+                }
+            } else if scale > 0.0 {
                 (a - b).abs() / scale
             } else {
                 (a - b).abs()
@@ -168,6 +177,7 @@ fn deviations(run: &Path, reference: &Path) -> Result<Deviations> {
         beyond,
         landings: any.iter().filter(|&&a| a).count(),
         flagged: run.flagged.iter().filter(|names| !names.is_empty()).count(),
+        rows,
     })
 }
 
@@ -201,6 +211,7 @@ pub fn section(root: &Path, exe: &Path, md: &mut String) -> Result<()> {
         memory as f64 / 1024.0,
     ));
     tolerance_table(exe, &study, &dir, md)?;
+    kept_back(root, exe, &dir, md)?;
 
     let million = dir.join("study-1e6.toml");
     fs::write(&million, grid(1000))?;
@@ -212,18 +223,54 @@ pub fn section(root: &Path, exe: &Path, md: &mut String) -> Result<()> {
     Ok(())
 }
 
+/// The `--set` overrides of a sweep at `rtol`, `atol`.
+fn tolerances(rtol: f64, atol: f64) -> Vec<String> {
+    vec![
+        format!("simulation.rtol={rtol:e}"),
+        format!("simulation.atol={atol:e}"),
+    ]
+}
+
+/// The kept-back latin hypercubes of `benches/studies` (gears other than the default), each at
+/// its scenario's tolerance against itself at rtol 1e-11, atol 1e-13.
+fn kept_back(root: &Path, exe: &Path, dir: &Path, md: &mut String) -> Result<()> {
+    let mut studies: Vec<_> = fs::read_dir(root.join("benches/studies"))?
+        .map(|entry| entry.map(|e| e.path()))
+        .collect::<Result<_, _>>()?;
+    studies.retain(|p| p.extension().is_some_and(|e| e == "toml"));
+    studies.sort();
+    md.push_str("\nThe kept-back latin hypercubes of `benches/studies/` (other gears; each file says what it\nvaries), at their scenarios' tolerances (the default rtol 1e-6, atol 1e-9) against themselves\nat rtol 1e-11, atol 1e-13, 2 threads: the landings that flag a metric, those with a metric they\ndo not flag beyond 0.1 %, and the worst deviation of a metric not flagged.\n\n| study | landings | flagged | landings beyond 0.1 % | worst deviation not flagged |\n|---|---:|---:|---:|---|\n");
+    for study in studies {
+        let name = study
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .context("a study's name")?;
+        let (run, tight) = (dir.join(name), dir.join(format!("{name}-rtol-1e-11")));
+        sweep_once(exe, &study, &run, "2", &[])?;
+        sweep_once(exe, &study, &tight, "2", &tolerances(1e-11, 1e-13))?;
+        let d = deviations(&run.join("results.csv"), &tight.join("results.csv"))?;
+        let worst = d
+            .beyond
+            .iter()
+            .max_by(|a, b| a.1.1.total_cmp(&b.1.1))
+            .map_or("none".to_string(), |(metric, (_, w))| {
+                format!("{:.1e} ({metric})", w)
+            });
+        md.push_str(&format!(
+            "| `{name}` | {} | {} | {} | {worst} |\n",
+            d.rows, d.flagged, d.landings
+        ));
+    }
+    Ok(())
+}
+
 /// The tolerances of the study table; the reference is rtol 1e-11, atol 1e-13.
 const RTOLS: [f64; 4] = [1e-3, 1e-4, 1e-5, 1e-6];
 
 /// The 100 x 100 grid at each of [`RTOLS`] (atol 1e-9) on 2 threads, each landing against
 /// itself at rtol 1e-11: how many landings keep every metric within 0.1 %, and which do not.
 fn tolerance_table(exe: &Path, study: &Path, dir: &Path, md: &mut String) -> Result<()> {
-    let sets = |rtol: f64, atol: f64| {
-        vec![
-            format!("simulation.rtol={rtol:e}"),
-            format!("simulation.atol={atol:e}"),
-        ]
-    };
+    let sets = tolerances;
     let reference = dir.join("rtol-1e-11");
     sweep_once(exe, study, &reference, "2", &sets(1e-11, 1e-13))?;
     md.push_str("\nThe same grid at looser tolerances (`--set simulation.rtol=<rtol> --set simulation.atol=1e-9`,\n2 threads, one run each), every landing against itself at rtol 1e-11, atol 1e-13: the landings\nthat flag a metric `branch_sensitive` (docs/model.md), the landings with any metric of\n`results.csv` they do not flag (all but `energy_residual_max`) beyond 0.1 %, and per metric the\nlandings beyond it and the worst relative deviation. The target: none beyond, at most 1 % flagged.\n\n| rtol | 10 000 landings | 10^6 at this rate | flagged | landings beyond 0.1 % | metrics beyond 0.1 %: landings (worst) |\n|---:|---:|---:|---:|---:|---|\n");
