@@ -480,13 +480,20 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                     // A stop is a known surface: put the stroke on it (the step's end differs
                     // from the located point by the local error).
                     let guard = phase.guards[slot].0;
-                    match guard {
-                        Guard::TopStop => cut.y1[X_U] = cut.y1[X_L],
-                        Guard::BottomStop => cut.y1[X_U] = cut.y1[X_L] + self.gear.stroke_limit(),
-                        _ => {}
+                    let snapped = match guard {
+                        Guard::TopStop => Some(cut.y1[X_L]),
+                        Guard::BottomStop => Some(cut.y1[X_L] + self.gear.stroke_limit()),
+                        _ => None,
+                    };
+                    if let Some(x_u) = snapped {
+                        cut.y1[X_U] = x_u;
                     }
                     let (y_event, ev_event) = if t_event > t0 {
-                        let e = self.evaluate(self.mode, cut.t1(), &cut.y1);
+                        // The redone step's last stage evaluated its end; a snapped end anew.
+                        let e = match snapped {
+                            Some(_) => self.evaluate(self.mode, cut.t1(), &cut.y1),
+                            None => ev1,
+                        };
                         self.finish_step(&cut, &f_start, &ev_start, &e)?;
                         (cut.y1, e)
                     } else {
