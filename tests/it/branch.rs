@@ -107,3 +107,40 @@ fn a_landing_on_the_stick_boundary_is_branch_sensitive() {
         .metrics;
     assert!(default.branch_sensitive.is_empty());
 }
+
+/// Under the ten-tonne gear's force-target law, sampled every millisecond, the strut comes to
+/// rest again and again after its first stroke. In this landing a step cut at a sample
+/// instant ends just short of such a rest, its rate within the resolution of zero, and the next
+/// step locates the zero with the load well inside the stick band. Every tolerance finds that
+/// zero, so it is not a graze; no metric hangs on it (until the deferred graze rule, the
+/// landing listed `upper_velocity_min`), and the tight tolerance agrees.
+#[test]
+fn a_step_ending_just_short_of_a_located_rest_is_not_a_graze() {
+    let run = |rtol: &str, atol: &str| {
+        let overrides: Vec<touchdown::scenario::Override> = [
+            "aircraft.upper_mass=12486.0",
+            "aircraft.sink_speed=2.3268666666666666",
+            "tyre.stiffness=358746.7054243049",
+            &format!("simulation.rtol={rtol}"),
+            &format!("simulation.atol={atol}"),
+        ]
+        .iter()
+        .map(|o| o.parse().unwrap())
+        .collect();
+        let text = include_str!("fixtures/ten-tonne-gear.toml");
+        touchdown::simulate_metrics(Scenario::from_toml_with(text, &overrides).unwrap())
+            .unwrap()
+            .metrics
+    };
+    let (default, tight) = (run("1e-6", "1e-9"), run("1e-11", "1e-13"));
+    assert!(
+        default.branch_sensitive.is_empty(),
+        "{:?}",
+        default.branch_sensitive.names()
+    );
+    approx::assert_relative_eq!(
+        default.upper_velocity_min,
+        tight.upper_velocity_min,
+        max_relative = 1e-3
+    );
+}

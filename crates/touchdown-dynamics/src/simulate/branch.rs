@@ -177,23 +177,42 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
 
     /// After a step with no located switch: a stroke rate that fell from a resolved value to
     /// within the error of zero without crossing it, with a load the stick band would hold,
-    /// is a zero another tolerance may find (and stick at).
+    /// is a zero another tolerance may find (and stick at). It is noted once the rate leaves
+    /// without a zero found ([`Driver::close_graze`]): where the next steps find the zero,
+    /// every tolerance does, and the stick's own margin decides ([`Driver::check_rest`]).
     pub(super) fn check_graze(&mut self, previous_rate: f64) {
+        let grazing = self.grazes(previous_rate);
+        match (grazing, self.pending_graze.take()) {
+            (true, pending) => self.pending_graze = Some(pending.unwrap_or(self.t)),
+            (false, Some(t)) => self.note_branch(t, Decision::Rest),
+            (false, None) => {}
+        }
+    }
+
+    /// Whether the step just taken ended grazing `ṡ = 0` (see [`Driver::check_graze`]).
+    fn grazes(&self, previous_rate: f64) -> bool {
         let Mode::Stroking(direction) = self.mode else {
-            return;
+            return false;
         };
         let rate = direction.sign() * self.y.stroke_rate();
         let resolution = self.speed_resolution(&self.y);
         let falling = rate < direction.sign() * previous_rate;
         if !(falling && rate <= resolution && self.phase_rate_max > 10.0 * resolution) {
-            return;
+            return false;
         }
         let e = self.evaluate(Mode::Stuck, self.t, &self.y);
         let load = e.forces.locking - e.forces.elastic;
-        if e.forces.breakaway > 0.0
+        e.forces.breakaway > 0.0
             && load.abs() <= e.forces.breakaway + self.force_tol + self.force_resolution(&e)
+    }
+
+    /// A graze awaiting its outcome ends: dropped where the phase ends at the zero it
+    /// approached (`at_zero`), noted otherwise.
+    pub(super) fn close_graze(&mut self, at_zero: bool) {
+        if let Some(t) = self.pending_graze.take()
+            && !at_zero
         {
-            self.note_branch(self.t, Decision::Rest);
+            self.note_branch(t, Decision::Rest);
         }
     }
 

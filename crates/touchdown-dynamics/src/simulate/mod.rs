@@ -7,6 +7,7 @@
 //! account) and [`metrics`] (extrema and the first compression stroke). A new force element
 //! belongs in the gear's right-hand side (and its stick band), not here.
 
+mod approach;
 mod branch;
 mod fore_aft;
 mod guards;
@@ -209,6 +210,11 @@ struct Driver<'a, G, D, T, L, C, F> {
     /// When a load guard's dip inside the last step came within the error of zero (set while
     /// the step's crossings are sought, noted as a branch after).
     near_dip: std::cell::Cell<Option<f64>>,
+    /// What the stroking phase under way has learned of steps that cross `ṡ = 0`.
+    approach: approach::Approach,
+    /// When a step of the stroking phase under way ended grazing `ṡ = 0`, while it is not yet
+    /// known whether the zero follows.
+    pending_graze: Option<f64>,
 }
 
 impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
@@ -298,6 +304,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             branch: None,
             force_watch: branch::ForceWatch::default(),
             near_dip: std::cell::Cell::new(None),
+            approach: approach::Approach::default(),
+            pending_graze: None,
             fore_aft: gear.spin_up().map(|model| {
                 fore_aft::ForeAft::new(
                     *model,
@@ -401,7 +409,13 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 phase = self.begin_phase(false);
                 continue;
             }
-            let h_try = h.min(limit - self.t).min(self.settings.max_step);
+            let mut h_try = h.min(limit - self.t).min(self.settings.max_step);
+            if let Mode::Stroking(direction) = self.mode {
+                let sign = direction.sign();
+                let (speed, deceleration) =
+                    (sign * self.y.stroke_rate(), -sign * phase.f0.stroke_rate());
+                h_try = self.approach.limit(self.t, speed, deceleration, h_try);
+            }
             let min_step = 1e-13 * self.t.abs().max(duration);
             if h_try < min_step && limit - self.t > min_step {
                 return Err(SolveError::StepSizeTooSmall {
@@ -422,6 +436,14 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             if !accepted {
                 self.rejected += 1;
                 h = control.reject(h_try, trial.error);
+                if let Mode::Stroking(direction) = self.mode {
+                    let sign = direction.sign();
+                    let end = (
+                        sign * trial.y1.stroke_rate(),
+                        -sign * trial.f1.stroke_rate(),
+                    );
+                    self.approach.rejected(h_try, trial.error, end);
+                }
                 if !trial.y1.iter().all(|v| v.is_finite()) && h < min_step {
                     return Err(SolveError::NonFinite { time: self.t });
                 }
@@ -429,6 +451,10 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             }
             self.steps += 1;
             h = control.accept(h_try, trial.error);
+            if let Mode::Stroking(direction) = self.mode {
+                let deceleration = -direction.sign() * phase.f0.stroke_rate();
+                self.approach.accepted(t0, deceleration);
+            }
             let new_guards = self.guards(self.mode, self.on_ground, &trial.y1, &ev1);
             let rates = branch::force_guard(&phase.guards)
                 .is_some()
@@ -452,6 +478,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                     self.check_graze(y0.stroke_rate());
                     self.watch_force_guard(&new_guards, &ev1);
                     if self.creeping_to_rest(y0.stroke_rate()) {
+                        self.close_graze(true);
                         self.creeping = true;
                         self.transition(Guard::RateZero, &ev1)?;
                         phase = self.begin_phase(true);
@@ -504,6 +531,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                     self.phase_rate_max = self.phase_rate_max.max(y_event.stroke_rate().abs());
                     self.phase_steps += 1;
                     self.force_guard_crossed(guard, &ev_event);
+                    self.close_graze(guard == Guard::RateZero);
                     self.transition(guard, &ev_event)?;
                     phase = self.begin_phase(true);
                     // Restart prudently: the new field may be far stiffer than the old one.
@@ -512,6 +540,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 }
             }
         }
+        self.close_graze(false);
         // A stroke still growing (or stuck) at the end of the run ends there.
         if self.mode == Mode::Stroking(Direction::Compression) || self.tracker.paused.is_some() {
             self.end_first_stroke();
@@ -522,6 +551,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// Start a phase at the current point: its right-hand side, the point observed for the
     /// metrics (and recorded, after a transition, as the events' rows), the guards armed.
     fn begin_phase(&mut self, after_transition: bool) -> Phase {
+        self.approach = approach::Approach::default();
         let (f0, ev) = self.rhs(self.mode, self.t, &Self::mech(&self.y));
         self.evaluations += 1;
         if after_transition {
