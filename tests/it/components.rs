@@ -64,6 +64,33 @@ proptest! {
         prop_assert!(valve.force(rate, tau) >= newtonian_force(rate) * (1.0 - 1e-14));
     }
 
+    /// The slope a valve gives from its force (what the peak location uses instead of a second
+    /// solve) is the force's derivative in the rate: within 1e-6 of a central difference over
+    /// rates of either sign, 1e-4 .. 10 m/s, and yield stresses 0 .. 100 kPa, for the Bingham
+    /// and the Newtonian valve and the square-law orifice. A Herschel-Bulkley fluid, with no
+    /// closed form, gives none.
+    #[test]
+    fn rate_slope_is_the_forces_derivative(
+        log_rate in -4.0..1.0_f64, tau in 0.0..1.0e5_f64, negative in proptest::bool::ANY,
+    ) {
+        let rate = if negative { -1.0 } else { 1.0 } * 10f64.powf(log_rate);
+        let (bingham, newtonian) = (mr_valve(), seed_valve(Newtonian::new(0.1).unwrap()));
+        let orifice = crate::common::orifice();
+        for valve in [&bingham as &dyn Damper, &newtonian, &orifice] {
+            let force = valve.force(rate, tau);
+            let slope = valve.rate_slope(rate, tau, force).unwrap();
+            let d = 1e-6 * rate.abs();
+            let central = (valve.force(rate + d, tau) - valve.force(rate - d, tau)) / (2.0 * d);
+            prop_assert!(
+                (slope - central).abs() <= 1e-6 * slope.abs(),
+                "slope {slope} against {central} at {rate} m/s, {tau} Pa"
+            );
+            prop_assert!(slope > 0.0);
+        }
+        let hb = seed_valve(HerschelBulkley::new(0.1, 0.8).unwrap());
+        prop_assert!(hb.rate_slope(rate, tau, hb.force(rate, tau)).is_none());
+    }
+
     /// Zero yield stress is exactly the Newtonian valve (eq. 3) for any Bingham valve.
     #[test]
     fn zero_yield_is_newtonian(rate in -10.0..10.0_f64) {

@@ -116,6 +116,19 @@ impl<L: Control, F: FieldResponse> Control for Actuated<L, F> {
         self.actuator.period
     }
 
+    fn constant(&self) -> Option<f64> {
+        // Unsampled and without a failure, a constant law's command is applied as it is.
+        if self.actuator.period.is_some() || !self.actuator.fail.is_empty() {
+            return None;
+        }
+        let tau = self.law.constant()?;
+        Some(if tau.is_finite() {
+            tau.clamp(0.0, self.actuator.max_yield_stress)
+        } else {
+            0.0
+        })
+    }
+
     fn applied(&self, hold: &Hold, time: f64) -> f64 {
         let a = &self.actuator;
         if a.failed(time) {
@@ -169,6 +182,23 @@ mod tests {
             "a lag needs sampling"
         );
         assert!(Actuator::new(Mrf, 250.0e3, 0.0, Some(0.0), None).is_err());
+    }
+
+    #[test]
+    fn a_constant_law_through_an_unsampled_sound_actuator_is_constant() {
+        let actuated = |rate, fail| {
+            Actuated::new(
+                Constant::new(60.0e3).unwrap(),
+                Actuator::new(Mrf, 250.0e3, 0.0, rate, fail).unwrap(),
+            )
+        };
+        // Saturated at the curve's maximum, as every measurement gives it.
+        let law = actuated(None, None);
+        let each = law.yield_stress(&Measurement::default());
+        assert_eq!(law.constant().map(f64::to_bits), Some(each.to_bits()));
+        // Sampled, or failing at an instant: a function of time.
+        assert_eq!(actuated(Some(500.0), None).constant(), None);
+        assert_eq!(actuated(None, Some(0.1)).constant(), None);
     }
 
     #[test]

@@ -35,6 +35,21 @@ pub trait Rheology {
         let _ = slit;
         None
     }
+
+    /// The slope `dΔP/dQ` [Pa·s/m³] of the pressure drop in the flow at `flow` [m³/s] ≠ 0,
+    /// given the drop there, `drop` = [`Rheology::slit_pressure_drop`] [Pa]: where the law has
+    /// it in closed form from the drop (no second solve); `None` where it has not (the caller
+    /// differentiates the drop itself).
+    fn slit_pressure_drop_slope(
+        &self,
+        slit: &Slit,
+        flow: f64,
+        yield_stress: f64,
+        drop: f64,
+    ) -> Option<f64> {
+        let _ = (slit, flow, yield_stress, drop);
+        None
+    }
 }
 
 /// The hydraulic part of a strut: the force of the fluid forced through its orifice or valve.
@@ -53,6 +68,15 @@ pub trait Damper {
     fn force_at(&self, stroke: f64, rate: f64, yield_stress: f64) -> f64 {
         let _ = stroke;
         self.force(rate, yield_stress)
+    }
+
+    /// The slope `dF/dṡ` [N·s/m] of the force in the rate at `rate` [m/s] ≠ 0, given the force
+    /// there, `force` = [`Damper::force_at`] [N], where the law does not depend on the stroke
+    /// and has the slope in closed form from the force (no second solve); `None` otherwise
+    /// (the caller differentiates the force itself).
+    fn rate_slope(&self, rate: f64, yield_stress: f64, force: f64) -> Option<f64> {
+        let _ = (rate, yield_stress, force);
+        None
     }
 
     /// The segment of the stroke [m] a valve law that is piecewise smooth in stroke is on, for
@@ -287,11 +311,13 @@ forward!(Rheology {
     fn slit_yield_pressure(&self, slit: &Slit, yield_stress: f64) -> f64;
     fn slit_pressure_drop(&self, slit: &Slit, flow: f64, yield_stress: f64) -> Option<f64>;
     fn linear_slit_resistance(&self, slit: &Slit) -> Option<f64>;
+    fn slit_pressure_drop_slope(&self, slit: &Slit, flow: f64, yield_stress: f64, drop: f64) -> Option<f64>;
 });
 forward!(Damper {
     fn force(&self, rate: f64, yield_stress: f64) -> f64;
     fn breakaway_force(&self, yield_stress: f64) -> f64;
     fn force_at(&self, stroke: f64, rate: f64, yield_stress: f64) -> f64;
+    fn rate_slope(&self, rate: f64, yield_stress: f64, force: f64) -> Option<f64>;
     fn stroke_segment(&self, stroke: f64, rate: f64) -> usize;
     fn kink_margin(&self, segment: usize, stroke: f64) -> f64;
     fn has_kinks(&self) -> bool;

@@ -50,7 +50,40 @@ impl Rheology for Bingham {
     fn linear_slit_resistance(&self, slit: &Slit) -> Option<f64> {
         Some(self.plastic_viscosity * slit.poiseuille_resistance())
     }
+
+    fn slit_pressure_drop_slope(
+        &self,
+        slit: &Slit,
+        _flow: f64,
+        yield_stress: f64,
+        drop: f64,
+    ) -> Option<f64> {
+        let p_tau = yield_stress.max(0.0) * slit.aspect_ratio();
+        let slope = buckingham_slope(p_tau, drop.abs())?;
+        Some(self.plastic_viscosity * slit.poiseuille_resistance() * slope)
+    }
 }
+
+/// The slope `dP/dP_μ` of the Buckingham root `P` ([`buckingham_root`]) at `P = root`:
+/// differentiating the cubic gives `1 / (1 - x³)` in the plug fraction `x = 2 P_τ / P`, taken
+/// as `1 / (u (3 - 3u + u²))` in the sheared fraction `u = 1 - x` where the plug fills more
+/// than half the gap (no cancellation in `1 - x³` there). `None` where the sheared
+/// fraction is too small to resolve (the plug limit, where the slope grows without bound).
+pub fn buckingham_slope(p_tau: f64, root: f64) -> Option<f64> {
+    if p_tau <= 0.0 {
+        return Some(1.0);
+    }
+    let x = 2.0 * p_tau / root;
+    if x <= 0.5 {
+        return Some(1.0 / (1.0 - x * x * x));
+    }
+    let u = (root - 2.0 * p_tau) / root;
+    (u > SLOPE_SHEARED_MIN).then(|| 1.0 / (u * (3.0 - 3.0 * u + u * u)))
+}
+
+/// Below this sheared fraction `u` a root with a few ulps of error leaves `P - 2 P_τ` fewer
+/// than about six digits.
+const SLOPE_SHEARED_MIN: f64 = 1e-8;
 
 /// The physical root `P` of the Buckingham slit cubic `P³ - (3 P_τ + P_μ) P² + 4 P_τ³ = 0`,
 /// the one in `[max(2 P_τ, P_μ), 3 P_τ + P_μ]`.
@@ -193,6 +226,19 @@ mod tests {
     }
 
     #[test]
+    fn slope_limits() {
+        // No yield: the drop is P_μ itself. At the plug limit the slope is unbounded: none.
+        assert_eq!(buckingham_slope(0.0, 5.0), Some(1.0));
+        assert_eq!(buckingham_slope(1.0, 2.0), None);
+        // Bn = 1: x³ - 4x + 2 = 0 at x = 0.539189..., so the slope is 1 / (1 - x³).
+        let x = 0.539_188_872_810_889_1_f64;
+        let p = buckingham_root(1.0, 1.0);
+        approx::assert_relative_eq!(p, 2.0 / x, max_relative = 1e-14);
+        let slope = buckingham_slope(1.0, p).unwrap();
+        approx::assert_relative_eq!(slope, 1.185_895_656_142_164_8, max_relative = 1e-13);
+    }
+
+    #[test]
     fn limits_are_exact() {
         assert_relative_eq!(buckingham_root(0.0, 7.0), 7.0);
         assert_relative_eq!(buckingham_root(3.0, 0.0), 6.0);
@@ -286,6 +332,21 @@ mod tests {
                 let linear = fluid.linear_slit_resistance(&slit).unwrap() * q;
                 prop_assert_eq!(drop.to_bits(), linear.to_bits());
             }
+        }
+
+        /// The slope from the root is the cubic's implicit derivative `dP/dP_μ`: within 1e-6
+        /// of a central difference of the root for Bn over 1e-6 ..= 1e4 and P_μ over twelve
+        /// decades, and at least 1 (a yield stress steepens the drop).
+        #[test]
+        fn slope_is_the_roots_derivative(log_bn in -6.0..4.0_f64, log_mu in -6.0..6.0_f64) {
+            let p_mu = 10f64.powf(log_mu);
+            let p_tau = p_mu * 10f64.powf(log_bn);
+            let slope = buckingham_slope(p_tau, buckingham_root(p_tau, p_mu)).unwrap();
+            let d = 1e-5 * p_mu;
+            let central =
+                (buckingham_root(p_tau, p_mu + d) - buckingham_root(p_tau, p_mu - d)) / (2.0 * d);
+            prop_assert!((slope - central).abs() <= 1e-6 * slope, "{slope} vs {central}");
+            prop_assert!(slope >= 1.0);
         }
 
         /// Monotone in Bn at fixed P_μ, and in P_μ at fixed P_τ.

@@ -39,6 +39,10 @@ impl Rheology for Newtonian {
     fn linear_slit_resistance(&self, slit: &Slit) -> Option<f64> {
         Some(self.viscosity * slit.poiseuille_resistance())
     }
+
+    fn slit_pressure_drop_slope(&self, slit: &Slit, _: f64, _: f64, _: f64) -> Option<f64> {
+        self.linear_slit_resistance(slit)
+    }
 }
 
 #[cfg(test)]

@@ -101,6 +101,26 @@ impl<R: Rheology> Damper for MrValve<R> {
                     .rheology
                     .slit_yield_pressure(&self.active, yield_stress))
     }
+
+    fn rate_slope(&self, rate: f64, yield_stress: f64, force: f64) -> Option<f64> {
+        // The active length's drop is the valve's less the inactive length's, which is linear
+        // where it is known at all without a solve.
+        let area = self.hydraulic_area;
+        let flow = area * rate;
+        let inactive = match (self.inactive_resistance, &self.inactive) {
+            (Some(resistance), _) => resistance,
+            (None, Some(_)) => return None,
+            (None, None) => 0.0,
+        };
+        let active_drop = force / area - inactive * flow;
+        let active = self.rheology.slit_pressure_drop_slope(
+            &self.active,
+            flow,
+            yield_stress,
+            active_drop,
+        )?;
+        Some(area * area * (inactive + active))
+    }
 }
 
 /// The pressure drop that drives `flow` through `slit`: the rheology's own solve if it has
@@ -231,6 +251,14 @@ mod tests {
     fn newtonian_closed_form(rate: f64) -> f64 {
         12.0 * 0.1 * 0.048 * 0.0165_f64.powi(2) * rate
             / (std::f64::consts::PI * 0.05 * 0.0078_f64.powi(3))
+    }
+
+    #[test]
+    fn a_rheology_without_closed_forms_leaves_the_slope_to_the_caller() {
+        let valve = seed_valve(Oil { mu: 0.1 });
+        assert!(valve.rate_slope(1.0, 0.0, valve.force(1.0, 0.0)).is_none());
+        let valve = seed_valve(ForwardBingham { mu: 0.1 });
+        assert!(valve.rate_slope(1.0, 1e4, valve.force(1.0, 1e4)).is_none());
     }
 
     #[test]

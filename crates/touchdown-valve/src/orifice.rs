@@ -57,6 +57,15 @@ impl Damper for Orifice {
     fn breakaway_force(&self, _yield_stress: f64) -> f64 {
         0.0
     }
+
+    fn rate_slope(&self, rate: f64, _yield_stress: f64, _force: f64) -> Option<f64> {
+        let c = if rate >= 0.0 {
+            self.compression
+        } else {
+            self.extension
+        };
+        Some(2.0 * c * rate.abs())
+    }
 }
 
 #[cfg(test)]

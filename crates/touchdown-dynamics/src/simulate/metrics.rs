@@ -208,6 +208,9 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 (a.upper_mass() * tyre_rate - a.lower_mass() * lift_rate) / a.total_mass();
             return [tyre_rate, strut_rate];
         }
+        if let Some(strut_rate) = self.strut_rate_in_closed_form(mode, y, f, ev, delta) {
+            return [tyre_rate, strut_rate];
+        }
         let y_ahead = y + f * delta;
         let ahead = if mode.is_locked() {
             self.evaluate(mode, t + delta, &y_ahead).forces.strut
@@ -228,6 +231,49 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         };
         let strut_rate = (ahead - ev.forces.strut) / delta;
         [tyre_rate, strut_rate]
+    }
+
+    /// A stroking strut's force rate [N/s] without solving the valve again, where the yield
+    /// stress is fixed, no elastic stop is in contact and the valve has its slope from its
+    /// force ([`Damper::rate_slope`]): the gas stiffness times the stroke rate, the valve's
+    /// slope times the stroke's acceleration, and the friction's change over `delta` (it
+    /// follows the gas force). `None` elsewhere, where [`Driver::force_rates`] differentiates.
+    fn strut_rate_in_closed_form(
+        &self,
+        mode: Mode,
+        y: &Full,
+        f: &Full,
+        ev: &Evaluation,
+        delta: f64,
+    ) -> Option<f64> {
+        let Mode::Stroking(direction) = mode else {
+            return None;
+        };
+        self.fixed_yield_stress?;
+        if self.in_stop.is_some() {
+            return None;
+        }
+        let sign = direction.sign();
+        let (rate, acceleration) = (y.stroke_rate(), f.stroke_rate());
+        let forces = &ev.forces;
+        // Past `ṡ = 0` the valve law is continued at its breakaway value: no slope.
+        let valve_rate = if sign * rate > 0.0 {
+            let valve = forces.hydraulic - forces.friction;
+            let slope = self
+                .gear
+                .damper()
+                .rate_slope(rate, ev.yield_stress, valve)?;
+            slope * acceleration
+        } else {
+            0.0
+        };
+        let stiffness = self.gear.gas().stiffness_at_force(y.stroke(), forces.gas);
+        let gas_rate = stiffness * rate;
+        let friction = self.gear.friction();
+        let friction_rate = sign
+            * (friction.force(forces.gas + gas_rate * delta) - friction.force(forces.gas))
+            / delta;
+        Some(gas_rate + valve_rate + friction_rate)
     }
 }
 

@@ -109,6 +109,11 @@ impl Damper for ScenarioValve {
     }
 
     #[inline(always)]
+    fn rate_slope(&self, rate: f64, yield_stress: f64, force: f64) -> Option<f64> {
+        each_valve!(self, v => v.rate_slope(rate, yield_stress, force))
+    }
+
+    #[inline(always)]
     fn stroke_segment(&self, stroke: f64, rate: f64) -> usize {
         each_valve!(self, v => v.stroke_segment(stroke, rate))
     }
