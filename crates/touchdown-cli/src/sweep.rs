@@ -10,7 +10,6 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 use serde_json::json;
 use touchdown::Study;
-use touchdown::dynamics::Metrics;
 use touchdown::report::{Cell, metric_cells};
 
 use crate::output::Output;
@@ -32,40 +31,63 @@ fn header(study: &Study) -> String {
     cells.join(",") + "\n"
 }
 
-/// A number as results.csv writes it: the shortest text that reads back to the same bits.
-fn number(v: f64) -> String {
-    format!("{v:?}")
+/// A number as results.csv writes it: the shortest text that reads back to the same bits, as
+/// `{v:?}` writes it (Ryū's, where it is known to be the same text).
+fn push_number(text: &mut String, v: f64) {
+    if ryu_writes_as_debug(v) {
+        text.push_str(ryu::Buffer::new().format_finite(v));
+    } else {
+        use std::fmt::Write as _;
+        let _ = write!(text, "{v:?}");
+    }
 }
 
-/// One landing's row.
-fn row(study: &Study, index: u64) -> String {
-    let mut cells = vec![index.to_string()];
-    cells.extend(study.point(index).into_iter().map(number));
-    let metrics = |m: &Metrics| {
-        metric_cells(m).into_iter().map(|cell| match cell {
-            Cell::Number(v) => v.map(number).unwrap_or_default(),
-            Cell::Flag(flag) => flag.to_string(),
-            Cell::Names(names) => touchdown::report::joined_names(names),
-        })
-    };
-    match study.run(index) {
+/// Whether Ryū's text of `v` is `{v:?}`, at a fraction of its instructions. Both give the
+/// shortest digits that read back to `v` and, of those, the nearest to it, laid out alike
+/// (decimal, no exponent) for `1e-4 <= |v| < 2^43`; they can differ only where two shortest
+/// texts are equally near, which needs the exact value of `v` to have at most 18 significant
+/// digits. With `b = floor(log2 |v|)` and `z` trailing zero bits of the 53-bit significand, it
+/// has at least `52 - z - 0.699 b` (the significand's odd part times a power of 5): more than
+/// 18 for `b <= 42` and `z <= 4`.
+fn ryu_writes_as_debug(v: f64) -> bool {
+    const LOW_BITS: u64 = 0b1_1111;
+    (1e-4..8_796_093_022_208.0).contains(&v.abs()) && v.to_bits() & LOW_BITS != 0
+}
+
+/// One landing's row, and whether the landing failed.
+fn row(study: &Study, index: u64) -> (String, bool) {
+    let mut text = index.to_string();
+    for v in study.point(index) {
+        text.push(',');
+        push_number(&mut text, v);
+    }
+    let run = study.run(index);
+    match &run {
         Ok(run) => {
-            cells.extend(metrics(&run.metrics));
-            cells.push("ok".into());
-            cells.push(String::new());
+            for cell in metric_cells(&run.metrics) {
+                text.push(',');
+                match cell {
+                    Cell::Number(Some(v)) => push_number(&mut text, v),
+                    Cell::Number(None) => {}
+                    Cell::Flag(flag) => text.push_str(if flag { "true" } else { "false" }),
+                    Cell::Names(names) => text.push_str(&touchdown::report::joined_names(names)),
+                }
+            }
+            text.push_str(",ok,");
         }
         Err(e) => {
-            cells.extend(std::iter::repeat_n(
-                String::new(),
-                study.metric_columns().len(),
-            ));
-            cells.push("failed".into());
+            for _ in study.metric_columns() {
+                text.push(',');
+            }
             // A CSV field: quoted, quotes doubled, on one line.
-            let message = touchdown::report::one_line(&e).replace('"', "\"\"");
-            cells.push(format!("\"{message}\""));
+            let message = touchdown::report::one_line(e).replace('"', "\"\"");
+            text.push_str(",failed,\"");
+            text.push_str(&message);
+            text.push('"');
         }
     }
-    cells.join(",") + "\n"
+    text.push('\n');
+    (text, run.is_err())
 }
 
 /// `K/N` of `--shard`.
@@ -117,6 +139,12 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         );
     }
     let done = resumed.rows;
+    // The failed rows among those kept, then each block's as it is written.
+    let mut failed = if done > 0 {
+        failed_rows(&output.staging().join("results.csv"))?
+    } else {
+        FailedRows::default()
+    };
     let journal = |wall: f64| json!({ "hash": study.hash(), "shard": [k, n], "wall_time_s": wall });
     output.replace(
         "resume.json",
@@ -136,15 +164,18 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         let block_start = Instant::now();
         let end = (next + block).min(range.end);
         let indices: Vec<u64> = (next..end).collect();
-        let rows: Vec<String> = indices
+        let rows: Vec<(String, bool)> = indices
             .par_iter()
             .with_max_len(1)
             .map(|&i| row(&study, i))
             .collect();
-        for text in &rows {
+        for (&index, (text, row_failed)) in indices.iter().zip(&rows) {
             file.writer()
                 .write_all(text.as_bytes())
                 .map_err(|e| output.write_error("results.csv", &e))?;
+            if *row_failed {
+                failed.add(index);
+            }
         }
         // A block on disk is a block a resumed run keeps.
         file.writer()
@@ -160,8 +191,6 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     }
     progress.finish();
     output.finish(file)?;
-    // Counted from the file, which holds the rows of a resumed run's earlier attempts too.
-    let failed = failed_rows(&output.staging().join("results.csv"))?;
     // The whole study's time, across the attempts a resume continued.
     let wall_time_s = resumed.wall_time_s + started.elapsed().as_secs_f64();
     let summary = json!({
@@ -392,6 +421,57 @@ impl Progress {
     fn finish(&self) {
         if let Some(bar) = &self.bar {
             bar.finish_and_clear();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn text(v: f64) -> String {
+        let mut t = String::new();
+        push_number(&mut t, v);
+        t
+    }
+
+    #[test]
+    fn ties_and_the_edges_of_ryus_range_are_written_as_debug() {
+        // An exact tie between two shortest texts: 116002130029428.625 reads back from both
+        // ...428.62 and ...428.63; the standard library's is kept.
+        let tie = 116_002_130_029_428.0 + 0.625;
+        assert!(!ryu_writes_as_debug(tie));
+        assert_eq!(text(tie), format!("{tie:?}"));
+        for v in [
+            1e-4,
+            9.99e-5,
+            8_796_093_022_208.0,
+            0.1,
+            1.0,
+            -2.5,
+            0.0,
+            -0.0,
+            1e300,
+            5e-324,
+        ] {
+            assert_eq!(text(v), format!("{v:?}"), "{v:e}");
+        }
+        for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            assert_eq!(text(v), format!("{v:?}"));
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(20_000))]
+        /// Every bit pattern Ryū writes, over its whole range of magnitudes, gives the text
+        /// `{:?}` gives.
+        #[test]
+        fn ryus_text_is_debugs(log in -4.0..12.94_f64, low in 0_u64..(1 << 30), negative in proptest::bool::ANY) {
+            let base = 10f64.powf(log);
+            let v = f64::from_bits((base.to_bits() & !((1 << 30) - 1)) | low);
+            let v = if negative { -v } else { v };
+            prop_assert_eq!(text(v), format!("{v:?}"));
         }
     }
 }

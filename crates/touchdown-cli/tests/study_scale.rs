@@ -421,3 +421,55 @@ fn a_resume_says_when_it_starts_over_and_counts_the_whole_studys_time() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// A resumed study counts the failed landings among the rows it kept as well as those it runs:
+/// study.json says what the uninterrupted sweep says.
+#[test]
+fn a_resumed_study_counts_the_failed_rows_it_kept() {
+    let dir = scratch("resume-failed");
+    let file = study(&dir, "grid.toml", FAILING);
+    let whole = dir.join("whole");
+    let o = touchdown(&[
+        "sweep",
+        s(&file),
+        "--quiet",
+        "--no-plots",
+        "--out",
+        s(&whole),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let expected = read_json(&whole.join("study.json"));
+    // What a run killed after ten rows (two of them failed: 8 and 9) leaves behind.
+    let out = dir.join("out");
+    let staging = dir.join(".out.staging-resumable");
+    std::fs::create_dir_all(&staging).unwrap();
+    let text = std::fs::read_to_string(whole.join("results.csv")).unwrap();
+    let kept: String = text.lines().take(11).map(|l| format!("{l}\n")).collect();
+    std::fs::write(staging.join("results.csv"), kept).unwrap();
+    let journal =
+        serde_json::json!({ "hash": expected["hash"], "shard": [0, 1], "wall_time_s": 1.0 });
+    std::fs::write(staging.join("resume.json"), journal.to_string()).unwrap();
+    let o = touchdown(&[
+        "sweep",
+        s(&file),
+        "--quiet",
+        "--no-plots",
+        "--resume",
+        "--out",
+        s(&out),
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(
+        !stderr.contains("--resume"),
+        "the kept rows were dropped: {stderr}"
+    );
+    assert_eq!(
+        std::fs::read(out.join("results.csv")).unwrap(),
+        text.as_bytes()
+    );
+    let resumed = read_json(&out.join("study.json"));
+    assert_eq!(resumed["failed"], expected["failed"]);
+    assert_eq!(resumed["failed_indices"], serde_json::json!([8, 9, 10, 11]));
+    let _ = std::fs::remove_dir_all(dir);
+}
