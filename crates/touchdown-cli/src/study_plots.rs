@@ -1,5 +1,5 @@
 //! A study's plots, from its results file (streamed: a study of any size is plotted in bounded
-//! memory). A one-axis study: each metric against its axis. A two-axis grid: a heat map of each
+//! memory), or from the rows a sweep made as it wrote them. A one-axis study: each metric against its axis. A two-axis grid: a heat map of each
 //! metric with the region where the strut bottoms outlined. Any other study (zip, latin
 //! hypercube, grids of three or more axes): each metric against each axis, each landing a dot
 //! coloured by the next axis. Above [`MOST_EXACT`] landings the cells and dots are binned.
@@ -43,14 +43,14 @@ const MOST_MARKED: usize = 2000;
 
 /// One landing's numbers: axis values, the plotted metrics (NaN where failed or absent) and
 /// whether the strut bottomed.
-struct Row {
+pub struct Row {
     axes: Vec<f64>,
     metrics: Vec<f64>,
     bottomed: bool,
 }
 
 /// The results file's columns of interest.
-struct Columns {
+pub struct Columns {
     axes: Vec<usize>,
     plotted: Vec<(&'static str, &'static str)>,
     metrics: Vec<Option<usize>>,
@@ -67,19 +67,40 @@ fn columns(reader: &mut csv::Reader<std::fs::File>, keys: &[&str]) -> Result<Col
         .headers()
         .map_err(|e| Failure::failed(e.to_string()))?
         .clone();
-    let column = |name: &str| header.iter().position(|h| h == name);
-    let spin_up = column(SPIN_UP_PLOTTED[0].0).is_some();
-    let plotted: Vec<_> = PLOTTED
-        .into_iter()
-        .chain(SPIN_UP_PLOTTED.into_iter().filter(|_| spin_up))
-        .filter(|(k, _)| column(k).is_some())
-        .collect();
-    Ok(Columns {
-        axes: keys.iter().filter_map(|k| column(k)).collect(),
-        metrics: plotted.iter().map(|(k, _)| column(k)).collect(),
-        plotted,
-        bottomed: column("bottomed"),
-    })
+    Ok(Columns::of(&header.iter().collect::<Vec<_>>(), keys))
+}
+
+impl Columns {
+    /// The columns of interest of a results file with `header`, for a study of axes `keys`.
+    pub fn of(header: &[&str], keys: &[&str]) -> Self {
+        let column = |name: &str| header.iter().position(|h| *h == name);
+        let spin_up = column(SPIN_UP_PLOTTED[0].0).is_some();
+        let plotted: Vec<_> = PLOTTED
+            .into_iter()
+            .chain(SPIN_UP_PLOTTED.into_iter().filter(|_| spin_up))
+            .filter(|(k, _)| column(k).is_some())
+            .collect();
+        Columns {
+            axes: keys.iter().filter_map(|k| column(k)).collect(),
+            metrics: plotted.iter().map(|(k, _)| column(k)).collect(),
+            plotted,
+            bottomed: column("bottomed"),
+        }
+    }
+
+    /// A landing's row from its cells, `cell(i)` the number in column `i` (NaN where none) and
+    /// `bottomed` whether the strut bottomed.
+    pub fn row(&self, cell: impl Fn(usize) -> f64, bottomed: bool) -> Row {
+        Row {
+            axes: self.axes.iter().map(|&c| cell(c)).collect(),
+            metrics: self
+                .metrics
+                .iter()
+                .map(|&c| c.map_or(f64::NAN, &cell))
+                .collect(),
+            bottomed: bottomed && self.bottomed.is_some(),
+        }
+    }
 }
 
 /// Every row of the file, one at a time.
@@ -164,6 +185,16 @@ impl AxisView {
 
 /// The plots, as `(file name, SVG)`.
 pub fn plots(spec: &StudySpec, results: &Path) -> Result<Vec<(String, String)>, Failure> {
+    plots_of(spec, results, None)
+}
+
+/// [`plots`], given the file's rows where the caller has them all in order (a sweep that ran
+/// every landing of a study of at most [`MOST_EXACT`]), so that the file is not read again.
+pub fn plots_of(
+    spec: &StudySpec,
+    results: &Path,
+    known: Option<Vec<Row>>,
+) -> Result<Vec<(String, String)>, Failure> {
     let keys: Vec<&str> = spec.axes.iter().map(|a| a.key.as_str()).collect();
     let mut reader = open(results)?;
     let columns = columns(&mut reader, &keys)?;
@@ -180,7 +211,7 @@ pub fn plots(spec: &StudySpec, results: &Path) -> Result<Vec<(String, String)>, 
     let mut axis_extents = vec![Extent::EMPTY; keys.len()];
     let mut metric_extents = vec![Extent::EMPTY; columns.plotted.len()];
     let mut rows = Vec::new();
-    for_each_row(results, &columns, |row| {
+    let mut visit = |row: Row| {
         count += 1;
         for ((e, v), view) in axis_extents.iter_mut().zip(&row.axes).zip(&views) {
             e.add(view.at(*v));
@@ -193,7 +224,11 @@ pub fn plots(spec: &StudySpec, results: &Path) -> Result<Vec<(String, String)>, 
         } else {
             rows = Vec::new();
         }
-    })?;
+    };
+    match known {
+        Some(known) => known.into_iter().for_each(&mut visit),
+        None => for_each_row(results, &columns, visit)?,
+    }
     let exact = count <= MOST_EXACT;
     let study = Study {
         keys: &keys,

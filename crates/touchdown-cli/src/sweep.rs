@@ -13,6 +13,7 @@ use touchdown::Study;
 use touchdown::report::{Cell, metric_cells};
 
 use crate::output::Output;
+use crate::study_plots::{Columns, MOST_EXACT, Row};
 use crate::{Failure, pretty, print};
 
 /// Landings run in parallel between two writes: the first block, and the most. Blocks double
@@ -54,17 +55,33 @@ fn ryu_writes_as_debug(v: f64) -> bool {
     (1e-4..8_796_093_022_208.0).contains(&v.abs()) && v.to_bits() & LOW_BITS != 0
 }
 
-/// One landing's row, and whether the landing failed.
-fn row(study: &Study, index: u64) -> (String, bool) {
+/// One landing's row, whether the landing failed, and its numbers for the plots if asked for
+/// (`plotted`: the file's columns the plots read).
+fn row(study: &Study, index: u64, plotted: Option<&Columns>) -> (String, bool, Option<Row>) {
     let mut text = index.to_string();
-    for v in study.point(index) {
+    let point = study.point(index);
+    for &v in &point {
         text.push(',');
         push_number(&mut text, v);
     }
     let run = study.run(index);
-    match &run {
-        Ok(run) => {
-            for cell in metric_cells(&run.metrics) {
+    let cells = run.as_ref().map(|run| metric_cells(&run.metrics));
+    let plot_row = plotted.map(|columns| {
+        // The file's columns: the index, the axes, the metrics, the status and the error.
+        let cell = |i: usize| match (i.checked_sub(1), &cells) {
+            (Some(a), _) if a < point.len() => point[a],
+            (Some(a), Ok(cells)) => match cells.get(a - point.len()) {
+                Some(Cell::Number(Some(v))) => *v,
+                _ => f64::NAN,
+            },
+            _ => f64::NAN,
+        };
+        let bottomed = run.as_ref().is_ok_and(|run| run.metrics.bottomed);
+        columns.row(cell, bottomed)
+    });
+    match (&run, cells) {
+        (Ok(_), Ok(cells)) => {
+            for cell in cells {
                 text.push(',');
                 match cell {
                     Cell::Number(Some(v)) => push_number(&mut text, v),
@@ -75,7 +92,7 @@ fn row(study: &Study, index: u64) -> (String, bool) {
             }
             text.push_str(",ok,");
         }
-        Err(e) => {
+        (Err(e), _) | (_, Err(e)) => {
             for _ in study.metric_columns() {
                 text.push(',');
             }
@@ -87,7 +104,7 @@ fn row(study: &Study, index: u64) -> (String, bool) {
         }
     }
     text.push('\n');
-    (text, run.is_err())
+    (text, run.is_err(), plot_row)
 }
 
 /// `K/N` of `--shard`.
@@ -157,6 +174,13 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
             .map_err(|e| output.write_error("results.csv", &e))?;
     }
     let total = range.end - range.start;
+    // The plots' numbers kept as the rows are made, when every row is this run's and the
+    // plots draw each landing: the file is then not read again.
+    let header_text = header(&study);
+    let header_names: Vec<&str> = header_text.trim_end().split(',').collect();
+    let plotted = (!args.no_plots && done == 0 && total <= MOST_EXACT)
+        .then(|| Columns::of(&header_names, &study.keys()));
+    let mut plot_rows = Vec::new();
     let progress = Progress::new(total, done, args.quiet);
     let mut next = range.start + done;
     let mut block = FIRST_BLOCK;
@@ -164,18 +188,19 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         let block_start = Instant::now();
         let end = (next + block).min(range.end);
         let indices: Vec<u64> = (next..end).collect();
-        let rows: Vec<(String, bool)> = indices
+        let rows: Vec<(String, bool, Option<Row>)> = indices
             .par_iter()
             .with_max_len(1)
-            .map(|&i| row(&study, i))
+            .map(|&i| row(&study, i, plotted.as_ref()))
             .collect();
-        for (&index, (text, row_failed)) in indices.iter().zip(&rows) {
+        for (&index, (text, row_failed, plot_row)) in indices.iter().zip(rows) {
             file.writer()
                 .write_all(text.as_bytes())
                 .map_err(|e| output.write_error("results.csv", &e))?;
-            if *row_failed {
+            if row_failed {
                 failed.add(index);
             }
+            plot_rows.extend(plot_row);
         }
         // A block on disk is a block a resumed run keeps.
         file.writer()
@@ -209,7 +234,8 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     let plots = if args.no_plots {
         Vec::new()
     } else {
-        crate::study_plots::plots(&study.spec, &output.staging().join("results.csv"))?
+        let known = plotted.map(|_| plot_rows);
+        crate::study_plots::plots_of(&study.spec, &output.staging().join("results.csv"), known)?
     };
     for (name, svg) in &plots {
         output.write(name, svg.as_bytes())?;

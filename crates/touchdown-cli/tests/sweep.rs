@@ -97,7 +97,7 @@ fn shards_merge_into_the_unsharded_file_byte_for_byte() {
     let dir = scratch("shards");
     let file = study(&dir, "grid.toml", GRID);
     let whole = dir.join("whole");
-    swept(&file, &whole, &["--no-plots"]);
+    swept(&file, &whole, &[]);
     let mut shards = Vec::new();
     for k in 0..5 {
         let out = dir.join(format!("shard-{k}"));
@@ -122,6 +122,20 @@ fn shards_merge_into_the_unsharded_file_byte_for_byte() {
         std::fs::read(merged.join("results.csv")).unwrap(),
         std::fs::read(whole.join("results.csv")).unwrap()
     );
+    // The sweep plots the numbers it made, the merge reads them from the file: the same plots.
+    let mut plotted = 0;
+    for entry in std::fs::read_dir(&whole).unwrap() {
+        let name = entry.unwrap().file_name();
+        if name.to_string_lossy().ends_with(".svg") {
+            assert_eq!(
+                std::fs::read(merged.join(&name)).unwrap(),
+                std::fs::read(whole.join(&name)).unwrap(),
+                "{name:?}"
+            );
+            plotted += 1;
+        }
+    }
+    assert!(plotted >= 7, "{plotted} plots");
     // A missing shard and a shard given twice are refused with the indices.
     let o = touchdown(&[
         "merge",
