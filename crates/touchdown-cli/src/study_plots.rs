@@ -1,6 +1,7 @@
 //! A study's plots, from its results file (streamed: a study of any size is plotted in bounded
-//! memory), or from the rows a sweep made as it wrote them. A one-axis study: each metric against its axis. A two-axis grid: a heat map of each
-//! metric with the region where the strut bottoms outlined. Any other study (zip, latin
+//! memory), or from the rows a sweep made as it wrote them. A one-axis study: each metric
+//! against its axis. A two-axis grid: a heat map of each metric with the region where the strut
+//! bottoms outlined. Any other study (zip, latin
 //! hypercube, grids of three or more axes): each metric against each axis, each landing a dot
 //! coloured by the next axis. Above [`MOST_EXACT`] landings the cells and dots are binned.
 //! Heat maps and scatters are [`raster`] charts: a colour bar with values and units, a legend

@@ -79,8 +79,8 @@ fn row(study: &Study, index: u64, plotted: Option<&Columns>) -> (String, bool, O
         let bottomed = run.as_ref().is_ok_and(|run| run.metrics.bottomed);
         columns.row(cell, bottomed)
     });
-    match (&run, cells) {
-        (Ok(_), Ok(cells)) => {
+    match cells {
+        Ok(cells) => {
             for cell in cells {
                 text.push(',');
                 match cell {
@@ -92,7 +92,7 @@ fn row(study: &Study, index: u64, plotted: Option<&Columns>) -> (String, bool, O
             }
             text.push_str(",ok,");
         }
-        (Err(e), _) | (_, Err(e)) => {
+        Err(e) => {
             for _ in study.metric_columns() {
                 text.push(',');
             }
@@ -168,15 +168,15 @@ pub fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         pretty(&journal(resumed.wall_time_s))?.as_bytes(),
     )?;
     let mut file = output.append("results.csv")?;
+    let header_text = header(&study);
     if done == 0 {
         file.writer()
-            .write_all(header(&study).as_bytes())
+            .write_all(header_text.as_bytes())
             .map_err(|e| output.write_error("results.csv", &e))?;
     }
     let total = range.end - range.start;
     // The plots' numbers kept as the rows are made, when every row is this run's and the
     // plots draw each landing: the file is then not read again.
-    let header_text = header(&study);
     let header_names: Vec<&str> = header_text.trim_end().split(',').collect();
     let plotted = (!args.no_plots && done == 0 && total <= MOST_EXACT)
         .then(|| Columns::of(&header_names, &study.keys()));

@@ -410,10 +410,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 continue;
             }
             let mut h_try = h.min(limit - self.t).min(self.settings.max_step);
-            if let Mode::Stroking(direction) = self.mode {
-                let sign = direction.sign();
-                let (speed, deceleration) =
-                    (sign * self.y.stroke_rate(), -sign * phase.f0.stroke_rate());
+            if let Some((speed, deceleration)) = self.stroking_approach(&self.y, &phase.f0) {
                 h_try = self.approach.limit(self.t, speed, deceleration, h_try);
             }
             let min_step = 1e-13 * self.t.abs().max(duration);
@@ -436,12 +433,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             if !accepted {
                 self.rejected += 1;
                 h = control.reject(h_try, trial.error);
-                if let Mode::Stroking(direction) = self.mode {
-                    let sign = direction.sign();
-                    let end = (
-                        sign * trial.y1.stroke_rate(),
-                        -sign * trial.f1.stroke_rate(),
-                    );
+                if let Some(end) = self.stroking_approach(&trial.y1, &trial.f1) {
                     self.approach.rejected(h_try, trial.error, end);
                 }
                 if !trial.y1.iter().all(|v| v.is_finite()) && h < min_step {
@@ -451,8 +443,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             }
             self.steps += 1;
             h = control.accept(h_try, trial.error);
-            if let Mode::Stroking(direction) = self.mode {
-                let deceleration = -direction.sign() * phase.f0.stroke_rate();
+            if let Some((_, deceleration)) = self.stroking_approach(&y0, &phase.f0) {
                 self.approach.accepted(t0, deceleration);
             }
             let new_guards = self.guards(self.mode, self.on_ground, &trial.y1, &ev1);
@@ -546,6 +537,18 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             self.end_first_stroke();
         }
         Ok(())
+    }
+
+    /// A stroking strut's speed in its direction [m/s] and its deceleration [m/s²] at `y` with
+    /// derivative `f`: what [`approach::Approach`] reads. `None` in a locked mode. Inlined:
+    /// the loop asks at every trial.
+    #[inline(always)]
+    fn stroking_approach(&self, y: &Full, f: &Full) -> Option<(f64, f64)> {
+        let Mode::Stroking(direction) = self.mode else {
+            return None;
+        };
+        let sign = direction.sign();
+        Some((sign * y.stroke_rate(), -sign * f.stroke_rate()))
     }
 
     /// Start a phase at the current point: its right-hand side, the point observed for the
