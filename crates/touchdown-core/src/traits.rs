@@ -118,6 +118,15 @@ pub trait GasSpring {
         self.stiffness(stroke)
     }
 
+    /// [`GasSpring::force`] at `stroke` [m] where the caller has the force `base_force` =
+    /// [`GasSpring::force`]`(base_stroke)` [N] at a nearby stroke `base_stroke` [m] (an
+    /// integrator's stages about its step's start): a spring whose law has a cheap expansion
+    /// about a known point uses it. Equal to `force(stroke)` within a few ulp.
+    fn force_near(&self, stroke: f64, base_stroke: f64, base_force: f64) -> f64 {
+        let _ = (base_stroke, base_force);
+        self.force(stroke)
+    }
+
     /// [`GasSpring::energy`] at `stroke` [m] from the force there, as
     /// [`GasSpring::stiffness_at_force`]; equal to it within round-off of `force · stroke`.
     fn energy_at_force(&self, stroke: f64, force: f64) -> f64 {
@@ -328,6 +337,7 @@ forward!(GasSpring {
     fn energy(&self, stroke: f64) -> f64;
     fn stiffness_at_force(&self, stroke: f64, force: f64) -> f64;
     fn energy_at_force(&self, stroke: f64, force: f64) -> f64;
+    fn force_near(&self, stroke: f64, base_stroke: f64, base_force: f64) -> f64;
     fn stroke_limit(&self) -> f64;
     fn pneumatic_area(&self) -> Option<f64>;
     fn extended_volume(&self) -> Option<f64>;

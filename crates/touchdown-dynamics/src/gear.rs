@@ -490,7 +490,12 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
     /// [`Gear::evaluate`] with the applied yield stress `yield_stress` [Pa] given, as for a
     /// sampled controller whose output between samples is a function of time alone.
     pub fn evaluate_with(&self, mode: Mode, t: f64, y: &State, yield_stress: f64) -> Evaluation {
-        self.assemble(mode, t, y, yield_stress, self.tyre.force(y[2], y[3]), None)
+        let known = Known {
+            tyre: self.tyre.force(y[2], y[3]),
+            stop: None,
+            gas_base: None,
+        };
+        self.assemble(mode, t, y, yield_stress, known)
     }
 
     /// [`Gear::evaluate_with`] with the contact state given rather than read from the tyre's
@@ -519,12 +524,33 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
         y: &State,
         yield_stress: f64,
     ) -> Evaluation {
+        self.evaluate_near(mode, (on_ground, stop), t, y, yield_stress, None)
+    }
+
+    /// [`Gear::evaluate_in_contact`] (the contacts as `(on_ground, stop)`) where the caller has
+    /// the gas force at a nearby point, `gas_base` = `(stroke, force)` [m, N], as an
+    /// integrator has at its step's start: the gas force from there
+    /// ([`GasSpring::force_near`]), equal to the law's within a few ulp.
+    pub fn evaluate_near(
+        &self,
+        mode: Mode,
+        (on_ground, stop): (bool, Option<Stop>),
+        t: f64,
+        y: &State,
+        yield_stress: f64,
+        gas_base: Option<(f64, f64)>,
+    ) -> Evaluation {
         let tyre = if on_ground {
             self.tyre.contact_force(y[2], y[3])
         } else {
             0.0
         };
-        self.assemble(mode, t, y, yield_stress, tyre, stop)
+        let known = Known {
+            tyre,
+            stop,
+            gas_base,
+        };
+        self.assemble(mode, t, y, yield_stress, known)
     }
 
     fn assemble(
@@ -533,8 +559,11 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
         t: f64,
         y: &State,
         yield_stress: f64,
-        tyre: f64,
-        stop: Option<Stop>,
+        Known {
+            tyre,
+            stop,
+            gas_base,
+        }: Known,
     ) -> Evaluation {
         let a = &self.aircraft;
         let (m_u, m_l, g) = (a.upper_mass, a.lower_mass, a.gravity);
@@ -544,7 +573,10 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
         let tau = sanitize(yield_stress);
         let valve_breakaway = self.damper.breakaway_force(tau);
         let lift = self.lift.force(t);
-        let gas = self.gas.force(stroke);
+        let gas = match gas_base {
+            Some((base_stroke, base_force)) => self.gas.force_near(stroke, base_stroke, base_force),
+            None => self.gas.force(stroke),
+        };
         let friction_magnitude = self.friction.force(gas);
         let breakaway = valve_breakaway + friction_magnitude;
         let (stop_force, stop_spring) = self.stops.force(stop, stroke, rate, self.stroke_limit());
@@ -585,6 +617,14 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
             yield_stress: tau,
         }
     }
+}
+
+/// What [`Gear::assemble`] is given beside the state: the tyre force, the elastic stop in
+/// contact, and the gas force at a nearby point if the caller has one.
+struct Known {
+    tyre: f64,
+    stop: Option<Stop>,
+    gas_base: Option<(f64, f64)>,
 }
 
 /// A yield stress as the valve may take it: negative, NaN or infinite count as zero.

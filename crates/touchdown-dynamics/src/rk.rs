@@ -296,7 +296,7 @@ fn inverse_fifth_root(x: f64) -> f64 {
 /// `0.01^(-1/5)`: the root of the smallest error the prediction of the next step counts.
 const FLOOR_ROOT: f64 = 2.511_886_431_509_58;
 
-/// Step-size control across trials: [`step_factor`], with three refinements.
+/// Step-size control across trials: [`step_factor`], with four refinements.
 /// - After an accepted step, the next is also no larger than Gustafsson's prediction from the
 ///   last two accepted errors (Hairer & Wanner, *Solving ODEs II*, §IV.8, as in RADAU5). An
 ///   error that rises step after step (the wheel's velocity nearing zero shrinks its error
@@ -306,6 +306,12 @@ const FLOOR_ROOT: f64 = 2.511_886_431_509_58;
 ///   than the asymptotic one. Near a non-smooth point (the valve law's `sqrt` at `ṡ = 0`, a
 ///   breakaway) the error falls far slower than `h⁵` and the asymptotic rule would reject
 ///   again and again.
+/// - After [`Controller::restart_into_smooth_field`] the first step may grow by up to 100
+///   rather than 5: the driver restarts small on purpose (the new field may be far stiffer
+///   than the old), and a first step that passes with a tiny error would otherwise take
+///   several more to reach the field's scale. Not after a plain restart: where the field is
+///   not smooth at the start (a stroke leaving rest through the valve's `sqrt`) the error
+///   estimate of a small first step says little of a larger one.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Controller {
     /// The last rejected trial from the current point: its size and error norm.
@@ -314,7 +320,12 @@ pub struct Controller {
     accepted: Option<(f64, f64)>,
     /// The last step size proposed.
     proposed: Option<f64>,
+    /// No trial accepted since [`Controller::restart_into_smooth_field`].
+    restarted: bool,
 }
+
+/// The growth allowed after the first step into a smooth field, against 5 for the others.
+const RESTART_GROWTH_MAX: f64 = 100.0;
 
 impl Controller {
     /// The next trial size after rejecting a trial of size `h` with error norm `error`.
@@ -342,6 +353,11 @@ impl Controller {
             let predicted = 0.9 * (h / h_prev) * r * r / r_prev;
             factor = factor.min(predicted.clamp(0.2, 5.0));
         }
+        if std::mem::take(&mut self.restarted)
+            && let Some(r) = root
+        {
+            factor = factor.max((0.9 * r).min(RESTART_GROWTH_MAX));
+        }
         // The floor on the error (1e-2) keeps a step with a vanishing error from predicting a
         // collapse of the next.
         self.accepted = (!cut).then_some((h, root.map_or(FLOOR_ROOT, |r| r.min(FLOOR_ROOT))));
@@ -359,6 +375,15 @@ impl Controller {
     /// Forget the trials so far (after a switch, the integration restarts).
     pub fn restart(&mut self) {
         *self = Self::default();
+    }
+
+    /// [`Controller::restart`] into a field smooth from the restart on (no `sqrt` or kink at
+    /// the start): the first accepted step may grow by up to 100.
+    pub fn restart_into_smooth_field(&mut self) {
+        *self = Self {
+            restarted: true,
+            ..Self::default()
+        };
     }
 }
 
@@ -509,5 +534,38 @@ mod tests {
         assert_relative_eq!(control.accept(cut, 0.01), cut * step_factor(0.01));
         let full = cut * step_factor(0.01);
         assert_relative_eq!(control.accept(full, 0.5), full * step_factor(0.5));
+    }
+
+    #[test]
+    fn a_restarts_first_step_reaches_the_scale_its_error_shows() {
+        // A first step after a restart with error 1e-10 predicts 0.9 · 1e2 of its size; the
+        // growth is bounded by 100 there and by 5 from the next step on.
+        let mut control = Controller::default();
+        control.restart_into_smooth_field();
+        assert_relative_eq!(
+            control.accept(1e-6, 1e-10),
+            1e-6 * 90.0,
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            control.accept(9e-5, 1e-10),
+            9e-5 * 5.0,
+            max_relative = 1e-12
+        );
+        control.restart_into_smooth_field();
+        assert_relative_eq!(
+            control.accept(1e-6, 1e-20),
+            1e-6 * 100.0,
+            max_relative = 1e-12
+        );
+        // A first step accepted after a rejection still may not grow, nor may one after a
+        // plain restart or at the start of the integration.
+        control.restart_into_smooth_field();
+        let h = control.reject(1e-3, 4.0);
+        assert!(control.accept(h, 1e-10) <= h);
+        control.restart();
+        assert_relative_eq!(control.accept(1e-6, 1e-10), 5e-6, max_relative = 1e-12);
+        let mut fresh = Controller::default();
+        assert_relative_eq!(fresh.accept(1e-6, 1e-10), 5e-6, max_relative = 1e-12);
     }
 }

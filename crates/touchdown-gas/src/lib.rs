@@ -39,7 +39,14 @@ pub struct Polytropic {
     stroke: f64,
     /// `A_a / V0` [1/m]: the force law multiplies by it rather than divides by the volume.
     area_per_volume: f64,
+    /// The binomial series of `(1 + u)^(-n)`: its coefficients and the `|u|` within which
+    /// they reach full precision ([`GasSpring::force_near`]).
+    series: [f64; SERIES_TERMS],
+    series_reach: f64,
 }
+
+/// Terms of the binomial series kept: enough for strokes a step apart (`|u|` to about 0.04).
+const SERIES_TERMS: usize = 13;
 
 impl Polytropic {
     /// A spring of pneumatic `area` A_a [m²], extended `pressure` p0 [Pa] and `volume` V0 [m³],
@@ -65,6 +72,7 @@ impl Polytropic {
                 reason: "the volume the full stroke sweeps, pneumatic area × stroke",
             });
         }
+        let (series, series_reach) = binomial_series(index);
         Ok(Self {
             area,
             pressure,
@@ -72,6 +80,8 @@ impl Polytropic {
             index,
             stroke,
             area_per_volume: area / volume,
+            series,
+            series_reach,
         })
     }
 
@@ -126,6 +136,31 @@ impl Polytropic {
     }
 }
 
+/// The coefficients `c_k = binom(-n, k)` of `(1 + u)^(-n) = Σ c_k u^k` for `k <`
+/// [`SERIES_TERMS`], and a `|u|` up to which the tail left off stays below a quarter ulp of the
+/// sum.
+///
+/// For `k >= K` the ratio `|c_{k+1} / c_k| = (n + k) / (k + 1)` is at most
+/// `r = (n + K) / (K + 1)` (`n >= 1`), so the tail is at most `|c_K| U^K / (1 - r U)`, while the
+/// sum is at least `(1 + U)^(-n)`. Within `U <= 0.1` both bounds are taken at 0.1.
+fn binomial_series(index: f64) -> ([f64; SERIES_TERMS], f64) {
+    const CAP: f64 = 0.1;
+    let mut c = [1.0; SERIES_TERMS];
+    for k in 1..SERIES_TERMS {
+        c[k] = c[k - 1] * -(index + (k - 1) as f64) / k as f64;
+    }
+    let k = SERIES_TERMS as f64;
+    let first_left = (c[SERIES_TERMS - 1] * (index + k - 1.0) / k).abs();
+    let ratio = (index + k) / (k + 1.0);
+    let room = 1.0 - ratio * CAP;
+    if !(room > 0.5 && first_left.is_finite()) {
+        // An index so large that the series needs more terms: the law everywhere.
+        return (c, 0.0);
+    }
+    let allowed = 0.25 * f64::EPSILON * (1.0 + CAP).powf(-index) * room;
+    (c, (allowed / first_left).powf(1.0 / k).min(CAP))
+}
+
 impl GasSpring for Polytropic {
     fn force(&self, stroke: f64) -> f64 {
         let excess = stroke - self.stroke;
@@ -138,6 +173,21 @@ impl GasSpring for Polytropic {
 
     fn stiffness(&self, stroke: f64) -> f64 {
         self.stiffness_inside(stroke.min(self.stroke))
+    }
+
+    fn force_near(&self, stroke: f64, base_stroke: f64, base_force: f64) -> f64 {
+        // F(s) = F(s0) (1 + u)^(-n) with u = (V(s) - V(s0)) / V(s0), the relative change of
+        // the gas volume: a dozen multiply-adds where the law takes an `ln` and an `exp`.
+        let inside = |s: f64| (0.0..=self.stroke).contains(&s);
+        if inside(stroke) && inside(base_stroke) {
+            let u = -self.area_per_volume * (stroke - base_stroke)
+                / (1.0 - self.area_per_volume * base_stroke);
+            if u.abs() <= self.series_reach {
+                let sum = self.series.iter().rev().fold(0.0, |acc, &c| acc * u + c);
+                return base_force * sum;
+            }
+        }
+        self.force(stroke)
     }
 
     fn energy(&self, stroke: f64) -> f64 {
@@ -290,5 +340,45 @@ mod tests {
             let round_off = 1e-14 * (p0 * v0 / (n - 1.0).max(1e-3) + e.abs());
             prop_assert!((gas.energy_at_force(s, force) - e).abs() <= round_off);
         }
+
+        /// Over n in [1, 3], struts with V0 / (A_a S_tot) in (1.05, 5), a base stroke anywhere
+        /// in [0, S_tot] and a stroke up to 8 % of the gas volume there away (inside the
+        /// series' reach and beyond it), and strokes off either end: the force from the base
+        /// is the law's within 1e-14.
+        #[test]
+        fn the_force_near_a_base_is_the_laws(
+            n in 1.0..3.0_f64, base in 0.0..1.0_f64, change in -0.08..0.08_f64,
+            spare in 1.05..5.0_f64, area in 1e-3..0.05_f64, off in prop::bool::ANY,
+        ) {
+            let stroke = 0.3;
+            let gas = Polytropic::new(area, 6.6e5, spare * area * stroke, n, stroke).unwrap();
+            let s0 = base * stroke;
+            // u = -A_a (s - s0) / V(s0): the relative change of the gas volume.
+            let volume = spare * area * stroke - area * s0;
+            let s = if off { s0 + stroke * change * 20.0 } else { s0 - change * volume / area };
+            let near = gas.force_near(s, s0, gas.force(s0));
+            let law = gas.force(s);
+            prop_assert!((near - law).abs() <= 1e-14 * law, "{near} against {law}");
+        }
+    }
+
+    #[test]
+    fn the_series_reaches_a_step_of_stroke_and_stops_where_it_cannot() {
+        for (n, least) in [
+            (1.0, 0.05),
+            (1.1, 0.05),
+            (1.4, 0.05),
+            (2.0, 0.04),
+            (5.0, 0.025),
+        ] {
+            let (_, reach) = binomial_series(n);
+            assert!(reach >= least && reach <= 0.1, "n = {n}: reach {reach}");
+        }
+        // An index too large for the terms kept: the law alone, still right.
+        let (_, reach) = binomial_series(300.0);
+        assert!(reach <= 0.0, "reach {reach}");
+        let gas = Polytropic::new(0.0182, 662_324.17, 0.010, 300.0, 0.30).unwrap();
+        let near = gas.force_near(0.001, 0.0, gas.force(0.0));
+        assert_relative_eq!(near, gas.force(0.001), max_relative = 1e-15);
     }
 }

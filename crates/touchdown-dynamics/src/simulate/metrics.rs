@@ -30,7 +30,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         let at = |theta: f64| {
             let y = step.interpolate(theta);
             let t = step.t0 + theta * step.h;
-            let (f, ev) = self.rhs(mode, t, &Self::mech(&y));
+            let (f, ev) = self.rhs(mode, t, &Self::mech(&y), None);
             (t, y, f, ev)
         };
         let mut found: [Option<f64>; 4] = [None; 4];

@@ -335,20 +335,34 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
 
     /// The gear's evaluation in `mode` at `(t, y)`: forces and the mechanical derivative.
     fn evaluate(&self, mode: Mode, t: f64, y: &Full) -> Evaluation {
-        self.evaluate_motion(mode, t, &Self::mech(y))
+        self.evaluate_motion(mode, t, &Self::mech(y), None)
     }
 
-    /// [`Driver::evaluate`] from the motion alone, all the gear reads.
-    fn evaluate_motion(&self, mode: Mode, t: f64, x: &State) -> Evaluation {
+    /// [`Driver::evaluate`] from the motion alone, all the gear reads; with `gas_base`, the
+    /// gas force at a nearby stroke ([`Gear::evaluate_near`]).
+    fn evaluate_motion(
+        &self,
+        mode: Mode,
+        t: f64,
+        x: &State,
+        gas_base: Option<(f64, f64)>,
+    ) -> Evaluation {
         let tau = self.applied_yield_stress(t, x);
-        self.gear
-            .evaluate_in_contact(mode, self.on_ground, self.in_stop, t, x, tau)
+        let contact = (self.on_ground, self.in_stop);
+        self.gear.evaluate_near(mode, contact, t, x, tau, gas_base)
     }
 
-    /// The full right-hand side in `mode` at the motion `x`: the energy integrals' rates are
-    /// functions of the motion, so no stage forms them.
-    fn rhs(&self, mode: Mode, t: f64, x: &State) -> (Full, Evaluation) {
-        let ev = self.evaluate_motion(mode, t, x);
+    /// The full right-hand side in `mode` at the motion `x` (`gas_base` as for
+    /// [`Driver::evaluate_motion`]): the energy integrals' rates are functions of the motion,
+    /// so no stage forms them.
+    fn rhs(
+        &self,
+        mode: Mode,
+        t: f64,
+        x: &State,
+        gas_base: Option<(f64, f64)>,
+    ) -> (Full, Evaluation) {
+        let ev = self.evaluate_motion(mode, t, x, gas_base);
         let d = ev.derivative;
         let rate = x[V_U] - x[V_L];
         let valve_power = if mode.is_locked() {
@@ -425,7 +439,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             let trial = self.step(
                 t0,
                 &y0,
-                &phase.f0,
+                (&phase.f0, phase.ev.forces.gas),
                 h_try.max(min_step.min(limit - t0)),
                 &mut ev1,
             );
@@ -473,7 +487,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                         self.creeping = true;
                         self.transition(Guard::RateZero, &ev1)?;
                         phase = self.begin_phase(true);
-                        control.restart();
+                        self.restart(&mut control);
                         continue;
                     }
                     phase.f0 = trial.f1;
@@ -491,7 +505,13 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                     let t0 = self.t;
                     let (y0, f_start, ev_start) = (self.y, phase.f0, phase.ev);
                     let mut cut = if t_event > t0 {
-                        self.step(t0, &y0, &f_start, t_event - t0, &mut ev1)
+                        self.step(
+                            t0,
+                            &y0,
+                            (&f_start, ev_start.forces.gas),
+                            t_event - t0,
+                            &mut ev1,
+                        )
                     } else {
                         trial.clone()
                     };
@@ -527,7 +547,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                     phase = self.begin_phase(true);
                     // Restart prudently: the new field may be far stiffer than the old one.
                     h = h.min((t_event - t0).max(1e-6 * duration));
-                    control.restart();
+                    self.restart(&mut control);
                 }
             }
         }
@@ -537,6 +557,16 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             self.end_first_stroke();
         }
         Ok(())
+    }
+
+    /// Restart the step-size control after a switch: a locked mode's field is smooth from
+    /// the switch on, a stroking one leaves rest through the valve law's `sqrt`.
+    fn restart(&self, control: &mut rk::Controller) {
+        if self.mode.is_locked() {
+            control.restart_into_smooth_field();
+        } else {
+            control.restart();
+        }
     }
 
     /// A stroking strut's speed in its direction [m/s] and its deceleration [m/s²] at `y` with
@@ -555,7 +585,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// metrics (and recorded, after a transition, as the events' rows), the guards armed.
     fn begin_phase(&mut self, after_transition: bool) -> Phase {
         self.approach = approach::Approach::default();
-        let (f0, ev) = self.rhs(self.mode, self.t, &Self::mech(&self.y));
+        let (f0, ev) = self.rhs(self.mode, self.t, &Self::mech(&self.y), None);
         self.evaluations += 1;
         if after_transition {
             self.record(self.t, &self.y.clone(), &ev.clone(), Point::Event);
@@ -575,11 +605,22 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// One trial step in the current mode, with the evaluation at its end written to `end`
     /// (the last stage is evaluated there, so its forces come for free). The step is returned
     /// as the integrator builds it, not moved: it is the loop's largest value.
-    fn step(&mut self, t0: f64, y0: &Full, f0: &Full, h: f64, end: &mut Evaluation) -> rk::Step<8> {
+    /// `gas0` is the gas force at `y0` (the start's evaluation has it): the inner stages take
+    /// theirs from its expansion, the last from the law, so that no step's start inherits
+    /// another's rounding.
+    fn step(
+        &mut self,
+        t0: f64,
+        y0: &Full,
+        (f0, gas0): (&Full, f64),
+        h: f64,
+        end: &mut Evaluation,
+    ) -> rk::Step<8> {
         let mode = self.mode;
         self.evaluations += rk::EVALUATIONS;
+        let base = Some((y0.stroke(), gas0));
         let mut f = |t: f64, x: &State, at_end: bool| {
-            let (d, e) = self.rhs(mode, t, x);
+            let (d, e) = self.rhs(mode, t, x, if at_end { None } else { base });
             if at_end {
                 *end = e;
             }
