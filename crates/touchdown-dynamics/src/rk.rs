@@ -223,28 +223,26 @@ pub fn step_marking_end<const N: usize, const M: usize>(
     let head = |v: &SVector<f64, N>| -> SVector<f64, M> { v.fixed_rows::<M>(0).into_owned() };
     let k1 = f0;
     let (y0m, k1m) = (head(y0), head(k1));
+    // Each stage's point is summed with its newest stage last and its weight times `h` taken
+    // beforehand: the next evaluation waits on one multiply-add after that stage, not on the
+    // whole sum (every stage of a step waits on the one before).
     let k2 = f(t0 + C2 * h, &(y0m + k1m * (h * A21)), false);
     let k2m = head(&k2);
-    let k3 = f(t0 + C3 * h, &(y0m + (k1m * A31 + k2m * A32) * h), false);
+    let k3 = f(
+        t0 + C3 * h,
+        &(y0m + k1m * (h * A31) + k2m * (h * A32)),
+        false,
+    );
     let k3m = head(&k3);
-    let k4 = f(
-        t0 + C4 * h,
-        &(y0m + (k1m * A41 + k2m * A42 + k3m * A43) * h),
-        false,
-    );
+    let y4 = y0m + (k1m * A41 + k2m * A42) * h;
+    let k4 = f(t0 + C4 * h, &(y4 + k3m * (h * A43)), false);
     let k4m = head(&k4);
-    let k5 = f(
-        t0 + C5 * h,
-        &(y0m + (k1m * A51 + k2m * A52 + k3m * A53 + k4m * A54) * h),
-        false,
-    );
+    let y5 = y0m + (k1m * A51 + k2m * A52 + k3m * A53) * h;
+    let k5 = f(t0 + C5 * h, &(y5 + k4m * (h * A54)), false);
     let k5m = head(&k5);
-    let k6 = f(
-        t0 + h,
-        &(y0m + (k1m * A61 + k2m * A62 + k3m * A63 + k4m * A64 + k5m * A65) * h),
-        false,
-    );
-    let y1 = y0 + (k1 * A71 + k2 * A72 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
+    let y6 = y0m + (k1m * A61 + k2m * A62 + k3m * A63 + k4m * A64) * h;
+    let k6 = f(t0 + h, &(y6 + k5m * (h * A65)), false);
+    let y1 = y0 + (k1 * A71 + k2 * A72 + k3 * A73 + k4 * A74 + k5 * A75) * h + k6 * (h * A76);
     let k7 = f(t0 + h, &head(&y1), true);
     let err = (k1 * E1 + k2 * E2 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
     let error = tol.norm(&err, y0, &y1);

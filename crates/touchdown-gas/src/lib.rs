@@ -46,6 +46,7 @@ pub struct Polytropic {
 }
 
 /// Terms of the binomial series kept: enough for strokes a step apart (`|u|` to about 0.04).
+/// [`estrin`] is written for this many.
 const SERIES_TERMS: usize = 13;
 
 impl Polytropic {
@@ -161,6 +162,18 @@ fn binomial_series(index: f64) -> ([f64; SERIES_TERMS], f64) {
     (c, (allowed / first_left).powf(1.0 / k).min(CAP))
 }
 
+/// `Σ c_k u^k` by Estrin's scheme: pairs, then pairs of pairs in `u²`, `u⁴`, `u⁸`. The same
+/// multiply-adds as Horner's rule, in chains a third as long: each stage of a step waits on it.
+#[inline(always)]
+fn estrin(c: &[f64; SERIES_TERMS], u: f64) -> f64 {
+    let (u2, u4) = (u * u, u * u * u * u);
+    let u8 = u4 * u4;
+    let pair = |i: usize| c[i] + c[i + 1] * u;
+    let low = (pair(0) + pair(2) * u2) + (pair(4) + pair(6) * u2) * u4;
+    let high = (pair(8) + pair(10) * u2) + c[12] * u4;
+    low + high * u8
+}
+
 impl GasSpring for Polytropic {
     fn force(&self, stroke: f64) -> f64 {
         let excess = stroke - self.stroke;
@@ -183,8 +196,7 @@ impl GasSpring for Polytropic {
             let u = -self.area_per_volume * (stroke - base_stroke)
                 / (1.0 - self.area_per_volume * base_stroke);
             if u.abs() <= self.series_reach {
-                let sum = self.series.iter().rev().fold(0.0, |acc, &c| acc * u + c);
-                return base_force * sum;
+                return base_force * estrin(&self.series, u);
             }
         }
         self.force(stroke)

@@ -172,10 +172,13 @@ const SHEARED_START: [f64; 6] = [
     -0.0006102464576324693,
 ];
 
-/// The fit [`SHEARED_START`] at `β`.
+/// The fit [`SHEARED_START`] at `β`, by Estrin's scheme (pairs, then powers of `s²`): the
+/// valve's force waits on this chain at every stage, and Horner's rule makes it twice as long.
 fn sheared_start(beta: f64) -> f64 {
     let s = beta.sqrt();
-    s * SHEARED_START.iter().rev().fold(0.0, |p, &c| p * s + c)
+    let c = &SHEARED_START;
+    let s2 = s * s;
+    s * ((c[0] + c[1] * s) + (c[2] + c[3] * s) * s2 + (c[4] + c[5] * s) * (s2 * s2))
 }
 
 /// Root in `[0, 1/2)` of `k(u) = u² (3 - u) - β (1 - u)`, for `0 < β <= 1.25`.
