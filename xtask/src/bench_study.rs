@@ -210,16 +210,35 @@ pub fn section(root: &Path, exe: &Path, md: &mut String) -> Result<()> {
         one / two,
         memory as f64 / 1024.0,
     ));
-    tolerance_table(exe, &study, &dir, md)?;
-    kept_back(root, exe, &dir, md)?;
+    let loosest = tolerance_table(exe, &study, &dir, md)?;
+    let hold_elsewhere = kept_back(root, exe, &dir, md, loosest)?;
 
     let million = dir.join("study-1e6.toml");
     fs::write(&million, grid(1000))?;
     let (t, m) = sweep_once(exe, &million, &dir.join("million"), "2", &[])?;
     md.push_str(&format!(
-        "\nThe same grid at 1000 x 1000 (10^6 landings, `target/bench-sweep/study-1e6.toml`), default\ntolerances, 2 threads, one run: {t:.1} s ({t:.0} µs a landing), peak memory {:.1} MB.\n",
+        "\nThe same grid at 1000 x 1000 (10^6 landings, `target/bench-sweep/study-1e6.toml`), 2 threads,\none run each: at the default tolerances {t:.1} s ({t:.0} µs a landing), peak memory {:.1} MB.\n",
         m as f64 / 1024.0,
     ));
+    if let Some(rtol) = loosest {
+        let (t, m) = sweep_once(
+            exe,
+            &million,
+            &dir.join("million-loose"),
+            "2",
+            &tolerances(rtol, 1e-9),
+        )?;
+        let verdict = if t <= 60.0 { "within" } else { "beyond" };
+        let elsewhere = if hold_elsewhere {
+            "and the kept-back hypercubes hold there too"
+        } else {
+            "but the kept-back hypercubes do not all hold there (above), so it is a tolerance for this gear's grid, not a general one"
+        };
+        md.push_str(&format!(
+            "At rtol {rtol:.0e}, atol 1e-9, the loosest of the table that holds the grid to 0.1 % with at most\n1 % flagged ({elsewhere}): {t:.1} s, {verdict} the 60 s target, peak memory {:.1} MB.\n",
+            m as f64 / 1024.0,
+        ));
+    }
     Ok(())
 }
 
@@ -231,15 +250,33 @@ fn tolerances(rtol: f64, atol: f64) -> Vec<String> {
     ]
 }
 
+/// Whether a study's deviations meet the target: no landing beyond 0.1 % in a metric it does
+/// not flag, and at most 1 % of the landings flagged.
+fn holds(d: &Deviations) -> bool {
+    d.landings == 0 && d.flagged * 100 <= d.rows
+}
+
 /// The kept-back latin hypercubes of `benches/studies` (gears other than the default), each at
-/// its scenario's tolerance against itself at rtol 1e-11, atol 1e-13.
-fn kept_back(root: &Path, exe: &Path, dir: &Path, md: &mut String) -> Result<()> {
+/// its scenario's tolerance against itself at rtol 1e-11, atol 1e-13, and at `loose` (atol
+/// 1e-9) if given: whether every one holds there.
+fn kept_back(
+    root: &Path,
+    exe: &Path,
+    dir: &Path,
+    md: &mut String,
+    loose: Option<f64>,
+) -> Result<bool> {
     let mut studies: Vec<_> = fs::read_dir(root.join("benches/studies"))?
         .map(|entry| entry.map(|e| e.path()))
         .collect::<Result<_, _>>()?;
     studies.retain(|p| p.extension().is_some_and(|e| e == "toml"));
     studies.sort();
-    md.push_str("\nThe kept-back latin hypercubes of `benches/studies/` (other gears; each file says what it\nvaries), at their scenarios' tolerances (the default rtol 1e-6, atol 1e-9) against themselves\nat rtol 1e-11, atol 1e-13, 2 threads: the landings that flag a metric, those with a metric they\ndo not flag beyond 0.1 %, and the worst deviation of a metric not flagged.\n\n| study | landings | flagged | landings beyond 0.1 % | worst deviation not flagged |\n|---|---:|---:|---:|---|\n");
+    let loose_head = loose.map_or(String::new(), |r| {
+        format!(" | at rtol {r:.0e}: flagged | beyond 0.1 %")
+    });
+    let loose_rule = if loose.is_some() { "|---:|---:" } else { "" };
+    md.push_str(&format!("\nThe kept-back latin hypercubes of `benches/studies/` (other gears; each file says what it\nvaries), at their scenarios' tolerances (the default rtol 1e-6, atol 1e-9) against themselves\nat rtol 1e-11, atol 1e-13, 2 threads: the landings that flag a metric, those with a metric they\ndo not flag beyond 0.1 %, and the worst deviation of a metric not flagged; then the same two\ncounts at the grid's loosest tolerance that holds (atol 1e-9).\n\n| study | landings | flagged | landings beyond 0.1 % | worst deviation not flagged{loose_head} |\n|---|---:|---:|---:|---{loose_rule}|\n"));
+    let mut all_hold = true;
     for study in studies {
         let name = study
             .file_stem()
@@ -256,12 +293,22 @@ fn kept_back(root: &Path, exe: &Path, dir: &Path, md: &mut String) -> Result<()>
             .map_or("none".to_string(), |(metric, (_, w))| {
                 format!("{:.1e} ({metric})", w)
             });
+        let loose_cells = match loose {
+            Some(rtol) => {
+                let out = dir.join(format!("{name}-rtol-{rtol:e}"));
+                sweep_once(exe, &study, &out, "2", &tolerances(rtol, 1e-9))?;
+                let l = deviations(&out.join("results.csv"), &tight.join("results.csv"))?;
+                all_hold &= holds(&l);
+                format!(" | {} | {}", l.flagged, l.landings)
+            }
+            None => String::new(),
+        };
         md.push_str(&format!(
-            "| `{name}` | {} | {} | {} | {worst} |\n",
+            "| `{name}` | {} | {} | {} | {worst}{loose_cells} |\n",
             d.rows, d.flagged, d.landings
         ));
     }
-    Ok(())
+    Ok(all_hold)
 }
 
 /// The tolerances of the study table; the reference is rtol 1e-11, atol 1e-13.
@@ -269,15 +316,20 @@ const RTOLS: [f64; 4] = [1e-3, 1e-4, 1e-5, 1e-6];
 
 /// The 100 x 100 grid at each of [`RTOLS`] (atol 1e-9) on 2 threads, each landing against
 /// itself at rtol 1e-11: how many landings keep every metric within 0.1 %, and which do not.
-fn tolerance_table(exe: &Path, study: &Path, dir: &Path, md: &mut String) -> Result<()> {
+/// Returns the loosest rtol at which the grid [`holds`].
+fn tolerance_table(exe: &Path, study: &Path, dir: &Path, md: &mut String) -> Result<Option<f64>> {
     let sets = tolerances;
     let reference = dir.join("rtol-1e-11");
     sweep_once(exe, study, &reference, "2", &sets(1e-11, 1e-13))?;
     md.push_str("\nThe same grid at looser tolerances (`--set simulation.rtol=<rtol> --set simulation.atol=1e-9`,\n2 threads, one run each), every landing against itself at rtol 1e-11, atol 1e-13: the landings\nthat flag a metric `branch_sensitive` (docs/model.md), the landings with any metric of\n`results.csv` they do not flag (all but `energy_residual_max`) beyond 0.1 %, and per metric the\nlandings beyond it and the worst relative deviation. The target: none beyond, at most 1 % flagged.\n\n| rtol | 10 000 landings | 10^6 at this rate | flagged | landings beyond 0.1 % | metrics beyond 0.1 %: landings (worst) |\n|---:|---:|---:|---:|---:|---|\n");
+    let mut loosest = None;
     for rtol in RTOLS {
         let out = dir.join(format!("rtol-{rtol:e}"));
         let (t, _) = sweep_once(exe, study, &out, "2", &sets(rtol, 1e-9))?;
         let d = deviations(&out.join("results.csv"), &reference.join("results.csv"))?;
+        if loosest.is_none() && holds(&d) {
+            loosest = Some(rtol);
+        }
         let named: Vec<String> = d
             .beyond
             .iter()
@@ -296,5 +348,5 @@ fn tolerance_table(exe: &Path, study: &Path, dir: &Path, md: &mut String) -> Res
             d.landings
         ));
     }
-    Ok(())
+    Ok(loosest)
 }
