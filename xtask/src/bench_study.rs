@@ -230,12 +230,12 @@ pub fn section(root: &Path, exe: &Path, md: &mut String) -> Result<()> {
         )?;
         let verdict = if t <= 60.0 { "within" } else { "beyond" };
         let elsewhere = if hold_elsewhere {
-            "and the kept-back hypercubes hold there too"
+            "The kept-back hypercubes hold at that tolerance too."
         } else {
-            "but the kept-back hypercubes do not all hold there (above), so it is a tolerance for this gear's grid, not a general one"
+            "The kept-back hypercubes do not all hold at that tolerance (above): it is a tolerance for\nthis gear's grid, not a general one."
         };
         md.push_str(&format!(
-            "At rtol {rtol:.0e}, atol 1e-9, the loosest of the table that holds the grid to 0.1 % with at most\n1 % flagged ({elsewhere}): {t:.1} s, {verdict} the 60 s target, peak memory {:.1} MB.\n",
+            "At rtol {rtol:.0e}, atol 1e-9, the loosest tolerance of the table that holds the grid to 0.1 % with at\nmost 1 % flagged: {t:.1} s, {verdict} the 60 s target, peak memory {:.1} MB. {elsewhere}\n",
             m as f64 / 1024.0,
         ));
     }
