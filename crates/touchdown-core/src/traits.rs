@@ -121,7 +121,7 @@ pub trait GasSpring {
     /// [`GasSpring::force`] at `stroke` [m] where the caller has the force `base_force` =
     /// [`GasSpring::force`]`(base_stroke)` [N] at a nearby stroke `base_stroke` [m] (an
     /// integrator's stages about its step's start): a spring whose law has a cheap expansion
-    /// about a known point uses it. Equal to `force(stroke)` within a few ulp.
+    /// about a known point uses it. Equal to `force(stroke)` within a relative 1e-14.
     fn force_near(&self, stroke: f64, base_stroke: f64, base_force: f64) -> f64 {
         let _ = (base_stroke, base_force);
         self.force(stroke)

@@ -530,7 +530,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
     /// [`Gear::evaluate_in_contact`] (the contacts as `(on_ground, stop)`) where the caller has
     /// the gas force at a nearby point, `gas_base` = `(stroke, force)` [m, N], as an
     /// integrator has at its step's start: the gas force from there
-    /// ([`GasSpring::force_near`]), equal to the law's within a few ulp.
+    /// ([`GasSpring::force_near`]), equal to the law's within a relative 1e-14.
     pub fn evaluate_near(
         &self,
         mode: Mode,
