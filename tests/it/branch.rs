@@ -17,6 +17,29 @@ fn landing(tau: f64, rtol: f64) -> Metrics {
     touchdown::simulate_metrics(s).unwrap().metrics
 }
 
+/// The gear of the scenario `text` at sprung mass, sink speed and tyre stiffness `point` (as
+/// a study's axes give them), at tolerances `rtol`, `atol`.
+fn fixture_landing(text: &str, point: [&str; 3], rtol: &str, atol: &str) -> Metrics {
+    let keys = [
+        "aircraft.upper_mass",
+        "aircraft.sink_speed",
+        "tyre.stiffness",
+    ];
+    let overrides: Vec<touchdown::scenario::Override> = keys
+        .iter()
+        .zip(point)
+        .map(|(k, v)| format!("{k}={v}"))
+        .chain([
+            format!("simulation.rtol={rtol}"),
+            format!("simulation.atol={atol}"),
+        ])
+        .map(|o| o.parse().unwrap())
+        .collect();
+    touchdown::simulate_metrics(Scenario::from_toml_with(text, &overrides).unwrap())
+        .unwrap()
+        .metrics
+}
+
 /// Stuck after its first stroke, the strut's load rises to its band's edge and, at the tight
 /// tolerance, over it for a moment inside a step whose ends both lie inside the band: the
 /// strut slips on and its first stroke ends later. The default tolerance finds that slip too.
@@ -117,20 +140,13 @@ fn a_landing_on_the_stick_boundary_is_branch_sensitive() {
 #[test]
 fn a_step_ending_just_short_of_a_located_rest_is_not_a_graze() {
     let run = |rtol: &str, atol: &str| {
-        let overrides: Vec<touchdown::scenario::Override> = [
-            "aircraft.upper_mass=12486.0",
-            "aircraft.sink_speed=2.3268666666666666",
-            "tyre.stiffness=358746.7054243049",
-            &format!("simulation.rtol={rtol}"),
-            &format!("simulation.atol={atol}"),
-        ]
-        .iter()
-        .map(|o| o.parse().unwrap())
-        .collect();
         let text = include_str!("fixtures/ten-tonne-gear.toml");
-        touchdown::simulate_metrics(Scenario::from_toml_with(text, &overrides).unwrap())
-            .unwrap()
-            .metrics
+        fixture_landing(
+            text,
+            ["12486.0", "2.3268666666666666", "358746.7054243049"],
+            rtol,
+            atol,
+        )
     };
     let (default, tight) = (run("1e-6", "1e-9"), run("1e-11", "1e-13"));
     assert!(
@@ -143,4 +159,35 @@ fn a_step_ending_just_short_of_a_located_rest_is_not_a_graze() {
         tight.upper_velocity_min,
         max_relative = 1e-3
     );
+}
+
+/// The three-tonne gear's force-target law holds the field once the stroke reaches its margin
+/// and releases it when the sprung mass rises short of it. Stuck with the mass bouncing on the
+/// tyre, the strut parks 6e-7 m short of the margin at rtol 1e-5 and 2e-7 m past it at rtol
+/// 1e-11: the next sample slips it on at the one and holds it at the other, and the first
+/// stroke's peak force differs by 0.6 %. The sample's decision is flagged.
+#[test]
+fn a_law_switching_within_the_strokes_resolution_is_branch_sensitive() {
+    let run = |rtol: &str, atol: &str| {
+        let text = include_str!("fixtures/three-tonne-gear.toml");
+        fixture_landing(
+            text,
+            ["3421.04", "3.432733333333333", "1171623.0882349145"],
+            rtol,
+            atol,
+        )
+    };
+    let (loose, tight) = (run("1e-5", "1e-9"), run("1e-11", "1e-13"));
+    let off = (loose.strut_force_max - tight.strut_force_max).abs() / tight.strut_force_max;
+    assert!(
+        off > 1e-3,
+        "the branches agree ({off:e}): the case no longer tests the rule"
+    );
+    for name in ["strut_force_max", "efficiency", "first_stroke_end"] {
+        assert!(
+            loose.branch_sensitive.contains(name),
+            "{name} not flagged: {:?}",
+            loose.branch_sensitive.names()
+        );
+    }
 }

@@ -112,6 +112,11 @@ impl<L: Control, F: FieldResponse> Control for Actuated<L, F> {
         }
     }
 
+    fn decided_within(&self, m: &Measurement, resolution: &Measurement) -> bool {
+        // A failed coil commands nothing, whatever the law would.
+        !self.actuator.failed(m.time) && self.law.decided_within(m, resolution)
+    }
+
     fn sample_period(&self) -> Option<f64> {
         self.actuator.period
     }

@@ -5,6 +5,8 @@ use touchdown_core::{
     Control, Damper, GasSpring, Measurement, ParamError, check_non_negative, check_positive,
 };
 
+use crate::surfaces::{Quantity, jumps_near};
+
 /// The field off: zero yield stress throughout.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Off;
@@ -139,6 +141,17 @@ impl<D: Damper> Control for Hook<D> {
             }
         }
     }
+
+    fn decided_within(&self, m: &Measurement, resolution: &Measurement) -> bool {
+        // The signs of v_u ṡ and v_l ṡ switch each part on and off.
+        let surfaces = [
+            (Quantity::StrokeRate, 0.0),
+            (Quantity::UpperVelocity, 0.0),
+            (Quantity::LowerVelocity, 0.0),
+        ];
+        let command = |p: &Measurement| self.yield_stress(p);
+        jumps_near(command, m, resolution, &surfaces, self.max_yield_stress)
+    }
 }
 
 /// Force targeting: the constant strut force that stops the sink within the remaining stroke.
@@ -239,6 +252,18 @@ impl<D: Damper, G: GasSpring> Control for ForceTarget<D, G> {
             hydraulic,
             self.max_yield_stress,
         )
+    }
+
+    fn decided_within(&self, m: &Measurement, resolution: &Measurement) -> bool {
+        // Extending or not, out of stroke or not, the sprung mass stopped or not.
+        let end = self.gas.stroke_limit() - self.margin;
+        let surfaces = [
+            (Quantity::StrokeRate, 0.0),
+            (Quantity::Stroke, end),
+            (Quantity::UpperVelocity, 0.0),
+        ];
+        let command = |p: &Measurement| self.yield_stress(p);
+        jumps_near(command, m, resolution, &surfaces, self.max_yield_stress)
     }
 }
 
@@ -398,6 +423,49 @@ mod tests {
         assert_eq!(strong.yield_stress(&meas).to_bits(), 1.0e5_f64.to_bits());
         let weak = Hook::skyhook(Plastic, 10.0, 1.0e5, Switching::Continuous).unwrap();
         assert_eq!(weak.yield_stress(&meas).to_bits(), 0.0_f64.to_bits());
+    }
+
+    /// The resolution of a study at rtol 1e-5: the stroke to 3e-5 m, the speeds to 1e-4 m/s.
+    fn resolution() -> Measurement {
+        Measurement {
+            stroke: 3e-5,
+            upper_velocity: 1e-4,
+            lower_velocity: 1e-4,
+            ..Measurement::default()
+        }
+    }
+
+    #[test]
+    fn force_target_parked_at_its_margin_with_the_mass_rising_is_undecided() {
+        // Out of stroke at 0.28 m it holds the field; just short of it, with the sprung mass
+        // already rising, it releases it: a stroke within the resolution decides which.
+        let law = ForceTarget::new(Plastic, Spring, 1000.0, 10.0, 0.0, 0.02, 1.0e6).unwrap();
+        let parked = |stroke: f64, v_u: f64| Measurement {
+            stroke,
+            ..m(v_u, v_u, 0.0)
+        };
+        assert!(law.decided_within(&parked(0.28 - 5e-7, -0.01), &resolution()));
+        assert!(law.decided_within(&parked(0.28 + 5e-7, -0.01), &resolution()));
+        // Far from the margin, or sinking (it holds the field on either side): decided.
+        assert!(!law.decided_within(&parked(0.27, -0.01), &resolution()));
+        assert!(!law.decided_within(&parked(0.28 - 5e-7, 0.5), &resolution()));
+        // An exact stroke decides it whatever it is.
+        let exact = Measurement {
+            stroke: 0.0,
+            ..resolution()
+        };
+        assert!(!law.decided_within(&parked(0.28 - 5e-7, -0.01), &exact));
+    }
+
+    #[test]
+    fn on_off_skyhook_is_undecided_only_where_the_sprung_velocity_is_unresolved() {
+        let law = Hook::skyhook(Plastic, 1e4, 5e4, Switching::OnOff).unwrap();
+        assert!(law.decided_within(&m(5e-5, 1.0, 1.0), &resolution()));
+        assert!(!law.decided_within(&m(0.5, 1.0, 1.0), &resolution()));
+        // The groundhook ignores the sprung mass: its sign decides nothing there.
+        let ground = Hook::groundhook(Plastic, 1e4, 5e4, Switching::OnOff).unwrap();
+        assert!(!ground.decided_within(&m(5e-5, 1.0, 1.0), &resolution()));
+        assert!(ground.decided_within(&m(1.0, -5e-5, 1.0), &resolution()));
     }
 
     #[test]

@@ -45,6 +45,7 @@
 
 mod actuator;
 pub mod laws;
+pub mod surfaces;
 
 pub use actuator::{Actuated, Actuator};
 pub use laws::{Constant, ForceTarget, Hook, Off, Switching, yield_stress_for};

@@ -293,6 +293,16 @@ pub trait Control {
     fn breakpoints(&self) -> &[f64] {
         &[]
     }
+
+    /// Whether the command at `measurement` hangs on a comparison the measurement does not
+    /// decide: a switching surface of the law (a sign, a threshold) within `resolution` of it
+    /// (per quantity, what the integration resolves of each; 0 for one that is exact, such as
+    /// the rate of a locked strut), across which the command jumps. An integrator flags what
+    /// such a sample decides as branch-sensitive. The default: a law without such surfaces.
+    fn decided_within(&self, measurement: &Measurement, resolution: &Measurement) -> bool {
+        let _ = (measurement, resolution);
+        false
+    }
 }
 
 /// An MR fluid's yield stress against magnetic field strength.
@@ -361,6 +371,7 @@ forward!(Control {
     fn sample_period(&self) -> Option<f64>;
     fn applied(&self, hold: &Hold, time: f64) -> f64;
     fn breakpoints(&self) -> &[f64];
+    fn decided_within(&self, measurement: &Measurement, resolution: &Measurement) -> bool;
 });
 forward!(Friction {
     fn force(&self, gas_force: f64) -> f64;

@@ -126,6 +126,9 @@ pub(super) enum Decision {
     Top,
     /// The tyre leaving the ground or touching it again, or not.
     Contact,
+    /// A sampled control law's command, taken within the resolution of a switching surface
+    /// across which it jumps.
+    Law,
 }
 
 impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>

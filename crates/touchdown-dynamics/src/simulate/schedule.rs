@@ -1,9 +1,10 @@
 //! The schedule: breakpoints of the lift and control, and the sample instants of a digital
 //! controller, where the integration stops and the held command changes.
 
-use touchdown_core::{Control, Damper, Friction, GasSpring, Hold, Lift, Tyre};
+use touchdown_core::{Control, Damper, Friction, GasSpring, Hold, Lift, Measurement, Tyre};
 
 use super::Driver;
+use super::branch::{BRANCH_FACTOR, Decision};
 use crate::gear::State;
 use crate::settings::SolveError;
 
@@ -19,6 +20,23 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         match &self.hold {
             Some(hold) => self.gear.control().applied(hold, t),
             None => self.gear.yield_stress(t, x),
+        }
+    }
+
+    /// What the integration resolves of each measured quantity, as the branch rules count it
+    /// (docs/model.md, "Branch-sensitive metrics"): the stroke to `K (atol + rtol S_tot)`, the
+    /// velocities to the speed resolution. The stroke rate's sign is the mode's, decided by the
+    /// stick rules (a locked strut's rate is exactly 0, a stroking one's never crosses 0
+    /// unlocated), so a law's switch on it is decided there, not here.
+    fn measurement_resolution(&self) -> Measurement {
+        let speed = self.speed_resolution(&self.y);
+        let stroke = self.gear.stroke_limit();
+        Measurement {
+            time: 0.0,
+            stroke: BRANCH_FACTOR * (self.settings.atol + self.settings.rtol * stroke),
+            stroke_rate: 0.0,
+            upper_velocity: speed,
+            lower_velocity: speed,
         }
     }
 
@@ -49,9 +67,13 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 let control = self.gear.control();
                 let m = self.gear.measurement(self.t, &Self::mech(&self.y));
                 let initial = control.applied(&old, self.t);
+                let command = control.yield_stress(&m);
+                if control.decided_within(&m, &self.measurement_resolution()) {
+                    self.note_branch(self.t, Decision::Law);
+                }
                 self.hold = Some(Hold {
                     time: self.t,
-                    command: control.yield_stress(&m),
+                    command,
                     initial,
                 });
                 self.next_sample += 1;
