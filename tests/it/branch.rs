@@ -135,8 +135,11 @@ fn a_landing_on_the_stick_boundary_is_branch_sensitive() {
 /// rest again and again after its first stroke. In this landing a step cut at a sample
 /// instant ends just short of such a rest, its rate within the resolution of zero, and the next
 /// step locates the zero with the load well inside the stick band. Every tolerance finds that
-/// zero, so it is not a graze; no metric hangs on it (until the deferred graze rule, the
-/// landing listed `upper_velocity_min`), and the tight tolerance agrees.
+/// zero, so it is not a graze (before the deferred graze rule the landing listed
+/// `upper_velocity_min` for it). The sample itself sees a strut extending at a rate within the
+/// resolution of zero, which another tolerance may see at rest with another command: the
+/// sample rule flags what follows it, `upper_velocity_min` alone, and the tight tolerance
+/// agrees.
 #[test]
 fn a_step_ending_just_short_of_a_located_rest_is_not_a_graze() {
     let run = |rtol: &str, atol: &str| {
@@ -149,11 +152,7 @@ fn a_step_ending_just_short_of_a_located_rest_is_not_a_graze() {
         )
     };
     let (default, tight) = (run("1e-6", "1e-9"), run("1e-11", "1e-13"));
-    assert!(
-        default.branch_sensitive.is_empty(),
-        "{:?}",
-        default.branch_sensitive.names()
-    );
+    assert_eq!(default.branch_sensitive.names(), ["upper_velocity_min"]);
     approx::assert_relative_eq!(
         default.upper_velocity_min,
         tight.upper_velocity_min,
@@ -190,4 +189,60 @@ fn a_law_switching_within_the_strokes_resolution_is_branch_sensitive() {
             loose.branch_sensitive.names()
         );
     }
+}
+
+/// The ten-tonne gear's force-target law holds a rebounding strut in stick/slip cycles of one
+/// sample each. At 8570 kg, 3.45 m/s and a tyre of 6.7e5 N/m one stick falls on a sample
+/// instant at rtol 1e-5 and 3.5e-8 s after it at rtol 1e-11: the sample sees a stuck strut at
+/// the one and an extending one at the other, the cycles part, and the rebound's speed differs
+/// by 0.18 %. A sample within the rest's time resolution is flagged.
+#[test]
+fn a_sample_within_the_resolution_of_a_rest_is_branch_sensitive() {
+    let run = |rtol: &str, atol: &str| {
+        let text = include_str!("fixtures/ten-tonne-gear.toml");
+        fixture_landing(text, ["8570.0", "3.4518", "672132.0240377503"], rtol, atol)
+    };
+    let (loose, tight) = (run("1e-5", "1e-9"), run("1e-11", "1e-13"));
+    let off = (loose.upper_velocity_min / tight.upper_velocity_min - 1.0).abs();
+    assert!(
+        off > 1e-3,
+        "the branches agree ({off:e}): the case no longer tests the rule"
+    );
+    assert!(
+        loose.branch_sensitive.contains("upper_velocity_min"),
+        "{:?}",
+        loose.branch_sensitive.names()
+    );
+}
+
+/// Stuck after its first stroke, the default gear's strut (1481 kg, 2.28 m/s, 742.5 Pa, 0.73
+/// MPa, a tyre of 1.29e6 N/m) holds a load that swings across its band's edge and back within
+/// one 5.5 ms step at rtol 1e-5. The cubic through the load guard's ends and rates dips to
+/// 2.4 N where the guard goes to -4.2 N: below both ends, above a quarter of them, the rule
+/// that missed the slip and ended the first stroke 2.6 ms early. The slip is located.
+#[test]
+fn a_slip_the_ends_cubic_underestimates_is_located() {
+    let run = |rtol: &str, atol: &str| {
+        let overrides: Vec<touchdown::scenario::Override> = [
+            "aircraft.upper_mass=1480.85",
+            "aircraft.sink_speed=2.2785",
+            "control.yield_stress=742.5",
+            "gas.pressure=730266.6666666667",
+            "tyre.stiffness=1293523.3006130776",
+            &format!("simulation.rtol={rtol}"),
+            &format!("simulation.atol={atol}"),
+        ]
+        .iter()
+        .map(|o| o.parse().unwrap())
+        .collect();
+        let s =
+            Scenario::from_toml_with(touchdown::scenario::DEFAULT_SCENARIO, &overrides).unwrap();
+        touchdown::simulate_metrics(s).unwrap().metrics
+    };
+    let (loose, tight) = (run("1e-5", "1e-9"), run("1e-11", "1e-13"));
+    let (got, want) = (
+        loose.first_stroke_end.unwrap(),
+        tight.first_stroke_end.unwrap(),
+    );
+    approx::assert_relative_eq!(got, want, max_relative = 1e-3);
 }

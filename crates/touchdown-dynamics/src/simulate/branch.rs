@@ -58,9 +58,17 @@ impl ForceWatch {
     }
 }
 
+/// The fraction of the step ends' smaller value below which the cubic of [`hermite_dip`]
+/// must fall inside the step for the guard to be evaluated there: any interior minimum below
+/// both ends. The cubic is only the ends' model of a guard that may swing within a step the
+/// motion's error allows (a stuck strut's load on a wheel in its hop), and its minimum can lie
+/// well above the guard's: at rtol 1e-5 one fell to 2.4 N where the load's guard went to
+/// -4.2 N, and a quarter of the ends' value (the earlier rule) missed that slip.
+pub(super) const DIP_FRACTION: f64 = 1.0;
+
 /// Where the cubic through a force guard's values `g0`, `g1` and rates `d0`, `d1` [N/s] at the
-/// ends of a step of size `h` has a minimum inside the step that falls below a quarter of the
-/// ends' smaller value: a dip of the guard the ends do not show, with the fraction `θ` of the
+/// ends of a step of size `h` has a minimum inside the step that falls below
+/// [`DIP_FRACTION`] of the ends' smaller value: a dip of the guard the ends do not show, with the fraction `θ` of the
 /// step where the cubic is least. A locked strut bouncing on its tyre swings its load within a
 /// step the motion's error allows, and the parabola through three step ends cannot see a
 /// swing narrower than a step.
@@ -90,7 +98,7 @@ pub(super) fn hermite_dip(g0: f64, d0: f64, g1: f64, d1: f64, h: f64) -> Option<
         .into_iter()
         .flatten()
         .min_by(|x, y| p(*x).total_cmp(&p(*y)))?;
-    (p(theta) < 0.25 * g0.min(g1)).then_some(theta)
+    (p(theta) < DIP_FRACTION * g0.min(g1)).then_some(theta)
 }
 
 /// The rate [N/s] of a locked phase's force guard `kind`, from the locking force's rate
@@ -334,7 +342,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
 
 #[cfg(test)]
 mod tests {
-    use super::hermite_dip;
+    use super::{DIP_FRACTION, hermite_dip};
     use proptest::prelude::*;
 
     #[test]
@@ -342,8 +350,13 @@ mod tests {
         // Falling fast at the start, rising fast at the end: the cubic dips below zero.
         let theta = hermite_dip(100.0, -50_000.0, 100.0, 50_000.0, 0.018).unwrap();
         assert!((theta - 0.5).abs() < 1e-12, "{theta}");
-        // The same ends with gentle rates: no dip.
-        assert_eq!(hermite_dip(100.0, -500.0, 100.0, 500.0, 0.018), None);
+        // The same ends with gentle rates: a shallow dip, still below both ends.
+        assert!(hermite_dip(100.0, -500.0, 100.0, 500.0, 0.018).is_some());
+        // Rising from the start and falling into the end: a hump, no dip.
+        assert_eq!(hermite_dip(100.0, 500.0, 100.0, -500.0, 0.018), None);
+        // Falling at both ends, with an interior minimum below both but above a quarter of them:
+        // the cubic of the stuck load that missed a slip at rtol 1e-5 (2.4 against 7.9, 7.8).
+        assert!(hermite_dip(7.87, -19_721.0, 7.77, -68_178.0, 5.5475e-3).is_some());
         // Monotone across the step: no interior minimum.
         assert_eq!(hermite_dip(100.0, 1_000.0, 118.0, 1_000.0, 0.018), None);
         // NaN rates predict nothing.
@@ -372,10 +385,10 @@ mod tests {
             let scale = g0.abs() + g1.abs() + m0.abs() + m1.abs();
             match hermite_dip(g0, d0, g1, d1, h) {
                 Some(theta) => {
-                    prop_assert!(p(theta) < 0.25 * g0.min(g1));
+                    prop_assert!(p(theta) < DIP_FRACTION * g0.min(g1));
                     prop_assert!(p(theta) <= p_min + 1e-9 * scale);
                 }
-                None => prop_assert!(!interior || p_min >= 0.25 * g0.min(g1) - 1e-9 * scale,
+                None => prop_assert!(!interior || p_min >= DIP_FRACTION * g0.min(g1) - 1e-9 * scale,
                     "missed a dip to {} at {}", p_min, theta_min),
             }
         }

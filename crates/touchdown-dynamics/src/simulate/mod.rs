@@ -194,6 +194,10 @@ struct Driver<'a, G, D, T, L, C, F> {
     /// How far beyond its stick band [N] the load of a strut stuck at its rate's resolution
     /// may lie: the valve force the unresolved rate leaves undetermined.
     stick_margin: f64,
+    /// The last located zero of the stroke rate after a resolved stroke: its time [s] and how
+    /// far it may move at the speed resolution (that over |s̈| there) [s]. A sample inside
+    /// that window sees a mode another tolerance may not have reached yet.
+    rate_zero: Option<(f64, f64)>,
     /// The largest |ṡ| at a step end of the stroking phase under way [m/s].
     phase_rate_max: f64,
     /// Accepted steps of the stroking phase under way.
@@ -298,6 +302,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             friction_phase: None,
             in_stop: None,
             stick_margin: 0.0,
+            rate_zero: None,
             phase_rate_max: 0.0,
             phase_steps: 0,
             creeping: false,

@@ -3,9 +3,9 @@
 
 use touchdown_core::{Control, Damper, Friction, GasSpring, Hold, Lift, Measurement, Tyre};
 
-use super::Driver;
 use super::branch::{BRANCH_FACTOR, Decision};
-use crate::gear::State;
+use super::{Driver, Strut};
+use crate::gear::{Mode, State};
 use crate::settings::SolveError;
 
 impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
@@ -25,16 +25,25 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
 
     /// What the integration resolves of each measured quantity, as the branch rules count it
     /// (docs/model.md, "Branch-sensitive metrics"): the stroke to `K (atol + rtol S_tot)`, the
-    /// velocities to the speed resolution. The stroke rate's sign is the mode's, decided by the
-    /// stick rules (a locked strut's rate is exactly 0, a stroking one's never crosses 0
-    /// unlocated), so a law's switch on it is decided there, not here.
+    /// velocities to the speed resolution. The stroke rate's sign is the mode's (a locked
+    /// strut's rate is exactly 0, a stroking one's never crosses 0 unlocated), and the stick
+    /// rules decide it, except where the sample and the rate's zero fall within the zero's
+    /// resolution of each other: a stroke falling to within the speed resolution of zero, or
+    /// a rest reached less than its time resolution ago. There another tolerance may take the
+    /// sample in the other mode, and the rate counts at the speed resolution.
     fn measurement_resolution(&self) -> Measurement {
         let speed = self.speed_resolution(&self.y);
         let stroke = self.gear.stroke_limit();
+        let undecided_rate = match self.mode {
+            Mode::Stroking(_) => self.y.stroke_rate().abs() <= speed && self.phase_rate_max > speed,
+            _ => self
+                .rate_zero
+                .is_some_and(|(t, window)| window.is_nan() || self.t - t <= window),
+        };
         Measurement {
             time: 0.0,
             stroke: BRANCH_FACTOR * (self.settings.atol + self.settings.rtol * stroke),
-            stroke_rate: 0.0,
+            stroke_rate: if undecided_rate { speed } else { 0.0 },
             upper_velocity: speed,
             lower_velocity: speed,
         }

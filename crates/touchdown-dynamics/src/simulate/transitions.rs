@@ -49,6 +49,10 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             }
             Guard::RateZero => {
                 let was = self.mode;
+                let resolution = self.speed_resolution(&self.y);
+                let acceleration = (ev.derivative[1] - ev.derivative[3]).abs();
+                self.rate_zero =
+                    (self.phase_rate_max > resolution).then(|| (self.t, resolution / acceleration));
                 // A strut that crept to rest sticks within the band widened by the load its
                 // unresolved rate leaves undetermined; at a located zero the band is the band.
                 let creeping = std::mem::take(&mut self.creeping);
