@@ -239,6 +239,52 @@ pub fn section(root: &Path, exe: &Path, md: &mut String) -> Result<()> {
             m as f64 / 1024.0,
         ));
     }
+    pgo_figures(root, exe, &dir, (&study, &million), md)
+}
+
+/// The profile-guided command of `cargo xtask pgo` against the standard one: the 100 x 100
+/// grid on one thread, three runs each in alternation (medians, the ratio, whether the results
+/// are the same to the bit), and the 10^6-landing grid on two threads.
+fn pgo_figures(
+    root: &Path,
+    exe: &Path,
+    dir: &Path,
+    (grid, million): (&Path, &Path),
+    md: &mut String,
+) -> Result<()> {
+    md.push_str(
+        "
+### The command built for speed
+
+",
+    );
+    if let Err(e) = crate::pgo::profdata_tool() {
+        md.push_str(&format!(
+            "`cargo xtask pgo` cannot run here ({e}): not measured.
+"
+        ));
+        return Ok(());
+    }
+    let fast = crate::pgo::build(root, false)?;
+    let (mut standard, mut guided) = (Vec::new(), Vec::new());
+    for _ in 0..3 {
+        standard.push(sweep_once(exe, grid, &dir.join("one"), "1", &[])?.0);
+        guided.push(sweep_once(&fast, grid, &dir.join("one-pgo"), "1", &[])?.0);
+    }
+    let (standard, guided) = (median(&mut standard), median(&mut guided));
+    let same = fs::read(dir.join("one/results.csv"))? == fs::read(dir.join("one-pgo/results.csv"))?;
+    let (t, m) = sweep_once(&fast, million, &dir.join("million-pgo"), "2", &[])?;
+    let verdict = if t <= 60.0 { "within" } else { "beyond" };
+    md.push_str(&format!(
+        "`cargo xtask pgo` builds `target/pgo/touchdown`: profile-guided (trained on the default\nlanding and the default, orifice and spin-up gears' hypercubes, not on this grid) for this CPU\n(`-Ctarget-cpu=native`). The 100 x 100 grid on one thread, three runs each in alternation\n(medians): {standard:.2} s with the standard build, {guided:.2} s with this one ({:.2}x); its results.csv {}.\nThe 10^6-landing grid at the default tolerances on 2 threads: {t:.1} s, {verdict} the 60 s target,\npeak memory {:.1} MB.\n",
+        standard / guided,
+        if same {
+            "is the standard build's to the bit"
+        } else {
+            "DIFFERS from the standard build's"
+        },
+        m as f64 / 1024.0,
+    ));
     Ok(())
 }
 

@@ -14,10 +14,13 @@
 //! - `bench [--studies | --python | --instructions]`: the criterion benchmarks, the SciPy
 //!   baseline, the instruction counts per landing (callgrind), the design-study figures and the
 //!   Python package's costs, written to BENCHMARKS.md; each option prints its section alone.
+//! - `pgo [--portable]`: the `touchdown` command built for speed (profile-guided, for this
+//!   CPU unless `--portable`), written to `target/pgo/touchdown`.
 
 mod bench;
 mod bench_instructions;
 mod bench_study;
+mod pgo;
 mod reproduce;
 mod tidy;
 
@@ -72,8 +75,16 @@ fn main() -> Result<()> {
                 bail!("bench takes only --studies, --python or --instructions, got {other}")
             }
         },
+        "pgo" => {
+            let portable = match std::env::args().nth(2).as_deref() {
+                None => false,
+                Some("--portable") => true,
+                Some(other) => bail!("pgo takes only --portable, got {other}"),
+            };
+            pgo::build(&root, portable).map(|_| ())
+        }
         _ => bail!(
-            "usage: cargo xtask <ci | checks | tidy | reproduce [--check] | bench [--studies | --python | --instructions]>"
+            "usage: cargo xtask <ci | checks | tidy | reproduce [--check] | bench [--studies | --python | --instructions] | pgo [--portable]>"
         ),
     }
 }
