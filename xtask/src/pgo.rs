@@ -16,7 +16,7 @@ use std::process::Command;
 
 use anyhow::{Context, Result, bail};
 
-use crate::reproduce::path;
+use crate::reproduce::{path, touchdown};
 
 /// The toolchain's `llvm-profdata` (the `llvm-tools` component), if installed.
 pub fn profdata_tool() -> Result<PathBuf> {
@@ -154,17 +154,8 @@ fn train(root: &Path, exe: &Path, dir: &Path) -> Result<()> {
     }
     for args in runs {
         eprintln!("xtask: training: touchdown {}", args.join(" "));
-        let out = Command::new(exe)
-            .args(&args)
-            .output()
-            .with_context(|| format!("cannot run {}", exe.display()))?;
-        if !out.status.success() {
-            bail!(
-                "training run touchdown {} failed: {}",
-                args.join(" "),
-                String::from_utf8_lossy(&out.stderr)
-            );
-        }
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        touchdown(exe, &args)?;
     }
     Ok(())
 }

@@ -83,11 +83,12 @@ mod tests {
         }
     }
 
-    /// A law that switches from 0 to 1000 Pa at a stroke of 0.28 m and is linear in the rate.
+    /// A law that switches from 0 to 1000 Pa at a stroke of 0.28 m.
     fn step_law(m: &Measurement) -> f64 {
         if m.stroke >= 0.28 { 1000.0 } else { 0.0 }
     }
 
+    /// A law linear in the rate, continuous across its surface at ṡ = 0.
     fn ramp_law(m: &Measurement) -> f64 {
         500.0 + 100.0 * m.stroke_rate
     }
