@@ -246,3 +246,34 @@ fn a_slip_the_ends_cubic_underestimates_is_located() {
     );
     approx::assert_relative_eq!(got, want, max_relative = 1e-3);
 }
+
+/// The skyhook gear of `fixtures/skyhook-creep.toml` creeps back towards its first stroke's
+/// maximum in one-sample stick/slip cycles. One stick at 0.39 s comes 0.7 ms apart between
+/// rtol 1e-6 and 1e-11; at the tight tolerance the creep passes the first maximum before the
+/// run ends, at the default one it stays 0.1 % short. The maximum was reached before that
+/// decision, but the creep after it comes back within 2 % of it (`NEAR_EXTREMUM`): flagged.
+#[test]
+fn an_extremum_a_later_excursion_comes_back_near_is_branch_sensitive() {
+    let run = |rtol: &str, atol: &str| {
+        let text = include_str!("fixtures/skyhook-creep.toml");
+        fixture_landing(text, ["2691.25", "1.0604", "493423.0"], rtol, atol)
+    };
+    let (loose, tight) = (run("1e-6", "1e-9"), run("1e-11", "1e-13"));
+    let off = (loose.stroke_max / tight.stroke_max - 1.0).abs();
+    assert!(
+        off > 1e-3,
+        "the branches agree ({off:e}): the case no longer tests the rule"
+    );
+    assert!(
+        loose.time_of_stroke_max < 0.39,
+        "{}",
+        loose.time_of_stroke_max
+    );
+    for name in ["stroke_max", "time_of_stroke_max", "gas_pressure_max"] {
+        assert!(
+            loose.branch_sensitive.contains(name),
+            "{name} not flagged: {:?}",
+            loose.branch_sensitive.names()
+        );
+    }
+}

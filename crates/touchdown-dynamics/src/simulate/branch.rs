@@ -6,6 +6,7 @@
 use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
 use super::guards::{Guard, Guards};
+use super::metrics::Revisits;
 use super::{Driver, Full, Strut, V_L, V_U};
 use crate::gear::{Evaluation, Mode};
 use crate::{BranchSensitive, EventKind, Metrics};
@@ -14,6 +15,11 @@ use crate::{BranchSensitive, EventKind, Metrics};
 /// resolution of what it compares (`rtol` of the forces, `atol + rtol |v|` of a rate, `atol +
 /// rtol S` of the stroke): the local error bound, grown by the steps since.
 pub const BRANCH_FACTOR: f64 = 10.0;
+
+/// An extremum reached before the decision hangs on it too where, after it, the quantity falls
+/// more than this fraction below it and comes back as near: the other branch's later
+/// excursion may pass it.
+pub(super) const NEAR_EXTREMUM: f64 = 0.02;
 
 /// The approach of a locked phase's force guard (breakout, slip, release) to zero: its value at
 /// the last step end [N], and when it came within the error of zero while falling.
@@ -150,6 +156,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             let first_undecided = self.tracker.first_stroke.is_none();
             self.branch = Some((t, decision, first_undecided));
         }
+        self.tracker.after_decision.get_or_insert(Revisits::NONE);
     }
 
     /// The force [N] below which a stick decision on the evaluation `e` is inside the
@@ -294,6 +301,10 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             return BranchSensitive::NONE;
         };
         let t = &self.tracker;
+        let after = t.after_decision.unwrap_or(Revisits::NONE);
+        let stroke_open = m.time_of_stroke_max >= tb || after.stroke.came_near(m.stroke_max);
+        let tyre_open =
+            at_or_after(t.rows.tyre_time(), tb) || after.tyre_force.came_near(m.tyre_force_max);
         let mut out = BranchSensitive::NONE;
         let mut flag = |name: &str, on: bool| {
             if on {
@@ -305,14 +316,27 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             flag(name, first_open);
         }
         for name in ["stroke_max", "time_of_stroke_max", "gas_pressure_max"] {
-            flag(name, m.time_of_stroke_max >= tb);
+            flag(name, stroke_open);
         }
-        let at = |time: Option<f64>| time.is_none_or(|time| time >= tb);
-        flag("tyre_force_max", at(t.rows.tyre_time()));
-        flag("ground_load_factor", at(t.rows.tyre_time()));
-        flag("strut_force_peak", at(t.rows.landing_time()));
-        flag("upper_displacement_max", t.upper_displacement_time >= tb);
-        flag("upper_velocity_min", t.upper_velocity_time >= tb);
+        flag("tyre_force_max", tyre_open);
+        flag("ground_load_factor", tyre_open);
+        flag(
+            "strut_force_peak",
+            at_or_after(t.rows.landing_time(), tb)
+                || after.strut_force.came_near(m.strut_force_peak),
+        );
+        flag(
+            "upper_displacement_max",
+            t.upper_displacement_time >= tb
+                || after.upper_displacement.came_near(m.upper_displacement_max),
+        );
+        flag(
+            "upper_velocity_min",
+            t.upper_velocity_time >= tb
+                || after
+                    .upper_velocity_negated
+                    .came_near(-m.upper_velocity_min),
+        );
         let after = |kind: EventKind| self.events.iter().any(|e| e.kind == kind && e.time >= tb);
         flag(
             "bottomed",
@@ -338,6 +362,11 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         }
         out
     }
+}
+
+/// Whether an extremum reached at `time` (none yet: still to come) is at or after `tb`.
+fn at_or_after(time: Option<f64>, tb: f64) -> bool {
+    time.is_none_or(|time| time >= tb)
 }
 
 #[cfg(test)]

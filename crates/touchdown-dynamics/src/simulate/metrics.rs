@@ -3,6 +3,7 @@
 
 use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
+use super::branch::NEAR_EXTREMUM;
 use super::guards::{PEAK_THETA_TOL, locate};
 use super::max_stroke::MaxStroke;
 use super::{Driver, Full, STOP_WORK, Strut, V_L, V_U, VALVE_WORK, X_L, X_U};
@@ -313,6 +314,59 @@ pub(super) struct Tracker {
     pub(super) strut_force_peak: f64,
     /// The history rows at the extrema.
     pub(super) rows: ExtremumRows,
+    /// From the earliest branch-sensitive decision noted on, the running extrema revisited.
+    pub(super) after_decision: Option<Revisits>,
+}
+
+/// How near a quantity came again to its running maximum after a branch decision: once it has
+/// fallen more than [`NEAR_EXTREMUM`] below the maximum, the largest value since. A later
+/// excursion that comes that near may pass the maximum on the other branch.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Revisit {
+    departed: bool,
+    peak: f64,
+}
+
+impl Revisit {
+    const NONE: Self = Self {
+        departed: false,
+        peak: f64::NEG_INFINITY,
+    };
+
+    fn observe(&mut self, value: f64, max: f64) {
+        if self.departed {
+            self.peak = self.peak.max(value);
+        } else {
+            self.departed = value < max - NEAR_EXTREMUM * max.abs();
+        }
+    }
+
+    /// Whether a later excursion came within the margin of `max`.
+    pub(super) fn came_near(&self, max: f64) -> bool {
+        self.departed && self.peak >= max - NEAR_EXTREMUM * max.abs()
+    }
+}
+
+/// The revisits, since the earliest branch decision, of the quantities behind the summary's
+/// running extrema (the upper velocity's minimum as the maximum of its negative).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Revisits {
+    pub(super) stroke: Revisit,
+    pub(super) tyre_force: Revisit,
+    pub(super) strut_force: Revisit,
+    pub(super) upper_displacement: Revisit,
+    pub(super) upper_velocity_negated: Revisit,
+}
+
+impl Revisits {
+    /// Nothing observed yet.
+    pub(super) const NONE: Self = Self {
+        stroke: Revisit::NONE,
+        tyre_force: Revisit::NONE,
+        strut_force: Revisit::NONE,
+        upper_displacement: Revisit::NONE,
+        upper_velocity_negated: Revisit::NONE,
+    };
 }
 
 /// The state at each extremum the summary reports, as its history row: kept as the running
@@ -432,6 +486,21 @@ impl Tracker {
         if mode != Mode::LockedTop {
             self.broke_out = true;
         }
+        if let Some(after) = &mut self.after_decision {
+            after.stroke.observe(y.stroke(), self.max_stroke.value);
+            after
+                .tyre_force
+                .observe(ev.forces.tyre, self.tyre_force_max);
+            after
+                .strut_force
+                .observe(ev.forces.strut, self.strut_force_peak);
+            after
+                .upper_displacement
+                .observe(y[X_U], self.upper_displacement_max);
+            after
+                .upper_velocity_negated
+                .observe(-y[V_U], -self.upper_velocity_min);
+        }
     }
 
     /// A tyre force the history shows (a sample's, or a located peak's).
@@ -492,8 +561,36 @@ impl Tracker {
 
 #[cfg(test)]
 mod tests {
-    use super::peak_may_exceed;
+    use super::{Revisit, peak_may_exceed};
     use proptest::prelude::*;
+
+    #[test]
+    fn only_an_excursion_that_left_the_maximum_and_came_back_near_is_a_revisit() {
+        // Staying within 2 % of the maximum after the decision is the same excursion.
+        let mut r = Revisit::NONE;
+        for v in [0.10, 0.099, 0.0985] {
+            r.observe(v, 0.10);
+        }
+        assert!(!r.came_near(0.10));
+        // Falling to 60 % and climbing back to 99 %: a later excursion that may pass it.
+        for v in [0.06, 0.08, 0.099] {
+            r.observe(v, 0.10);
+        }
+        assert!(r.came_near(0.10));
+        // Back only to 97 %: short of the margin.
+        let mut r = Revisit::NONE;
+        for v in [0.10, 0.05, 0.097] {
+            r.observe(v, 0.10);
+        }
+        assert!(!r.came_near(0.10));
+        // A negative maximum (the upper velocity's minimum, negated) measures the margin on
+        // its magnitude.
+        let mut r = Revisit::NONE;
+        for v in [-1.0, -2.0, -1.01] {
+            r.observe(v, -1.0);
+        }
+        assert!(r.came_near(-1.0));
+    }
 
     #[test]
     fn a_peak_below_the_maximum_is_ruled_out_and_one_above_is_not() {
