@@ -486,6 +486,15 @@ impl Tracker {
         if mode != Mode::LockedTop {
             self.broke_out = true;
         }
+        if self.after_decision.is_some() {
+            self.observe_revisits(y, ev);
+        }
+    }
+
+    /// After a branch decision: how near the point comes to each running extremum. Out of
+    /// line: most landings take no such decision, and the point's other work is the hot path.
+    #[inline(never)]
+    fn observe_revisits(&mut self, y: &Full, ev: &Evaluation) {
         if let Some(after) = &mut self.after_decision {
             after.stroke.observe(y.stroke(), self.max_stroke.value);
             after
