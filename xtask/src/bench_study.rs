@@ -85,6 +85,52 @@ fn median(v: &mut [f64]) -> f64 {
     v[v.len() / 2]
 }
 
+/// Runs of the 10^6-landing grid, each a full sweep.
+const MILLION_RUNS: usize = 3;
+
+/// [`MILLION_RUNS`] sweeps of `study` on two threads with `sets`: the median time [s], the
+/// fastest and slowest, and the largest peak memory [KiB].
+fn timed_runs(exe: &Path, study: &Path, out: &Path, sets: &[String]) -> Result<Timed> {
+    let mut times = Vec::new();
+    let mut memory = 0;
+    for _ in 0..MILLION_RUNS {
+        let (t, m) = sweep_once(exe, study, out, "2", sets)?;
+        times.push(t);
+        memory = memory.max(m);
+    }
+    let median = median(&mut times);
+    Ok(Timed {
+        median,
+        range: (times[0], times[times.len() - 1]),
+        memory_mb: memory as f64 / 1024.0,
+    })
+}
+
+/// What [`timed_runs`] measured.
+struct Timed {
+    median: f64,
+    range: (f64, f64),
+    memory_mb: f64,
+}
+
+impl Timed {
+    /// "<median> s (range <fastest>-<slowest> s)".
+    fn seconds(&self) -> String {
+        format!(
+            "{:.1} s (range {:.1}-{:.1} s)",
+            self.median, self.range.0, self.range.1
+        )
+    }
+
+    fn verdict(&self) -> &'static str {
+        if self.median <= 60.0 {
+            "within"
+        } else {
+            "beyond"
+        }
+    }
+}
+
 /// The compared columns of a `results.csv`, by name, one value per row (`true`/`false` as 1/0,
 /// an empty cell as NaN), and each row's branch-sensitive metrics.
 struct Columns {
@@ -215,28 +261,31 @@ pub fn section(root: &Path, exe: &Path, md: &mut String) -> Result<()> {
 
     let million = dir.join("study-1e6.toml");
     fs::write(&million, grid(1000))?;
-    let (t, m) = sweep_once(exe, &million, &dir.join("million"), "2", &[])?;
+    let standard = timed_runs(exe, &million, &dir.join("million"), &[])?;
     md.push_str(&format!(
-        "\nThe same grid at 1000 x 1000 (10^6 landings, `target/bench-sweep/study-1e6.toml`), 2 threads,\none run each: at the default tolerances {t:.1} s ({t:.0} µs a landing), peak memory {:.1} MB.\n",
-        m as f64 / 1024.0,
+        "\nThe same grid at 1000 x 1000 (10^6 landings, `target/bench-sweep/study-1e6.toml`), 2 threads,\n{MILLION_RUNS} runs each (medians): at the default tolerances {} ({:.0} µs a landing), {} the 60 s\ntarget, peak memory {:.1} MB.\n",
+        standard.seconds(),
+        standard.median,
+        standard.verdict(),
+        standard.memory_mb,
     ));
     if let Some(rtol) = loosest {
-        let (t, m) = sweep_once(
+        let loose = timed_runs(
             exe,
             &million,
             &dir.join("million-loose"),
-            "2",
             &tolerances(rtol, 1e-9),
         )?;
-        let verdict = if t <= 60.0 { "within" } else { "beyond" };
         let elsewhere = if hold_elsewhere {
             "The kept-back hypercubes hold at that tolerance too."
         } else {
             "The kept-back hypercubes do not all hold at that tolerance (above): it is a tolerance for\nthis gear's grid, not a general one."
         };
         md.push_str(&format!(
-            "At rtol {rtol:.0e}, atol 1e-9, the loosest tolerance of the table that holds the grid to 0.1 % with at\nmost 1 % flagged: {t:.1} s, {verdict} the 60 s target, peak memory {:.1} MB. {elsewhere}\n",
-            m as f64 / 1024.0,
+            "At rtol {rtol:.0e}, atol 1e-9, the loosest tolerance of the table that holds the grid to 0.1 % with at\nmost 1 % flagged: {}, {} the 60 s target, peak memory {:.1} MB. {elsewhere}\n",
+            loose.seconds(),
+            loose.verdict(),
+            loose.memory_mb,
         ));
     }
     pgo_figures(root, exe, &dir, (&study, &million), md)
@@ -273,17 +322,18 @@ fn pgo_figures(
     }
     let (standard, guided) = (median(&mut standard), median(&mut guided));
     let same = fs::read(dir.join("one/results.csv"))? == fs::read(dir.join("one-pgo/results.csv"))?;
-    let (t, m) = sweep_once(&fast, million, &dir.join("million-pgo"), "2", &[])?;
-    let verdict = if t <= 60.0 { "within" } else { "beyond" };
+    let million = timed_runs(&fast, million, &dir.join("million-pgo"), &[])?;
     md.push_str(&format!(
-        "`cargo xtask pgo` builds `target/pgo/touchdown`: profile-guided (trained on the default\nlanding and the default, orifice and spin-up gears' hypercubes, not on this grid) for this CPU\n(`-Ctarget-cpu=native`). The 100 x 100 grid on one thread, three runs each in alternation\n(medians): {standard:.2} s with the standard build, {guided:.2} s with this one ({:.2}x); its results.csv {}.\nThe 10^6-landing grid at the default tolerances on 2 threads: {t:.1} s, {verdict} the 60 s target,\npeak memory {:.1} MB.\n",
+        "`cargo xtask pgo` builds `target/pgo/touchdown`: profile-guided (trained on the default\nlanding and the default, orifice and spin-up gears' hypercubes, not on this grid) for this CPU\n(`-Ctarget-cpu=native`). The 100 x 100 grid on one thread, three runs each in alternation\n(medians): {standard:.2} s with the standard build, {guided:.2} s with this one ({:.2}x); its results.csv {}.\nThe 10^6-landing grid at the default tolerances on 2 threads, {MILLION_RUNS} runs (median): {}, {} the\n60 s target, peak memory {:.1} MB.\n",
         standard / guided,
         if same {
             "is the standard build's to the bit"
         } else {
             "DIFFERS from the standard build's"
         },
-        m as f64 / 1024.0,
+        million.seconds(),
+        million.verdict(),
+        million.memory_mb,
     ));
     Ok(())
 }
