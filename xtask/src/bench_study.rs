@@ -114,7 +114,7 @@ struct Timed {
 }
 
 impl Timed {
-    /// "<median> s (range <fastest>-<slowest> s)".
+    /// `"<median> s (range <fastest>-<slowest> s)"`.
     fn seconds(&self) -> String {
         format!(
             "{:.1} s (range {:.1}-{:.1} s)",
