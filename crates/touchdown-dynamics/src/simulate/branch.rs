@@ -301,10 +301,10 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             return BranchSensitive::NONE;
         };
         let t = &self.tracker;
-        let after = t.after_decision.unwrap_or(Revisits::NONE);
-        let stroke_open = m.time_of_stroke_max >= tb || after.stroke.came_near(m.stroke_max);
+        let revisits = t.after_decision.unwrap_or(Revisits::NONE);
+        let stroke_open = m.time_of_stroke_max >= tb || revisits.stroke.came_near(m.stroke_max);
         let tyre_open =
-            at_or_after(t.rows.tyre_time(), tb) || after.tyre_force.came_near(m.tyre_force_max);
+            at_or_after(t.rows.tyre_time(), tb) || revisits.tyre_force.came_near(m.tyre_force_max);
         let mut out = BranchSensitive::NONE;
         let mut flag = |name: &str, on: bool| {
             if on {
@@ -323,17 +323,19 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         flag(
             "strut_force_peak",
             at_or_after(t.rows.landing_time(), tb)
-                || after.strut_force.came_near(m.strut_force_peak),
+                || revisits.strut_force.came_near(m.strut_force_peak),
         );
         flag(
             "upper_displacement_max",
             t.upper_displacement_time >= tb
-                || after.upper_displacement.came_near(m.upper_displacement_max),
+                || revisits
+                    .upper_displacement
+                    .came_near(m.upper_displacement_max),
         );
         flag(
             "upper_velocity_min",
             t.upper_velocity_time >= tb
-                || after
+                || revisits
                     .upper_velocity_negated
                     .came_near(-m.upper_velocity_min),
         );
