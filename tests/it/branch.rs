@@ -7,6 +7,13 @@ use touchdown_dynamics::Metrics;
 
 /// The default gear at 1.03 m/s with yield stress `tau` [Pa], at tolerance `rtol`.
 fn landing(tau: f64, rtol: f64) -> Metrics {
+    touchdown::simulate_metrics(stick_boundary_gear(tau, rtol))
+        .unwrap()
+        .metrics
+}
+
+/// The scenario of [`landing`].
+fn stick_boundary_gear(tau: f64, rtol: f64) -> Scenario {
     let mut s = Scenario::default();
     s.aircraft.sink_speed = 1.030_303_030_303_030_3;
     s.control = touchdown::scenario::ControlSpec::Constant { yield_stress: tau };
@@ -14,12 +21,32 @@ fn landing(tau: f64, rtol: f64) -> Metrics {
         s.simulation.rtol = rtol;
         s.simulation.atol = 1e-13;
     }
+    s
+}
+
+/// [`landing`] as the first solve decides it, with no re-decision: what the branch rules
+/// flag.
+fn first_solve(tau: f64, rtol: f64) -> Metrics {
+    let mut s = stick_boundary_gear(tau, rtol);
+    s.simulation.redecide_rtol = s.simulation.rtol;
     touchdown::simulate_metrics(s).unwrap().metrics
 }
 
 /// The gear of the scenario `text` at sprung mass, sink speed and tyre stiffness `point` (as
-/// a study's axes give them), at tolerances `rtol`, `atol`.
+/// a study's axes give them), at tolerances `rtol`, `atol`, as its first solve decides it (no
+/// re-decision: what the branch rules flag).
 fn fixture_landing(text: &str, point: [&str; 3], rtol: &str, atol: &str) -> Metrics {
+    redecided_fixture_landing(text, point, rtol, atol, rtol)
+}
+
+/// [`fixture_landing`] re-decided down to `floor`.
+fn redecided_fixture_landing(
+    text: &str,
+    point: [&str; 3],
+    rtol: &str,
+    atol: &str,
+    floor: &str,
+) -> Metrics {
     let keys = [
         "aircraft.upper_mass",
         "aircraft.sink_speed",
@@ -32,12 +59,44 @@ fn fixture_landing(text: &str, point: [&str; 3], rtol: &str, atol: &str) -> Metr
         .chain([
             format!("simulation.rtol={rtol}"),
             format!("simulation.atol={atol}"),
+            format!("simulation.redecide_rtol={floor}"),
         ])
         .map(|o| o.parse().unwrap())
         .collect();
     touchdown::simulate_metrics(Scenario::from_toml_with(text, &overrides).unwrap())
         .unwrap()
         .metrics
+}
+
+/// The metric of `got` (by `summary.json`'s key, the energy residual aside) furthest from
+/// `want`'s, relatively, and how far.
+fn worst_deviation(got: &Metrics, want: &Metrics) -> (&'static str, f64) {
+    let want_rows = touchdown::report::metric_rows(want);
+    let mut worst = ("none", 0.0);
+    for ((key, .., a), (.., b)) in touchdown::report::metric_rows(got)
+        .into_iter()
+        .zip(want_rows)
+    {
+        let (Some(a), Some(b)) = (a, b) else {
+            assert_eq!(a.is_some(), b.is_some(), "{key}: {a:?} against {b:?}");
+            continue;
+        };
+        let d = if b == 0.0 {
+            a.abs()
+        } else {
+            (a / b - 1.0).abs()
+        };
+        if key != "energy_residual_max" && d > worst.1 {
+            worst = (key, d);
+        }
+    }
+    let ends = (got.first_stroke_end, want.first_stroke_end);
+    if let (Some(a), Some(b)) = ends
+        && (a / b - 1.0).abs() > worst.1
+    {
+        worst = ("first_stroke_end", (a / b - 1.0).abs());
+    }
+    worst
 }
 
 /// Stuck after its first stroke, the strut's load rises to its band's edge and, at the tight
@@ -93,13 +152,12 @@ fn a_slip_narrower_than_a_step_is_located_from_the_loads_rates() {
     );
 }
 
-/// On the boundary between staying stuck and slipping on (found by bisection on the yield
-/// stress), both neighbours are flagged, and the first stroke's end among their metrics; a
-/// landing far from any boundary is not.
-#[test]
-fn a_landing_on_the_stick_boundary_is_branch_sensitive() {
+/// The yield stresses [Pa] either side of where `landing`'s first stroke ends 5 ms or more
+/// apart, the strut staying stuck on the one side and slipping on at the other: 45 bisections
+/// of 43-44 kPa.
+fn stick_boundary(landing: impl Fn(f64) -> Metrics) -> (f64, f64) {
     let (mut lo, mut hi) = (43_000.0, 44_000.0);
-    let ends = |tau: f64| landing(tau, 1e-6).first_stroke_end.unwrap();
+    let ends = |tau: f64| landing(tau).first_stroke_end.unwrap();
     let (end_lo, end_hi) = (ends(lo), ends(hi));
     assert!(
         end_lo - end_hi > 0.005,
@@ -113,6 +171,15 @@ fn a_landing_on_the_stick_boundary_is_branch_sensitive() {
             hi = mid;
         }
     }
+    (lo, hi)
+}
+
+/// On the boundary between staying stuck and slipping on (found by bisection on the yield
+/// stress), both neighbours are flagged, and the first stroke's end among their metrics; a
+/// landing far from any boundary is not.
+#[test]
+fn a_landing_on_the_stick_boundary_is_branch_sensitive() {
+    let (lo, hi) = stick_boundary(|tau| landing(tau, 1e-6));
     assert!(hi - lo < 1e-8 * hi);
     for tau in [lo, hi] {
         let m = landing(tau, 1e-6);
@@ -129,6 +196,44 @@ fn a_landing_on_the_stick_boundary_is_branch_sensitive() {
         .unwrap()
         .metrics;
     assert!(default.branch_sensitive.is_empty());
+}
+
+/// The boundary of the default tolerance's first solve between sticking and slipping on
+/// (bisection on the yield stress, no re-decision) is not the tight tolerance's: both its
+/// neighbours are flagged, and one of them ends its first stroke on the other branch from the
+/// landing at rtol 1e-11. Solved again at tighter tolerances (down to the floor, 1e-10, for
+/// both), the decision lies outside the resolution: neither is flagged, and every metric of
+/// each is within 0.1 % of rtol 1e-11's.
+#[test]
+fn a_decision_within_the_default_resolution_is_decided_at_a_tighter_one() {
+    let (lo, hi) = stick_boundary(|tau| first_solve(tau, 1e-6));
+    let mut other_branch = 0;
+    for tau in [lo, hi] {
+        let first = first_solve(tau, 1e-6);
+        assert!(
+            first.branch_sensitive.contains("first_stroke_end"),
+            "{tau}: {:?}",
+            first.branch_sensitive.names()
+        );
+        let tight = landing(tau, 1e-11);
+        let end = |m: &Metrics| m.first_stroke_end.unwrap();
+        if (end(&first) / end(&tight) - 1.0).abs() > 1e-3 {
+            other_branch += 1;
+        }
+        let run = touchdown::simulate_metrics(stick_boundary_gear(tau, 1e-6)).unwrap();
+        assert!(run.redecided_rtol.is_some(), "{tau}");
+        assert!(
+            run.metrics.branch_sensitive.is_empty(),
+            "{tau}: {:?}",
+            run.metrics.branch_sensitive.names()
+        );
+        let (key, off) = worst_deviation(&run.metrics, &tight);
+        assert!(off < 1e-3, "{tau}: {key} {off:e} from rtol 1e-11");
+    }
+    assert_eq!(
+        other_branch, 1,
+        "the first solves' boundary is not apart from the tight one's: the case no longer tests the rule"
+    );
 }
 
 /// Under the ten-tonne gear's force-target law, sampled every millisecond, the strut comes to
@@ -189,6 +294,24 @@ fn a_law_switching_within_the_strokes_resolution_is_branch_sensitive() {
             loose.branch_sensitive.names()
         );
     }
+    assert_decided_as_tight(
+        include_str!("fixtures/three-tonne-gear.toml"),
+        ["3421.04", "3.432733333333333", "1171623.0882349145"],
+        &tight,
+    );
+}
+
+/// The landing of `text` at `point` at rtol 1e-5, atol 1e-9, re-decided down to the default
+/// floor: decided, and within 0.1 % of `tight` in every metric.
+fn assert_decided_as_tight(text: &str, point: [&str; 3], tight: &Metrics) {
+    let decided = redecided_fixture_landing(text, point, "1e-5", "1e-9", "1e-10");
+    assert!(
+        decided.branch_sensitive.is_empty(),
+        "{:?}",
+        decided.branch_sensitive.names()
+    );
+    let (key, off) = worst_deviation(&decided, tight);
+    assert!(off < 1e-3, "{key} {off:e} from rtol 1e-11");
 }
 
 /// The ten-tonne gear's force-target law holds a rebounding strut in stick/slip cycles of one
@@ -212,6 +335,11 @@ fn a_sample_within_the_resolution_of_a_rest_is_branch_sensitive() {
         loose.branch_sensitive.contains("upper_velocity_min"),
         "{:?}",
         loose.branch_sensitive.names()
+    );
+    assert_decided_as_tight(
+        include_str!("fixtures/ten-tonne-gear.toml"),
+        ["8570.0", "3.4518", "672132.0240377503"],
+        &tight,
     );
 }
 
@@ -276,4 +404,17 @@ fn an_extremum_a_later_excursion_comes_back_near_is_branch_sensitive() {
             loose.branch_sensitive.names()
         );
     }
+    // Solved again at rtol 1e-8 the stick is taken outside its resolution, on the tight
+    // tolerance's branch.
+    let text = include_str!("fixtures/skyhook-creep.toml");
+    let decided = redecided_fixture_landing(
+        text,
+        ["2691.25", "1.0604", "493423.0"],
+        "1e-6",
+        "1e-9",
+        "1e-10",
+    );
+    assert!(decided.branch_sensitive.is_empty());
+    let (key, off) = worst_deviation(&decided, &tight);
+    assert!(off < 1e-3, "{key} {off:e} from rtol 1e-11");
 }

@@ -663,9 +663,12 @@ fn the_reference_landings_do_not_bottom() {
 /// landing gave up after 500 000.
 #[test]
 fn a_strut_creeping_to_its_stick_band_comes_to_rest() {
-    let s =
+    let mut s =
         touchdown::Scenario::from_toml(include_str!("fixtures/creeping-into-the-top-stop.toml"))
             .unwrap();
+    // The first solve (a strut creeping at its rate's resolution is flagged at every
+    // tolerance; its re-decision is bounded by `a_creep_the_re_decision_cannot_settle_...`).
+    s.simulation.redecide_rtol = s.simulation.rtol;
     let run = touchdown::simulate(&s).unwrap();
     let last = run.events.last().unwrap();
     assert_eq!(last.kind, EventKind::Stick, "{:?}", run.events);
@@ -685,10 +688,41 @@ fn a_strut_at_its_band_edge_at_an_unresolved_rate_comes_to_rest() {
         include_str!("fixtures/creeping-at-the-band-edge.toml"),
         include_str!("fixtures/zeros-at-the-band-edge.toml"),
     ] {
-        let s = touchdown::Scenario::from_toml(text).unwrap();
+        let mut s = touchdown::Scenario::from_toml(text).unwrap();
+        s.simulation.redecide_rtol = s.simulation.rtol;
         let run = touchdown::simulate(&s).unwrap();
         assert!(run.steps < 20_000, "{} steps", run.steps);
         assert!(run.metrics.energy_residual_max < 1e-6, "{:?}", run.energy);
+    }
+}
+
+/// A strut creeping at its rate's resolution creeps at every tolerance, and each tighter solve
+/// needs far more steps. Its re-decision stops at the budget of 8 times the first solve's
+/// steps: the first solve stands, flagged, and the landing costs at most 17 first solves.
+#[test]
+fn a_creep_the_re_decision_cannot_settle_costs_a_bounded_multiple() {
+    for text in [
+        include_str!("fixtures/creeping-into-the-top-stop.toml"),
+        include_str!("fixtures/creeping-at-the-band-edge.toml"),
+        include_str!("fixtures/zeros-at-the-band-edge.toml"),
+    ] {
+        let mut s = touchdown::Scenario::from_toml(text).unwrap();
+        let redecided = touchdown::simulate(&s).unwrap();
+        s.simulation.redecide_rtol = s.simulation.rtol;
+        let first = touchdown::simulate(&s).unwrap();
+        assert!(!first.metrics.branch_sensitive.is_empty());
+        let work = |r: &touchdown::Simulation| r.steps + r.rejected_steps;
+        assert!(
+            work(&redecided) <= 17 * work(&first).max(10_000 / 8),
+            "{} steps against {}",
+            work(&redecided),
+            work(&first)
+        );
+        if redecided.redecided_rtol.is_none() {
+            assert_eq!(redecided.metrics, first.metrics);
+        } else {
+            assert!(redecided.metrics.energy_residual_max < 1e-6);
+        }
     }
 }
 

@@ -102,7 +102,7 @@ fn study_grid(count: u32) -> String {
 }
 
 /// One study landing: `touchdown sweep` of 800 landings less 400, over 400, on one thread.
-fn study_landing(root: &Path, exe: &Path, dir: &Path) -> Result<f64> {
+fn study_landing(root: &Path, exe: &Path, dir: &Path, sets: &[&str]) -> Result<f64> {
     let mut counts = Vec::new();
     for count in [20, 40] {
         let study = dir.join(format!("study-{count}.toml"));
@@ -115,6 +115,9 @@ fn study_landing(root: &Path, exe: &Path, dir: &Path) -> Result<f64> {
         command
             .args(["sweep", path(&study)?, "--quiet", "--out", path(&out)?])
             .env("RAYON_NUM_THREADS", "1");
+        for set in sets {
+            command.args(["--set", set]);
+        }
         counts.push(callgrind(root, &mut command)?);
     }
     Ok(counts[1].saturating_sub(counts[0]) as f64 / 400.0)
@@ -149,7 +152,8 @@ pub fn section(root: &Path, exe: &Path, default_toml: &Path, md: &mut String) ->
         "spin-up and springback (`scenarios/spin-up.toml`)",
         landing(root, "10", Some(path(&spin_up)?))? as f64,
     ));
-    let study = study_landing(root, exe, &dir)?;
+    let study = study_landing(root, exe, &dir, &[])?;
+    let undecided = study_landing(root, exe, &dir, &["simulation.redecide_rtol=1e-6"])?;
 
     let mut s = String::new();
     s.push_str("## Instructions per landing\n\n");
@@ -172,6 +176,10 @@ pub fn section(root: &Path, exe: &Path, default_toml: &Path, md: &mut String) ->
         row(&format!("default + {name}"), *count);
     }
     row("a study landing (the grid above, no history)", study);
+    row(
+        "the same without re-decision (`--set simulation.redecide_rtol=1e-6`)",
+        undecided,
+    );
     s.push('\n');
     s.push_str(&format!(
         "Targets: the default landing with its metrics at most {} ({}), a study landing at most\n{} ({}); a gear without friction, tables, elastic stops or spin-up costs what it costs\nwith them compiled out (`compiled-out` builds the default gear from concrete part types with\nnone of them): {:+.1} %. Each landing runs as `touchdown::simulate` runs it: the common\ncomposition (an MR valve with a Bingham fluid, the linear tyre, the tanh lift, no friction)\nthrough its concrete types, any other through the scenario's part enums, which the friction\nand table-tyre rows pay beside their part.\n\n",

@@ -346,6 +346,20 @@ fn tolerances(rtol: f64, atol: f64) -> Vec<String> {
     ]
 }
 
+/// [`tolerances`] with the re-decision switched off (its floor at `rtol` itself): the flags
+/// a landing raises before it is decided again.
+fn undecided(rtol: f64, atol: f64) -> Vec<String> {
+    let mut sets = tolerances(rtol, atol);
+    sets.push(format!("simulation.redecide_rtol={rtol:e}"));
+    sets
+}
+
+/// The landings of a sweep's `results.csv` that flag a metric.
+fn flagged(results: &Path) -> Result<usize> {
+    let c = columns(results)?;
+    Ok(c.flagged.iter().filter(|names| !names.is_empty()).count())
+}
+
 /// Whether a study's deviations meet the target: no landing beyond 0.1 % in a metric it does
 /// not flag, and at most 1 % of the landings flagged.
 fn holds(d: &Deviations) -> bool {
@@ -371,7 +385,7 @@ fn kept_back(
         format!(" | at rtol {r:.0e}: flagged | beyond 0.1 %")
     });
     let loose_rule = if loose.is_some() { "|---:|---:" } else { "" };
-    md.push_str(&format!("\nThe kept-back latin hypercubes of `benches/studies/` (other gears; each file says what it\nvaries), at their scenarios' tolerances (the default rtol 1e-6, atol 1e-9) against themselves\nat rtol 1e-11, atol 1e-13, 2 threads: the landings that flag a metric, those with a metric they\ndo not flag beyond 0.1 %, and the worst deviation of a metric not flagged; then the same two\ncounts at the grid's loosest tolerance that holds (atol 1e-9).\n\n| study | landings | flagged | landings beyond 0.1 % | worst deviation not flagged{loose_head} |\n|---|---:|---:|---:|---{loose_rule}|\n"));
+    md.push_str(&format!("\nThe kept-back latin hypercubes of `benches/studies/` (other gears; each file says what it\nvaries), at their scenarios' tolerances (the default rtol 1e-6, atol 1e-9) against themselves\nat rtol 1e-11, atol 1e-13, 2 threads: the landings that flag a metric, those with a metric they\ndo not flag beyond 0.1 %, and the worst deviation of a metric not flagged; then the same two\ncounts at the grid's loosest tolerance that holds (atol 1e-9). \"Before re-decision\": the landings\nflagged with the re-decision switched off (`--set simulation.redecide_rtol=1e-6`); \"flagged\":\nthose still flagged once each was decided again (docs/model.md). \"Cost\": the sweep's time with\nthe re-decision against without, 2 threads, one run each.\n\n| study | landings | before re-decision | flagged | landings beyond 0.1 % | worst deviation not flagged | cost{loose_head} |\n|---|---:|---:|---:|---:|---|---:{loose_rule}|\n"));
     let mut all_hold = true;
     for study in studies {
         let name = study
@@ -379,9 +393,16 @@ fn kept_back(
             .and_then(|s| s.to_str())
             .context("a study's name")?;
         let (run, tight) = (dir.join(name), dir.join(format!("{name}-rtol-1e-11")));
-        sweep_once(exe, &study, &run, "2", &[])?;
+        let before = dir.join(format!("{name}-undecided"));
+        let (t_before, _) = sweep_once(exe, &study, &before, "2", &undecided(1e-6, 1e-9))?;
+        let (t_after, _) = sweep_once(exe, &study, &run, "2", &[])?;
         sweep_once(exe, &study, &tight, "2", &tolerances(1e-11, 1e-13))?;
         let d = deviations(&run.join("results.csv"), &tight.join("results.csv"))?;
+        let flagged_before = flagged(&before.join("results.csv"))?;
+        eprintln!(
+            "xtask: {name}: {flagged_before} of {} landings flagged before re-decision, {} after",
+            d.rows, d.flagged
+        );
         let worst = d
             .beyond
             .iter()
@@ -400,8 +421,11 @@ fn kept_back(
             None => String::new(),
         };
         md.push_str(&format!(
-            "| `{name}` | {} | {} | {} | {worst}{loose_cells} |\n",
-            d.rows, d.flagged, d.landings
+            "| `{name}` | {} | {flagged_before} | {} | {} | {worst} | {:.2}x{loose_cells} |\n",
+            d.rows,
+            d.flagged,
+            d.landings,
+            t_after / t_before,
         ));
     }
     Ok(all_hold)
@@ -417,12 +441,19 @@ fn tolerance_table(exe: &Path, study: &Path, dir: &Path, md: &mut String) -> Res
     let sets = tolerances;
     let reference = dir.join("rtol-1e-11");
     sweep_once(exe, study, &reference, "2", &sets(1e-11, 1e-13))?;
-    md.push_str("\nThe same grid at looser tolerances (`--set simulation.rtol=<rtol> --set simulation.atol=1e-9`,\n2 threads, one run each), every landing against itself at rtol 1e-11, atol 1e-13: the landings\nthat flag a metric `branch_sensitive` (docs/model.md), the landings with any metric of\n`results.csv` they do not flag (all but `energy_residual_max`) beyond 0.1 %, and per metric the\nlandings beyond it and the worst relative deviation. The target: none beyond, at most 1 % flagged.\n\n| rtol | 10 000 landings | 10^6 at this rate | flagged | landings beyond 0.1 % | metrics beyond 0.1 %: landings (worst) |\n|---:|---:|---:|---:|---:|---|\n");
+    md.push_str("\nThe same grid at looser tolerances (`--set simulation.rtol=<rtol> --set simulation.atol=1e-9`,\n2 threads, one run each), every landing against itself at rtol 1e-11, atol 1e-13: the landings\nthat flag a metric `branch_sensitive` (docs/model.md), the landings with any metric of\n`results.csv` they do not flag (all but `energy_residual_max`) beyond 0.1 %, and per metric the\nlandings beyond it and the worst relative deviation. The target: none beyond, at most 1 % flagged.\n\"Before re-decision\": the landings flagged with it switched off (`--set simulation.redecide_rtol=<rtol>`).\n\n| rtol | 10 000 landings | 10^6 at this rate | before re-decision | flagged | landings beyond 0.1 % | metrics beyond 0.1 %: landings (worst) |\n|---:|---:|---:|---:|---:|---:|---|\n");
     let mut loosest = None;
     for rtol in RTOLS {
         let out = dir.join(format!("rtol-{rtol:e}"));
         let (t, _) = sweep_once(exe, study, &out, "2", &sets(rtol, 1e-9))?;
         let d = deviations(&out.join("results.csv"), &reference.join("results.csv"))?;
+        let before = dir.join(format!("rtol-{rtol:e}-undecided"));
+        sweep_once(exe, study, &before, "2", &undecided(rtol, 1e-9))?;
+        let flagged_before = flagged(&before.join("results.csv"))?;
+        eprintln!(
+            "xtask: grid at rtol {rtol:e}: {flagged_before} of {} landings flagged before re-decision, {} after",
+            d.rows, d.flagged
+        );
         if loosest.is_none() && holds(&d) {
             loosest = Some(rtol);
         }
@@ -438,7 +469,7 @@ fn tolerance_table(exe: &Path, study: &Path, dir: &Path, md: &mut String) -> Res
             named.join(", ")
         };
         md.push_str(&format!(
-            "| {rtol:.0e} | {t:.2} s | {:.0} s | {} | {} | {named} |\n",
+            "| {rtol:.0e} | {t:.2} s | {:.0} s | {flagged_before} | {} | {} | {named} |\n",
             t * 100.0,
             d.flagged,
             d.landings

@@ -407,11 +407,12 @@ fn the_scatters_colour_key_is_chosen_in_the_study_file() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         std::fs::read_to_string(out.join("stroke_max-vs-aircraft.sink_speed.svg")).unwrap()
     };
-    // By default the next axis; by a metric; by nothing (no colour bar's label).
-    assert!(bar(None).contains("control.yield_stress [Pa]"));
-    assert!(bar(Some("strut_force_peak")).contains("peak strut force, whole landing [N]"));
+    // By default the next axis; by a metric; by nothing (no colour bar's label). The colour
+    // bar reads in engineering units: 0-40 kPa, forces in kN.
+    assert!(bar(None).contains("control.yield_stress [kPa]"));
+    assert!(bar(Some("strut_force_peak")).contains("peak strut force, whole landing [kN]"));
     let plain = bar(Some("none"));
-    assert!(!plain.contains("control.yield_stress [Pa]"));
+    assert!(!plain.contains("control.yield_stress [kPa]"));
     // A key that is neither is refused by its name.
     std::fs::write(
         dir.join("bad.toml"),

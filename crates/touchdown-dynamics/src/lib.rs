@@ -447,12 +447,15 @@ pub struct Simulation {
     pub metrics: Metrics,
     /// Energy account at the end.
     pub energy: EnergyAccount,
-    /// Accepted steps.
+    /// Accepted steps, of every solve a re-decision took.
     pub steps: usize,
-    /// Rejected steps.
+    /// Rejected steps, of every solve.
     pub rejected_steps: usize,
-    /// Right-hand-side evaluations.
+    /// Right-hand-side evaluations, of every solve.
     pub evaluations: usize,
+    /// Where the first solve's branch was decided within its resolution and the landing was
+    /// solved again: the relative tolerance of the solve reported (docs/model.md).
+    pub redecided_rtol: Option<f64>,
     /// Impacts at the stops, in time order.
     pub impacts: Vec<Impact>,
     /// The simulated time [s] (the time of an energy-residual warning).

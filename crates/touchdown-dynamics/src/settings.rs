@@ -5,6 +5,12 @@ use touchdown_core::Value;
 /// The most history samples a run may ask for (duration / output interval).
 const MAX_SAMPLES: f64 = 1.0e6;
 
+/// The smallest `rtol` a solve may ask for.
+const MIN_RTOL: f64 = 1e-14;
+
+/// The smallest `atol`: below it no step in double precision can meet it.
+const MIN_ATOL: f64 = 1e-15;
+
 /// How a landing is integrated and sampled.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Settings {
@@ -23,7 +29,17 @@ pub struct Settings {
     pub max_steps: usize,
     /// Bound on located events.
     pub max_events: usize,
+    /// The tightest relative tolerance at which a branch-sensitive landing is solved again to
+    /// decide its branch (docs/model.md, "Branch-sensitive metrics"); at or above `rtol` none
+    /// is.
+    pub redecide_rtol: f64,
 }
+
+/// Each solve of a re-decision tightens `rtol` and `atol` by this factor, down to the floor.
+pub const REDECIDE_STEP: f64 = 1e-2;
+
+/// The default floor of the re-decision, [`Settings::redecide_rtol`].
+pub const REDECIDE_RTOL: f64 = 1e-10;
 
 impl Settings {
     /// The defaults over `duration` [s]: 1 ms output, `rtol = 1e-6`, `atol = 1e-9`, steps of
@@ -39,7 +55,23 @@ impl Settings {
             max_step: 0.05,
             max_steps: 500_000,
             max_events: 100_000,
+            redecide_rtol: REDECIDE_RTOL,
         }
+    }
+
+    /// The settings of the next solve of a re-decision: `rtol` and `atol` tightened together
+    /// by [`REDECIDE_STEP`], `rtol` to no less than the floor and `atol` to no less than the
+    /// smallest it may be. `None` where `rtol` is at the floor already.
+    pub fn tightened(&self) -> Option<Self> {
+        (self.rtol > self.redecide_rtol).then(|| {
+            let rtol = (self.rtol * REDECIDE_STEP).max(self.redecide_rtol);
+            let atol = (self.atol * rtol / self.rtol).max(MIN_ATOL);
+            Self {
+                rtol,
+                atol,
+                ..*self
+            }
+        })
     }
 
     /// Checks every field, naming the first bad one.
@@ -60,11 +92,10 @@ impl Settings {
         if self.rtol > 0.1 {
             return bad("rtol", self.rtol);
         }
-        if self.rtol < 1e-14 {
+        if self.rtol < MIN_RTOL {
             return bad("rtol", self.rtol);
         }
-        // Below this no step in double precision can meet it.
-        if self.atol < 1e-15 {
+        if self.atol < MIN_ATOL {
             return bad("atol", self.atol);
         }
         // A million samples (about 130 MB of history) is the most one run keeps.
@@ -76,6 +107,9 @@ impl Settings {
         }
         if self.max_events == 0 {
             return bad("max_events", 0.0);
+        }
+        if !(self.redecide_rtol.is_finite() && (MIN_RTOL..=0.1).contains(&self.redecide_rtol)) {
+            return bad("redecide_rtol", self.redecide_rtol);
         }
         Ok(())
     }

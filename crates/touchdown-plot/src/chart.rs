@@ -7,6 +7,8 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use touchdown_dynamics::{EventKind, Row, Sample};
 
+use crate::ticks::engineering;
+
 /// The factor the chart is drawn at.
 const SCALE: i32 = 10;
 /// The chart's size as shown [px].
@@ -163,29 +165,6 @@ pub fn render(chart: &Chart) -> Result<String, String> {
         return render_si(&scaled);
     }
     render_si(chart)
-}
-
-/// An axis title's unit (`force [N]`) in engineering form for data up to `largest` in it:
-/// the new title and the factor from SI.
-pub fn engineering(label: &str, largest: f64) -> (String, f64) {
-    let Some((name, unit)) = label.strip_suffix(']').and_then(|l| l.rsplit_once('[')) else {
-        return (label.to_string(), 1.0);
-    };
-    let big = |base: &str| -> (String, f64) {
-        if largest >= 1e6 {
-            (format!("M{base}"), 1e-6)
-        } else if largest >= 1e3 {
-            (format!("k{base}"), 1e-3)
-        } else {
-            (base.to_string(), 1.0)
-        }
-    };
-    let (unit, factor) = match unit {
-        "N" | "Pa" | "N/m" | "J" | "W" | "N s/m" => big(unit),
-        "m" if largest < 1.0 && largest > 0.0 => ("mm".to_string(), 1e3),
-        other => (other.to_string(), 1.0),
-    };
-    (format!("{name}[{unit}]"), factor)
 }
 
 fn render_si(chart: &Chart) -> Result<String, String> {

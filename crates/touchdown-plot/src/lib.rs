@@ -9,5 +9,6 @@ pub mod chart;
 pub mod raster;
 pub mod runs;
 pub mod study;
+pub mod ticks;
 
 pub use chart::{Chart, Curve, REFERENCE_CURVE, render, thin};

@@ -11,6 +11,8 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
 
+use crate::ticks;
+
 /// The chart's size [px].
 const WIDTH: u32 = 1000;
 const HEIGHT: u32 = 620;
@@ -65,31 +67,6 @@ pub struct Raster<'f> {
     pub draw: &'f dyn Fn(&mut Canvas) -> Result<(), String>,
 }
 
-/// A tick's text: a few significant digits, no float noise ("10204.08", not
-/// "10204.081632653062"), exponent form outside 1e-3..1e5.
-pub fn tidy(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return if v.is_finite() {
-            "0".into()
-        } else {
-            format!("{v}")
-        };
-    }
-    if v.abs() >= 1e5 || v.abs() < 1e-3 {
-        let text = format!("{v:.3e}");
-        let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
-        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
-        return format!("{mantissa}e{exponent}");
-    }
-    let decimals = (5 - v.abs().log10().floor() as i32).clamp(0, 8) as usize;
-    let text = format!("{v:.decimals$}");
-    if text.contains('.') {
-        text.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        text
-    }
-}
-
 /// A range that is not empty: a flat one is widened by half of its size (or by a half).
 pub fn widened(lo: f64, hi: f64) -> Range<f64> {
     if !(lo.is_finite() && hi.is_finite()) {
@@ -112,21 +89,24 @@ pub fn render(chart: &Raster) -> Result<String, String> {
         let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
         root.fill(&WHITE).map_err(|x| e(&x))?;
         let (main, side) = root.split_horizontally(WIDTH - SIDE);
+        let x_axis = Axis::of(&chart.x_label, &chart.x, chart.x_log);
+        let y_axis = Axis::of(&chart.y_label, &chart.y, chart.y_log);
         let mut axes = ChartBuilder::on(&main)
             .caption(&chart.title, ("sans-serif", 18))
             .margin(14)
             .x_label_area_size(48)
             .y_label_area_size(86)
-            .build_cartesian_2d(chart.x.clone(), chart.y.clone())
+            .build_cartesian_2d(
+                ticks::Ticked::new(chart.x.clone(), x_axis.ticks.clone()),
+                ticks::Ticked::new(chart.y.clone(), y_axis.ticks.clone()),
+            )
             .map_err(|x| e(&x))?;
         axes.configure_mesh()
             .disable_mesh()
-            .x_desc(&chart.x_label)
-            .y_desc(&chart.y_label)
-            .x_labels(8)
-            .y_labels(8)
-            .x_label_formatter(&|v| tidy(if chart.x_log { 10f64.powf(*v) } else { *v }))
-            .y_label_formatter(&|v| tidy(if chart.y_log { 10f64.powf(*v) } else { *v }))
+            .x_desc(&x_axis.label)
+            .y_desc(&y_axis.label)
+            .x_label_formatter(&|v| x_axis.text(*v))
+            .y_label_formatter(&|v| y_axis.text(*v))
             .draw()
             .map_err(|x| e(&x))?;
         let (xs, ys) = axes.plotting_area().get_pixel_range();
@@ -138,6 +118,50 @@ pub fn render(chart: &Raster) -> Result<String, String> {
     let at = svg.rfind("</svg>").ok_or("no SVG was drawn")?;
     svg.insert_str(at, &image);
     Ok(svg)
+}
+
+/// An axis as drawn: its title in engineering units, its ticks at round values (in the
+/// plotted coordinate: the logarithm on a log axis) and the factor from SI to its unit.
+pub struct Axis {
+    /// The title, with its unit.
+    pub label: String,
+    /// The ticks, in the plotted coordinate.
+    pub ticks: Vec<f64>,
+    log: bool,
+    factor: f64,
+}
+
+impl Axis {
+    /// The axis titled `label` (SI unit) over `range` of the plotted coordinate.
+    pub fn of(label: &str, range: &Range<f64>, log: bool) -> Self {
+        let value = |v: f64| if log { 10f64.powf(v) } else { v };
+        let largest = value(range.start).abs().max(value(range.end).abs());
+        let (label, factor) = ticks::engineering(label, largest);
+        let (lo, hi) = (range.start.min(range.end), range.start.max(range.end));
+        let ticks = if log {
+            ticks::log(lo + factor.log10(), hi + factor.log10())
+                .into_iter()
+                .map(|v| v.log10() - factor.log10())
+                .collect()
+        } else {
+            ticks::linear(lo * factor, hi * factor, 6)
+                .into_iter()
+                .map(|v| v / factor)
+                .collect()
+        };
+        Self {
+            label,
+            ticks,
+            log,
+            factor,
+        }
+    }
+
+    /// The text of the tick at `v` of the plotted coordinate, in the axis's unit.
+    pub fn text(&self, v: f64) -> String {
+        let si = if self.log { 10f64.powf(v) } else { v };
+        ticks::text(si * self.factor)
+    }
 }
 
 /// The plot's content as an `<image>` element at the plot's pixels.
@@ -179,6 +203,7 @@ fn plot_image(chart: &Raster, xs: Range<i32>, ys: Range<i32>) -> Result<String, 
 fn colour_bar(side: &DrawingArea<SVGBackend, Shift>, chart: &Raster) -> Result<(), String> {
     let e = |x: &dyn std::fmt::Display| x.to_string();
     let (bar, legend) = side.split_vertically(HEIGHT * 3 / 5);
+    let axis = Axis::of(&chart.colour_label, &chart.colour, false);
     let mut scale = ChartBuilder::on(&bar)
         .margin_top(46)
         .margin_bottom(10)
@@ -188,12 +213,14 @@ fn colour_bar(side: &DrawingArea<SVGBackend, Shift>, chart: &Raster) -> Result<(
         .right_y_label_area_size(86)
         .build_cartesian_2d(0.0..1.0, chart.colour.clone())
         .map_err(|x| e(&x))?
-        .set_secondary_coord(0.0..1.0, chart.colour.clone());
+        .set_secondary_coord(
+            0.0..1.0,
+            ticks::Ticked::new(chart.colour.clone(), axis.ticks.clone()),
+        );
     scale
         .configure_secondary_axes()
-        .y_desc(&chart.colour_label)
-        .y_labels(7)
-        .y_label_formatter(&|v| tidy(*v))
+        .y_desc(&axis.label)
+        .y_label_formatter(&|v| axis.text(*v))
         .draw()
         .map_err(|x| e(&x))?;
     let (lo, hi) = (chart.colour.start, chart.colour.end);
@@ -202,8 +229,15 @@ fn colour_bar(side: &DrawingArea<SVGBackend, Shift>, chart: &Raster) -> Result<(
         .draw_series((0..steps).map(|i| {
             let (a, b) = (i as f64 / steps as f64, (i + 1) as f64 / steps as f64);
             let (va, vb) = (lo + (hi - lo) * a, lo + (hi - lo) * b);
+            // Each band reaches half into the next: abutting bands leave seams where a
+            // renderer antialiases their shared edge.
+            let top = if i + 1 < steps {
+                vb + 0.5 * (vb - va)
+            } else {
+                vb
+            };
             Rectangle::new(
-                [(0.0, va), (1.0, vb)],
+                [(0.0, va), (1.0, top)],
                 viridis(0.5 * (va + vb), lo, hi).filled(),
             )
         }))
@@ -228,19 +262,4 @@ fn colour_bar(side: &DrawingArea<SVGBackend, Shift>, chart: &Raster) -> Result<(
             .map_err(|x| e(&x))?;
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn ticks_are_short() {
-        assert_eq!(tidy(10204.081632653062), "10204.1");
-        assert_eq!(tidy(0.30000000000000004), "0.3");
-        assert_eq!(tidy(250000.0), "2.5e5");
-        assert_eq!(tidy(-2.5), "-2.5");
-        assert_eq!(tidy(0.0), "0");
-        assert_eq!(tidy(1e-4), "1e-4");
-    }
 }

@@ -102,7 +102,12 @@ pub fn summary_of(run: &Simulation, name: &str, scenario: &Scenario, error: Opti
     object.insert("events".into(), events(run));
     object.insert(
         "solver".into(),
-        json!({ "steps": run.steps, "rejected_steps": run.rejected_steps, "evaluations": run.evaluations }),
+        json!({
+            "steps": run.steps,
+            "rejected_steps": run.rejected_steps,
+            "evaluations": run.evaluations,
+            "redecided_rtol": run.redecided_rtol,
+        }),
     );
     object.insert("impacts_note".into(), json!(IMPACTS_NOTE));
     // The scenario as it ran, every default filled in: the file describes itself.

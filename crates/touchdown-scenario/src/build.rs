@@ -42,6 +42,7 @@ pub(super) fn settings(s: &Scenario) -> Result<Settings, Error> {
         max_step: m.max_step,
         max_steps: usize::try_from(m.max_steps).unwrap_or(usize::MAX),
         max_events: usize::try_from(m.max_events).unwrap_or(usize::MAX),
+        redecide_rtol: m.redecide_rtol,
     };
     settings.validate().map_err(|e| {
         Error::Invalid(Problems(vec![Problem {

@@ -471,6 +471,8 @@ pub struct SimulationSpec {
     pub max_steps: u64,
     /// Event bound.
     pub max_events: u64,
+    /// The tightest relative tolerance a branch-sensitive landing is solved again at [-].
+    pub redecide_rtol: f64,
 }
 
 impl Default for SimulationSpec {
@@ -484,6 +486,7 @@ impl Default for SimulationSpec {
             max_step: s.max_step,
             max_steps: s.max_steps as u64,
             max_events: s.max_events as u64,
+            redecide_rtol: s.redecide_rtol,
         }
     }
 }

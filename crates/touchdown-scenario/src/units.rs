@@ -13,7 +13,7 @@ pub const POUND_FORCE: f64 = 4.448_221_615_260_5;
 pub const SQUARE_FOOT: f64 = FOOT * FOOT;
 
 /// `(key, unit)` of every numeric key of every model; `-` is dimensionless.
-const UNITS: [(&str, &str); 58] = [
+const UNITS: [(&str, &str); 59] = [
     ("aircraft.upper_mass", "kg"),
     ("aircraft.lower_mass", "kg"),
     ("aircraft.sink_speed", "m/s"),
@@ -72,6 +72,7 @@ const UNITS: [(&str, &str); 58] = [
     ("simulation.max_step", "s"),
     ("simulation.max_steps", "-"),
     ("simulation.max_events", "-"),
+    ("simulation.redecide_rtol", "-"),
 ];
 
 /// The unit of a numeric scenario key (`-` if it has none), or `None` for a key this table

@@ -60,6 +60,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             impacts: self.impacts,
             duration: self.settings.duration,
             pneumatic_area: gas.pneumatic_area(),
+            redecided_rtol: None,
         }
     }
 }

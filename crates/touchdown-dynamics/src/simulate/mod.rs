@@ -16,6 +16,7 @@ mod locate;
 mod max_stroke;
 mod metrics;
 mod record;
+mod redecide;
 mod rhs;
 mod schedule;
 mod start;
@@ -137,9 +138,7 @@ where
     F: Friction,
 {
     settings.validate()?;
-    let mut driver = Driver::new(gear, settings);
-    let error = driver.integrate().err();
-    Ok((driver.finish(), error))
+    Ok(redecide::solved(gear, settings))
 }
 
 struct Driver<'a, G, D, T, L, C, F> {

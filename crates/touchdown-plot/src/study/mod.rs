@@ -14,7 +14,7 @@ mod colour;
 mod heat_map;
 mod scatter;
 
-use crate::raster::{Key, Raster, UNDEFINED, render, tidy, widened};
+use crate::raster::{Axis, Key, Raster, UNDEFINED, render, widened};
 use plotters::prelude::*;
 
 /// The metrics plotted, with their labels.
@@ -365,20 +365,25 @@ impl Study<'_> {
                     self.keys[0]
                 ),
             };
+            let (x, y) = (self.axis_extents[0].range(), (y.start - pad)..(y.end + pad));
+            let x_axis = Axis::of(&view.label, &x, view.log);
+            let y_axis = Axis::of(self.label(m), &y, false);
             let mut chart = ChartBuilder::on(&root)
                 .caption(title, ("sans-serif", 18))
                 .margin(14)
                 .x_label_area_size(48)
                 .y_label_area_size(86)
-                .build_cartesian_2d(self.axis_extents[0].range(), (y.start - pad)..(y.end + pad))
+                .build_cartesian_2d(
+                    crate::ticks::Ticked::new(x, x_axis.ticks.clone()),
+                    crate::ticks::Ticked::new(y, y_axis.ticks.clone()),
+                )
                 .map_err(|e| e.to_string())?;
-            let log = view.log;
             chart
                 .configure_mesh()
-                .x_desc(&view.label)
-                .y_desc(self.label(m))
-                .x_label_formatter(&|v| tidy(if log { 10f64.powf(*v) } else { *v }))
-                .y_label_formatter(&|v| tidy(*v))
+                .x_desc(&x_axis.label)
+                .y_desc(&y_axis.label)
+                .x_label_formatter(&|v| x_axis.text(*v))
+                .y_label_formatter(&|v| y_axis.text(*v))
                 .draw()
                 .map_err(|e| e.to_string())?;
             let blue = RGBColor(31, 119, 180);
@@ -556,7 +561,10 @@ mod tests {
             assert!(svg.contains("binned: 160000 landings"), "{name}");
             assert!(svg.contains("data:image/png;base64,"), "{name}");
             assert!(svg.len() < 400_000, "{name}: {} bytes", svg.len());
-            assert!(svg.contains("aircraft.sink_speed [m/s]") && svg.contains("gas.pressure [Pa]"));
+            // The pressure axis in engineering units: 0.5-0.9 MPa reads in kPa.
+            assert!(
+                svg.contains("aircraft.sink_speed [m/s]") && svg.contains("gas.pressure [kPa]")
+            );
         }
         // A latin hypercube of 120 000 over three axes: each metric against each axis.
         let lhs = layout(

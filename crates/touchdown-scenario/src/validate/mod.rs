@@ -317,6 +317,11 @@ fn simulation(c: &mut Checker, s: &Scenario) {
         );
     }
     c.range("simulation.rtol", m.rtol, between(1e-14, 0.1));
+    c.range(
+        "simulation.redecide_rtol",
+        m.redecide_rtol,
+        between(1e-14, 0.1),
+    );
     if c.range("simulation.atol", m.atol, between(1e-15, 1.0)) && !c.failed("gas.stroke") {
         let most = MAX_ATOL_PER_STROKE * s.gas.stroke;
         c.relate("simulation.atol", &["gas.stroke"], m.atol <= most, || {
