@@ -187,6 +187,7 @@ fn laws(
     controls: &[String],
 ) -> Result<(String, Vec<Scenario>, Vec<String>), Failure> {
     let (scenario, name) = load(path, overrides)?;
+    let name = scenario.heading(&name);
     let mut variants = vec![scenario.inactive(), scenario.clone()];
     for text in controls {
         let (control, actuator) = ControlSpec::from_inline(text)?;
@@ -266,7 +267,7 @@ fn distinct(labels: Vec<String>, variants: &[Scenario]) -> Vec<String> {
         .collect()
 }
 
-/// Designs side by side: each file as given, labelled by its name.
+/// Designs side by side: each file as given, labelled by its title or else its name.
 fn designs(
     paths: &[PathBuf],
     overrides: &[touchdown::scenario::Override],
@@ -274,11 +275,13 @@ fn designs(
     let mut variants = Vec::new();
     let mut labels: Vec<String> = Vec::new();
     for p in paths {
-        variants.push(load(Some(p), overrides)?.0);
+        let variant = load(Some(p), overrides)?.0;
         let stem = p.file_stem().map_or_else(
             || p.display().to_string(),
             |s| s.to_string_lossy().into_owned(),
         );
+        let stem = variant.heading(&stem);
+        variants.push(variant);
         let label = if labels.contains(&stem) {
             p.display().to_string()
         } else {

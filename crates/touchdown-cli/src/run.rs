@@ -38,7 +38,7 @@ pub fn run(path: Option<&Path>, common: &Common) -> Result<(), Failure> {
     let plots = if common.no_plots {
         Vec::new()
     } else {
-        gear_plots(&[&scenario], &name, &[("", &sim)])?
+        gear_plots(&[&scenario], &scenario.heading(&name), &[("", &sim)])?
     };
     for (file, svg) in &plots {
         output.write(file, svg.as_bytes())?;
@@ -68,7 +68,8 @@ pub fn run(path: Option<&Path>, common: &Common) -> Result<(), Failure> {
     rows.push(stop_row("bottomed", sim.metrics.bottomed));
     rows.push(stop_row("topped out", sim.metrics.topped_out));
     print(&format!(
-        "touchdown run: {name}, {} events, energy residual {:.1e}\n{}wrote {files} files to {}\n",
+        "touchdown run: {}, {} events, energy residual {:.1e}\n{}wrote {files} files to {}\n",
+        scenario.heading(&name),
         sim.events.len(),
         sim.metrics.energy_residual_max,
         report::table(&header, &rows),

@@ -56,7 +56,7 @@ fn bad_input_of_every_kind_is_refused_cleanly() {
             )
         ),
     );
-    let fields = "expected one of `aircraft`, `lift`, `gas`, `valve`, `fluid`, `control`, \
+    let fields = "expected one of `title`, `aircraft`, `lift`, `gas`, `valve`, `fluid`, `control`, \
                   `actuator`, `stops`, `friction`, `tyre`, `spin_up`, `simulation`";
     refused(
         "",

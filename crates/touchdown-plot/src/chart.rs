@@ -7,7 +7,12 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use touchdown_dynamics::{EventKind, Row, Sample};
 
+mod legend;
+
+use crate::envelope;
 use crate::ticks::engineering;
+use legend::legend;
+use plotters::coord::types::RangedCoordf64;
 
 /// The factor the chart is drawn at.
 const SCALE: i32 = 10;
@@ -215,18 +220,40 @@ fn render_si(chart: &Chart) -> Result<String, String> {
             .axis_style(BLACK.stroke_width(px(1) as u32))
             .draw()
             .map_err(|e| e.to_string())?;
-        for curve in &chart.curves {
+        let span = (x0, x1);
+        let enveloped: Vec<bool> = (chart.curves.iter())
+            .map(|c| envelope::oscillates(&c.points, span))
+            .collect();
+        for (curve, &band) in chart.curves.iter().zip(&enveloped) {
             let style = colour(curve.run).stroke_width((2 * SCALE) as u32);
             let points = curve.points.iter().copied();
+            if band {
+                draw_envelope(&mut ctx, curve, span)?;
+            }
             let drawn = match curve.style % 4 {
-                0 => ctx.draw_series(LineSeries::new(points, style)),
-                1 => ctx.draw_series(DashedLineSeries::new(points, px(9), px(5), style)),
-                2 => ctx.draw_series(DashedLineSeries::new(points, px(2), px(4), style)),
-                _ => ctx.draw_series(DashedLineSeries::new(points, px(16), px(5), style)),
+                _ if band => None,
+                0 => Some(ctx.draw_series(LineSeries::new(points, style)).err()),
+                1 => Some(
+                    ctx.draw_series(DashedLineSeries::new(points, px(9), px(5), style))
+                        .err(),
+                ),
+                2 => Some(
+                    ctx.draw_series(DashedLineSeries::new(points, px(2), px(4), style))
+                        .err(),
+                ),
+                _ => Some(
+                    ctx.draw_series(DashedLineSeries::new(points, px(16), px(5), style))
+                        .err(),
+                ),
             };
-            drawn.map_err(|e| e.to_string())?;
+            if let Some(Some(e)) = drawn {
+                return Err(e.to_string());
+            }
             let run_colour = colour(curve.run);
-            for (x, y, code) in &curve.markers {
+            // Markers of one code within about 6 px drawn once; on a chart with a chattering
+            // curve, once in about 40 px.
+            let gap = if enveloped.contains(&true) { 7.0 } else { 1.0 };
+            for (x, y, code) in &envelope::sparse_markers(&curve.markers, span, gap) {
                 let fill = run_colour.filled();
                 ctx.draw_series(std::iter::once(Circle::new((*x, *y), px(3), fill)))
                     .map_err(|e| e.to_string())?;
@@ -241,106 +268,38 @@ fn render_si(chart: &Chart) -> Result<String, String> {
                 .map_err(|e| e.to_string())?;
             }
         }
-        legend(&legend_area, chart)?;
+        legend(&legend_area, chart, &enveloped)?;
         root.present().map_err(|e| e.to_string())?;
     }
     Ok(shown_at_size(&svg))
 }
 
-/// The legend, beside the plot: a line sample and the label of each curve, then the event codes.
-fn legend<DB: DrawingBackend>(
-    area: &DrawingArea<DB, plotters::coord::Shift>,
-    chart: &Chart,
+/// A curve that oscillates faster than a pixel: the band between its least and greatest value
+/// in each pixel column, lightly filled, its two edges drawn thin.
+fn draw_envelope<DB: DrawingBackend>(
+    ctx: &mut ChartContext<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    curve: &Curve,
+    span: (f64, f64),
 ) -> Result<(), String> {
-    let font = ("sans-serif", px(12)).into_font();
-    let mut y = px(52);
-    let line_height = px(18);
-    // One entry per distinct curve: a quantity drawn in pieces is named once.
-    let mut shown: Vec<(&str, usize, usize)> = Vec::new();
-    for curve in &chart.curves {
-        let entry = (curve.label.as_str(), curve.run, curve.style);
-        if curve.label.is_empty() || shown.contains(&entry) {
-            continue;
-        }
-        shown.push(entry);
-        let style = colour(curve.run).stroke_width((2 * SCALE) as u32);
-        let (x0, x1) = (px(4), px(34));
-        let sample = vec![(x0, y), (x1, y)];
-        match curve.style % 4 {
-            0 => area.draw(&PathElement::new(sample, style)),
-            n => {
-                let (dash, gap) = match n {
-                    1 => (px(9), px(5)),
-                    2 => (px(2), px(4)),
-                    _ => (px(16), px(5)),
-                };
-                let mut x = x0;
-                while x < x1 {
-                    let end = (x + dash).min(x1);
-                    area.draw(&PathElement::new(vec![(x, y), (end, y)], style))
-                        .map_err(|e| e.to_string())?;
-                    x = end + gap;
-                }
-                Ok(())
-            }
-        }
-        .map_err(|e| e.to_string())?;
-        for (k, line) in wrapped(&curve.label).into_iter().enumerate() {
-            if k > 0 {
-                y += line_height;
-            }
-            area.draw(&Text::new(line, (px(42), y - px(7)), font.clone()))
-                .map_err(|e| e.to_string())?;
-        }
-        y += line_height;
-    }
-    // The codes of the events the curves mark, and no other.
-    let drawn: Vec<&str> = chart
-        .curves
-        .iter()
-        .flat_map(|c| c.markers.iter().map(|m| m.2))
+    let band = envelope::envelope(&curve.points, span);
+    let c = colour(curve.run);
+    let outline: Vec<(f64, f64)> = (band.iter().map(|b| (b.0, b.2)))
+        .chain(band.iter().rev().map(|b| (b.0, b.1)))
         .collect();
-    let codes: Vec<(&str, &str)> = EVENT_CODES
-        .into_iter()
-        .filter(|(code, _)| drawn.contains(code))
-        .collect();
-    if chart.events && !codes.is_empty() {
-        y += line_height / 2;
-        area.draw(&Text::new(
-            "events:".to_string(),
-            (px(4), y - px(7)),
-            font.clone(),
+    let e = |x: &dyn std::fmt::Display| x.to_string();
+    ctx.draw_series(std::iter::once(Polygon::new(outline, c.mix(0.3).filled())))
+        .map_err(|x| e(&x))?;
+    for edge in [
+        |b: &(f64, f64, f64)| (b.0, b.1),
+        |b: &(f64, f64, f64)| (b.0, b.2),
+    ] {
+        ctx.draw_series(LineSeries::new(
+            band.iter().map(edge),
+            c.stroke_width(SCALE as u32),
         ))
-        .map_err(|e| e.to_string())?;
-        for (code, meaning) in codes {
-            y += line_height;
-            area.draw(&Text::new(
-                format!("{code}  {meaning}"),
-                (px(14), y - px(7)),
-                font.clone(),
-            ))
-            .map_err(|e| e.to_string())?;
-        }
+        .map_err(|x| e(&x))?;
     }
     Ok(())
-}
-
-/// A legend's label in lines of at most [`LEGEND_CHARS`] characters, broken at spaces.
-fn wrapped(label: &str) -> Vec<String> {
-    let mut lines = vec![String::new()];
-    for word in label.split(' ') {
-        let last = lines.last_mut().map_or(0, |l| l.chars().count());
-        if last > 0 && last + 1 + word.chars().count() > LEGEND_CHARS {
-            lines.push(String::new());
-        }
-        if let Some(line) = lines.last_mut() {
-            if !line.is_empty() {
-                line.push(' ');
-            }
-            line.push_str(word);
-        }
-    }
-    lines
 }
 
 /// The SVG drawn at [`SCALE`] times its size, declared at its size.
@@ -364,17 +323,7 @@ impl Ticks {
     }
 
     fn label(&self, v: f64) -> String {
-        let text = format!("{v:.*}", self.decimals);
-        // No "-0.00".
-        if text
-            .trim_start_matches('-')
-            .chars()
-            .all(|c| c == '0' || c == '.')
-        {
-            text.trim_start_matches('-').to_string()
-        } else {
-            text
-        }
+        crate::ticks::text_with(v, self.decimals)
     }
 }
 

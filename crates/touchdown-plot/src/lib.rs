@@ -6,6 +6,7 @@
 //! and the Python package call the same functions. Errors are messages (`String`).
 
 pub mod chart;
+mod envelope;
 pub mod raster;
 pub mod runs;
 pub mod study;

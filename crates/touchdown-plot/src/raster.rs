@@ -129,6 +129,8 @@ pub struct Axis {
     pub ticks: Vec<f64>,
     log: bool,
     factor: f64,
+    /// The decimals every tick is written with.
+    decimals: usize,
 }
 
 impl Axis {
@@ -138,7 +140,7 @@ impl Axis {
         let largest = value(range.start).abs().max(value(range.end).abs());
         let (label, factor) = ticks::engineering(label, largest);
         let (lo, hi) = (range.start.min(range.end), range.start.max(range.end));
-        let ticks = if log {
+        let ticks: Vec<f64> = if log {
             ticks::log(lo + factor.log10(), hi + factor.log10())
                 .into_iter()
                 .map(|v| v.log10() - factor.log10())
@@ -149,18 +151,27 @@ impl Axis {
                 .map(|v| v / factor)
                 .collect()
         };
+        let shown: Vec<f64> = (ticks.iter())
+            .map(|&v| if log { 10f64.powf(v) } else { v } * factor)
+            .collect();
         Self {
             label,
             ticks,
             log,
             factor,
+            decimals: ticks::decimals(&shown),
         }
     }
 
     /// The text of the tick at `v` of the plotted coordinate, in the axis's unit.
     pub fn text(&self, v: f64) -> String {
         let si = if self.log { 10f64.powf(v) } else { v };
-        ticks::text(si * self.factor)
+        if self.log {
+            // A log axis's ticks span decades: each written as short as it is.
+            ticks::text(si * self.factor)
+        } else {
+            ticks::text_with(si * self.factor, self.decimals)
+        }
     }
 }
 

@@ -228,8 +228,8 @@ type SampleValue<'a> = dyn Fn(&Sample) -> f64 + 'a;
 
 /// The spin-up charts of runs of a gear with `[spin_up]` of rolling radius `radius` [m]: the
 /// drag with the vertical force against time (`drag.svg`), and the wheel's speed against the
-/// speed at which it would roll, `(V_H - ẋ) / r_e` (`wheel.svg`). None unless every run has
-/// the wheel modelled.
+/// speed at which it would roll, `(V_H - ẋ) / r_e` (`wheel.svg`); of several runs, one pair per
+/// run (`drag-run1.svg`, `wheel-run1.svg`, ...). None unless every run has the wheel modelled.
 pub fn spin_up_plots(
     name: &str,
     runs: &[(&str, &Simulation)],
@@ -238,23 +238,35 @@ pub fn spin_up_plots(
     if runs.is_empty() || runs.iter().any(|(_, r)| r.metrics.spin_up.is_none()) {
         return Ok(Vec::new());
     }
+    if runs.len() > 1 {
+        // Three quantities of several runs on one chart lie on top of each other: one chart
+        // per run, `drag-run1.svg`, `wheel-run1.svg`, ..., each headed with its run's label.
+        let mut out = Vec::new();
+        for (i, &(label, run)) in runs.iter().enumerate() {
+            let heading = format!("{name}, {label}");
+            for (file, svg) in spin_up_plots(&heading, &[("", run)], radius)? {
+                let stem = file.trim_end_matches(".svg");
+                out.push((format!("{stem}-run{}.svg", i + 1), svg));
+            }
+        }
+        return Ok(out);
+    }
     let drag: Quantity = |s| s.drag.map_or(0.0, |d| d.drag_force);
     let axle: Quantity = |s| s.drag.map_or(0.0, |d| d.axle_load);
     let tyre: Quantity = |s| s.tyre_force;
     let rim = move |s: &Sample| s.drag.map_or(0.0, |d| d.wheel_speed * radius);
-    let single = runs.len() == 1;
     let chart = |file: &str,
                  title: &str,
                  y_label: &'static str,
                  quantities: &[(&str, &SampleValue)]|
      -> Result<(String, String), String> {
         let mut curves = Vec::new();
-        for (run_index, (label, run)) in runs.iter().enumerate() {
+        for (label, run) in runs {
             for (style, (what, y)) in quantities.iter().enumerate() {
                 curves.push(Curve {
                     label: curve_label(what, label),
                     points: run.samples.iter().map(|s| (s.time, y(s))).collect(),
-                    run: if single { style } else { run_index },
+                    run: style,
                     style,
                     // The wheel's events and the drag's peaks on the first quantity.
                     markers: if style == 0 {

@@ -100,13 +100,16 @@ pub fn linear(lo: f64, hi: f64, count: usize) -> Vec<f64> {
 }
 
 /// Ticks of a log axis over the exponents `lo..=hi` (base 10), as values: the powers of ten,
-/// with 2 and 5 times them where the axis spans less than three decades, and round linear
-/// ticks where it spans less than one (and so would hold at most two of these).
+/// with 2 and 5 times them where the axis spans less than three decades, and 1.5, 3, 4, 6 and
+/// 8 times them too where it spans less than one; round linear ticks where even those are
+/// fewer than three.
 pub fn log(lo: f64, hi: f64) -> Vec<f64> {
     if !(lo.is_finite() && hi.is_finite() && hi > lo) {
         return Vec::new();
     }
-    let mantissas: &[f64] = if hi - lo < 3.0 {
+    let mantissas: &[f64] = if hi - lo < 1.0 {
+        &[1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0]
+    } else if hi - lo < 3.0 {
         &[1.0, 2.0, 5.0]
     } else {
         &[1.0]
@@ -175,6 +178,42 @@ pub fn tidy(v: f64) -> String {
     }
 }
 
+/// The decimals that show every one of `ticks` exactly (at most 8): one axis's ticks are all
+/// written with these, so that they line up ("0.88, 0.90, 0.92", not "0.9").
+pub fn decimals(ticks: &[f64]) -> usize {
+    (ticks.iter())
+        .map(|&v| {
+            (0..=8)
+                .find(|&d| {
+                    let p = 10f64.powi(d as i32);
+                    ((v * p).round() / p - v).abs() <= 1e-9 * v.abs().max(1e-12)
+                })
+                .unwrap_or(8)
+        })
+        .max()
+        .unwrap_or(0)
+}
+
+/// A tick's text with `decimals` decimals, [`text`]'s form outside 1e-4..1e7.
+pub fn text_with(v: f64, decimals: usize) -> String {
+    // A value the decimals round to zero is a zero's round-off (plotters' -2.2e-16).
+    let shown = v.abs() >= 0.5 * 10f64.powi(-(decimals as i32));
+    if v.abs() >= 1e7 || (shown && v.abs() < 1e-4) {
+        return text(v);
+    }
+    let text = format!("{v:.decimals$}");
+    // No "-0.00".
+    if text
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        text.trim_start_matches('-').to_string()
+    } else {
+        text
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -218,11 +257,26 @@ mod tests {
         // 3e5..3e6: 5e5, 1e6, 2e6.
         let t = log(3e5f64.log10(), 3e6f64.log10());
         assert_eq!(t, vec![5e5, 1e6, 2e6]);
-        // 0.6e6..2.5e6, less than a decade: round linear ticks.
+        // 0.6e6..2.5e6, less than a decade.
         let t = log(6e5f64.log10(), 2.5e6f64.log10());
-        assert_eq!(t, vec![1e6, 1.5e6, 2e6, 2.5e6]);
+        assert_eq!(t, vec![6e5, 8e5, 1e6, 1.5e6, 2e6]);
+        // 1.1..1.3: round linear ticks.
+        let t = log(1.1f64.log10(), 1.3f64.log10());
+        assert_eq!(t.len(), 5, "{t:?}");
         let t = log(0.0, 4.0);
         assert_eq!(t, vec![1.0, 10.0, 100.0, 1000.0, 10000.0]);
+    }
+
+    #[test]
+    fn an_axis_writes_its_ticks_alike() {
+        let t = [0.88, 0.9, 0.92];
+        let d = decimals(&t);
+        assert_eq!(d, 2);
+        let texts: Vec<String> = t.iter().map(|v| text_with(*v, d)).collect();
+        assert_eq!(texts, ["0.88", "0.90", "0.92"]);
+        assert_eq!(decimals(&[0.0, 20.0, 40.0]), 0);
+        assert_eq!(text_with(-0.0, 1), "0.0");
+        assert_eq!(text_with(-2.2e-16, 2), "0.00");
     }
 
     #[test]

@@ -62,6 +62,9 @@ pub type DynGear = Gear<
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
+    /// `title`: what the plots and tables of its runs are headed with; absent: the file's name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub title: Option<String>,
     /// `[aircraft]`.
     pub aircraft: AircraftSpec,
     /// `[lift]`.
@@ -94,6 +97,14 @@ pub struct Scenario {
     /// `[simulation]`.
     #[serde(default)]
     pub simulation: SimulationSpec,
+}
+
+impl Scenario {
+    /// What the plots and tables of its runs are headed with: its `title`, or else `name` (the
+    /// file's).
+    pub fn heading(&self, name: &str) -> String {
+        self.title.clone().unwrap_or_else(|| name.to_string())
+    }
 }
 
 fn is_rigid(stops: &StopsSpec) -> bool {

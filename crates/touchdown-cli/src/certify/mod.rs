@@ -85,7 +85,7 @@ pub fn certify(path: &Path, out: &Path, no_plots: bool) -> Result<(), Failure> {
     }
     output.write(
         "certify.md",
-        markdown(&cert, &name, &results, &plotted).as_bytes(),
+        markdown(&cert, &cert.gear.heading(&name), &results, &plotted).as_bytes(),
     )?;
     files += 1;
     output.commit()?;

@@ -1,8 +1,6 @@
 //! A two-axis grid's heat maps: one cell per landing, or binned above the exact limit, with the
 //! edge of where the strut bottoms.
 
-use std::ops::Range;
-
 use plotters::prelude::*;
 
 use super::*;
@@ -38,17 +36,24 @@ impl Study<'_> {
     }
 
     /// A two-axis grid of more landings than are drawn one by one: the mean of each bin, the
-    /// bins where most landings bottom outlined.
+    /// bins where most landings bottom outlined. A bin is a block of whole grid cells (`k`
+    /// consecutive values of each axis), so every bin holds the same landings and none is
+    /// empty: equal bins over the range would hold two grid columns or three in turn, or
+    /// none where the grid is coarser than the bins, and draw stripes.
     pub(super) fn binned_heat_map(&self, m: usize) -> Result<Result<String, String>, String> {
-        let (bx, by) = BINS;
-        let (rx, ry) = (self.axis_extents[0].range(), self.axis_extents[1].range());
+        let distinct = self.grid_values;
+        let blocks = [
+            Blocks::of(&distinct[0], BINS.0),
+            Blocks::of(&distinct[1], BINS.1),
+        ];
+        let (bx, by) = (blocks[0].count, blocks[1].count);
         let mut sums = vec![(0.0, 0_u32, 0_u32, 0_u32); bx * by];
         for_each_row(self.results, self.columns, |r| {
             let (x, y) = (self.views[0].at(r.axes[0]), self.views[1].at(r.axes[1]));
-            if !(x.is_finite() && y.is_finite()) {
+            let (Some(a), Some(b)) = (blocks[0].of_value(x), blocks[1].of_value(y)) else {
                 return;
-            }
-            let cell = &mut sums[bin(x, &rx, bx) * by + bin(y, &ry, by)];
+            };
+            let cell = &mut sums[a * by + b];
             if r.metrics[m].is_finite() {
                 cell.0 += r.metrics[m];
                 cell.1 += 1;
@@ -66,16 +71,11 @@ impl Study<'_> {
                 (mean, total > 0 && 2 * bottomed > total)
             })
             .collect();
-        let spaced = |r: &Range<f64>, n: usize| -> Vec<f64> {
-            (0..=n)
-                .map(|i| r.start + (r.end - r.start) * i as f64 / n as f64)
-                .collect()
-        };
         let note = format!("binned: {} landings in {bx} × {by} bins", self.count);
         Ok(self.cells(
             m,
-            &spaced(&rx, bx),
-            &spaced(&ry, by),
+            &blocks[0].edges,
+            &blocks[1].edges,
             &grid,
             failed,
             Some(note),
@@ -150,8 +150,8 @@ impl Study<'_> {
             },
         ));
         let title = match note {
-            Some(n) => format!("{} ({n})", self.label(m)),
-            None => self.label(m).to_string(),
+            Some(n) => format!("{} ({n})", self.name(m)),
+            None => self.name(m).to_string(),
         };
         let (x, y) = (x_edges[0]..x_edges[nx], y_edges[0]..y_edges[ny]);
         let colour = (lo..hi, self.label(m).to_string());
@@ -176,5 +176,37 @@ fn edges(values: &[f64]) -> Vec<f64> {
             e.push(values[n - 1] + 0.5 * (values[n - 1] - values[n - 2]));
             e
         }
+    }
+}
+
+/// An axis's grid values grouped into blocks of `k` consecutive ones (the last may hold
+/// fewer), at most `most` blocks.
+struct Blocks<'v> {
+    values: &'v [f64],
+    k: usize,
+    count: usize,
+    /// The blocks' edges: the grid cells' edges at every `k`-th value.
+    edges: Vec<f64>,
+}
+
+impl<'v> Blocks<'v> {
+    fn of(values: &'v [f64], most: usize) -> Self {
+        let n = values.len().max(1);
+        let k = n.div_ceil(most.max(1));
+        let count = n.div_ceil(k);
+        let cells = edges(values);
+        let edges = (0..=count).map(|j| cells[(j * k).min(n)]).collect();
+        Self {
+            values,
+            k,
+            count,
+            edges,
+        }
+    }
+
+    /// The block of a grid value (exactly one of `values`: they came from the same text).
+    fn of_value(&self, v: f64) -> Option<usize> {
+        let i = self.values.binary_search_by(|p| p.total_cmp(&v)).ok()?;
+        Some(i / self.k)
     }
 }

@@ -7,6 +7,7 @@
 //! Heat maps and scatters are [`raster`] charts: a colour bar with values and units, a legend
 //! for the failed, undefined and bottomed landings, axis names with units.
 
+use std::collections::HashSet;
 use std::ops::Range;
 use std::path::Path;
 
@@ -245,8 +246,16 @@ pub fn plots_of(
     let mut metric_extents = vec![Extent::EMPTY; columns.plotted.len()];
     let mut colour_extent = Extent::EMPTY;
     let mut rows = Vec::new();
+    // A two-axis grid's values on each axis, for bins of whole grid cells.
+    let two_axis_grid = keys.len() == 2 && layout.grid;
+    let mut grid_values = [HashSet::new(), HashSet::new()];
     let mut visit = |row: Row| {
         count += 1;
+        if two_axis_grid {
+            for ((set, v), view) in grid_values.iter_mut().zip(&row.axes).zip(&views) {
+                set.insert(view.at(*v).to_bits());
+            }
+        }
         colour_extent.add(row.colour);
         for ((e, v), view) in axis_extents.iter_mut().zip(&row.axes).zip(&views) {
             e.add(view.at(*v));
@@ -265,7 +274,17 @@ pub fn plots_of(
         None => for_each_row(results, &columns, visit)?,
     }
     let exact = count <= MOST_EXACT;
+    let grid_values = grid_values.map(|set| {
+        let mut v: Vec<f64> = set
+            .into_iter()
+            .map(f64::from_bits)
+            .filter(|x| x.is_finite())
+            .collect();
+        v.sort_by(f64::total_cmp);
+        v
+    });
     let study = Study {
+        grid_values: &grid_values,
         keys: &keys,
         views: &views,
         columns: &columns,
@@ -319,6 +338,8 @@ pub fn plots_of(
 
 /// What the plots of one study share.
 struct Study<'a> {
+    /// A two-axis grid's distinct values per axis, in the plotted coordinate, in order.
+    grid_values: &'a [Vec<f64>; 2],
     keys: &'a [&'a str],
     views: &'a [AxisView],
     columns: &'a Columns,
@@ -340,6 +361,16 @@ impl Study<'_> {
         self.columns.plotted[m].1
     }
 
+    /// The metric's label without its unit, for a title: the axes give the unit, in the
+    /// chart's engineering form.
+    fn name(&self, m: usize) -> &'static str {
+        let label = self.label(m);
+        label
+            .rsplit_once(" [")
+            .filter(|(_, unit)| unit.ends_with(']'))
+            .map_or(label, |(name, _)| name)
+    }
+
     /// A one-axis study: the metric against its axis, a line through every landing, each
     /// marked (bottomed ones in red) while few.
     fn line(&self, m: usize, rows: &[Row]) -> Result<String, String> {
@@ -358,10 +389,10 @@ impl Study<'_> {
             let y = self.metric_extents[m].range();
             let pad = 0.05 * (y.end - y.start);
             let title = match failed {
-                0 => format!("{} against {}", self.label(m), self.keys[0]),
+                0 => format!("{} against {}", self.name(m), self.keys[0]),
                 n => format!(
                     "{} against {} ({n} failed or undefined, not drawn)",
-                    self.label(m),
+                    self.name(m),
                     self.keys[0]
                 ),
             };
@@ -632,7 +663,8 @@ mod tests {
         for text in [
             "aircraft.sink_speed [m/s]",
             "aircraft.upper_mass [kg]",
-            "max stroke [m]",
+            // A stroke below a metre reads in mm.
+            "max stroke [mm]",
             "failed or undefined (2)",
             "edge of where the strut bottoms",
         ] {

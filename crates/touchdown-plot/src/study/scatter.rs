@@ -47,7 +47,7 @@ impl Study<'_> {
             Key::Line(BLACK, "black ring: the strut bottoms".to_string()),
         ];
         let colour_label = bar.map_or_else(|| "-".to_string(), |b| b.1);
-        let title = format!("{} against {}", self.label(m), self.keys[a]);
+        let title = format!("{} against {}", self.name(m), self.keys[a]);
         let (x, y) = (
             self.axis_extents[a].padded(),
             self.metric_extents[m].padded(),

@@ -25,9 +25,20 @@ pub const MAX_ATOL_PER_STROKE: f64 = 1.0e-3;
 use control::{actuator, control};
 use valve::{fluid, valve};
 
+/// The most characters of a scenario's title: it heads a plot 1060 px wide.
+const MAX_TITLE: usize = 80;
+
 /// Check every value and every rule between sections; report all problems at once.
 pub fn validate(s: &Scenario) -> Result<(), Problems> {
     let mut c = Checker::default();
+    if let Some(title) = &s.title {
+        let chars = title.chars().count();
+        c.require(
+            "title",
+            (1..=MAX_TITLE).contains(&chars) && !title.chars().any(char::is_control),
+            || format!("{title:?} is not a one-line title of 1 to {MAX_TITLE} characters"),
+        );
+    }
     aircraft(&mut c, s);
     lift(&mut c, &s.lift);
     gas(&mut c, s);
