@@ -73,6 +73,6 @@ impl Hysteretic for BoucWen {
 
     fn stiffness(&self, xd: f64) -> f64 {
         let zmax = self.z_bound().min(1.0);
-        (self.gamma + self.beta) * self.n * xd.abs() * zmax.powf(self.n - 1.0) + self.eta
+        (self.gamma + self.beta) * self.n * xd.abs() * crate::power(zmax, self.n - 1.0) + self.eta
     }
 }

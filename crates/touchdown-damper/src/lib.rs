@@ -60,10 +60,23 @@ pub(crate) fn hysteresis_rate(z: f64, w: f64, gamma: f64, beta: f64, a: f64, n: 
     -gamma * w.abs() * z * lower - beta * w * power + a * w
 }
 
+/// `v^e` for `v >= 0`, without `powf` for the exponents of `n = 2` (a rig's schedule asks at
+/// every sample).
+#[inline]
+pub(crate) fn power(v: f64, e: f64) -> f64 {
+    if e.to_bits() == 1.0_f64.to_bits() {
+        v
+    } else if e.to_bits() == 0.5_f64.to_bits() {
+        v.sqrt()
+    } else {
+        v.powf(e)
+    }
+}
+
 /// The bound of `|z|` for `A`, `β + γ` and `n`.
 pub(crate) fn bound(a: f64, beta: f64, gamma: f64, n: f64) -> f64 {
     if beta + gamma > 0.0 {
-        (a / (beta + gamma)).powf(1.0 / n)
+        power(a / (beta + gamma), 1.0 / n)
     } else {
         f64::INFINITY
     }

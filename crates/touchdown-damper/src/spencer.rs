@@ -131,7 +131,7 @@ impl Hysteretic for Spencer {
     fn stiffness(&self, xd: f64) -> f64 {
         let p = &self.p;
         let zmax = self.z_bound().min(1.0);
-        let hysteresis = (p.gamma + p.beta) * p.n * xd.abs() * zmax.powf(p.n - 1.0);
+        let hysteresis = (p.gamma + p.beta) * p.n * xd.abs() * crate::power(zmax, p.n - 1.0);
         let c = p.c0a + p.c1a;
         hysteresis + p.eta + (p.k0 + (p.alpha_a + 5.0 * p.alpha_b)) / c
     }

@@ -4,7 +4,7 @@
 //!
 //! The damper's states are integrated by the classical Runge-Kutta method between the drive's
 //! samples, each interval cut into as many sub-steps as the hysteresis's rate there needs
-//! (`h λ <= 0.5`, `λ` the model's fastest rate at the interval's velocity), the drive linear
+//! (`h λ <= 1.5`, `λ` the model's fastest rate at the interval's velocity), the drive linear
 //! between samples. A record's velocity is the central difference of its displacement.
 
 pub mod drive;
@@ -18,8 +18,10 @@ use touchdown_damper::{Hysteretic, rk4_step};
 pub use drive::Drive;
 pub use spec::{Damper, DamperSpec, DriveSpec, RigSpec};
 
-/// The largest `h λ` of a sub-step.
-pub const STEP_RATE: f64 = 0.5;
+/// The largest `h λ` of a sub-step (the classical Runge-Kutta method is stable to 2.78): on the
+/// white-noise record the force is then within 0.35 N RMS of a pass at a fiftieth of it
+/// (`tests/rig.rs`), against the 43 N a fitted model errs by.
+pub const STEP_RATE: f64 = 1.5;
 /// The most sub-steps of one interval of the drive.
 const MOST_SUBSTEPS: usize = 100_000;
 
@@ -66,7 +68,16 @@ pub fn schedule(damper: &Damper, drive: &Drive, rate: f64) -> Vec<u32> {
 
 /// [`run`] on a given schedule of sub-steps.
 pub fn run_with(damper: &Damper, drive: &Drive, until: usize, schedule: &[u32]) -> Vec<f64> {
-    let d = damper.model();
+    // Each model's pass compiled for it: its rates inline into the Runge-Kutta stages.
+    match damper {
+        Damper::Spencer(d) => pass(d, drive, until, schedule),
+        Damper::BoucWen(d) => pass(d, drive, until, schedule),
+        Damper::MrValve(d) => pass(d, drive, until, schedule),
+    }
+}
+
+/// [`run_with`] for one model.
+fn pass<D: Hysteretic>(d: &D, drive: &Drive, until: usize, schedule: &[u32]) -> Vec<f64> {
     let n = drive.time.len().min(until.max(1));
     let mut force = Vec::with_capacity(n);
     let (x, xd, v) = (&drive.displacement, &drive.velocity, &drive.voltage);
@@ -84,9 +95,16 @@ pub fn run_with(damper: &Damper, drive: &Drive, until: usize, schedule: &[u32]) 
             )
         };
         let df = 1.0 / steps as f64;
+        let mut start = at(0.0);
         for j in 0..steps {
             let f0 = j as f64 * df;
-            s = rk4_step(d, &s, k, [at(f0), at(f0 + 0.5 * df), at(f0 + df)]);
+            let end = if j + 1 == steps {
+                (x[i + 1], xd[i + 1], v[i + 1])
+            } else {
+                at(f0 + df)
+            };
+            s = rk4_step(d, &s, k, [start, at(f0 + 0.5 * df), end]);
+            start = end;
         }
         force.push(d.force(&s, x[i + 1], xd[i + 1]));
     }

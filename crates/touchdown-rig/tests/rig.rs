@@ -184,3 +184,36 @@ fn keys_are_identified_back_from_a_record_the_model_made() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// One pass of the record through Spencer's preset at the rig's sub-steps (`h λ <= 1.5`)
+/// against one at a fiftieth of their length: 0.35 N RMS, 10.8 N at worst (where the voltage
+/// switches), against the 43 N RMS by which a fitted model misses the measurement.
+#[test]
+fn the_rigs_sub_steps_resolve_the_record_to_a_fraction_of_a_newton() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/mr-damper");
+    let spec = DriveSpec::Record {
+        file: "ranran_50.csv".into(),
+        sample_rate: 3004.8,
+        displacement: "D".into(),
+        voltage: "Y".into(),
+        force: Some("F".into()),
+    };
+    let d = Drive::of(&spec, &dir).unwrap();
+    let spencer: touchdown_rig::DamperSpec =
+        touchdown_scenario::from_toml("model = \"spencer\"").unwrap();
+    let damper = spencer.build().unwrap();
+    let fine = touchdown_rig::schedule(&damper, &d, touchdown_rig::STEP_RATE / 50.0);
+    let reference = touchdown_rig::run_with(&damper, &d, usize::MAX, &fine);
+    let f = run(&damper, &d, usize::MAX);
+    let n = f.len() as f64;
+    let rms = (f.iter().zip(&reference))
+        .map(|(a, b)| (a - b).powi(2))
+        .sum::<f64>()
+        / n;
+    let worst = (f.iter().zip(&reference)).fold(0.0_f64, |w, (a, b)| w.max((a - b).abs()));
+    assert!(
+        rms.sqrt() < 0.5 && worst < 15.0,
+        "{} N RMS, {worst} N worst",
+        rms.sqrt()
+    );
+}
