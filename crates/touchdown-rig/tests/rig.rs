@@ -8,6 +8,19 @@ use std::path::Path;
 use approx::assert_relative_eq;
 use touchdown_rig::{Drive, DriveSpec, Rig, errors, fit, run};
 
+/// The white-noise record of `tests/data/mr-damper`, with its measured force.
+fn record() -> Drive {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/mr-damper");
+    let spec = DriveSpec::Record {
+        file: "ranran_50.csv".into(),
+        sample_rate: 3004.8,
+        displacement: "D".into(),
+        voltage: "Y".into(),
+        force: Some("F".into()),
+    };
+    Drive::of(&spec, &dir).unwrap()
+}
+
 fn rig(text: &str) -> Rig {
     Rig::from_toml(text, Path::new(".")).unwrap()
 }
@@ -190,15 +203,7 @@ fn keys_are_identified_back_from_a_record_the_model_made() {
 /// switches), against the 43 N RMS by which a fitted model misses the measurement.
 #[test]
 fn the_rigs_sub_steps_resolve_the_record_to_a_fraction_of_a_newton() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/mr-damper");
-    let spec = DriveSpec::Record {
-        file: "ranran_50.csv".into(),
-        sample_rate: 3004.8,
-        displacement: "D".into(),
-        voltage: "Y".into(),
-        force: Some("F".into()),
-    };
-    let d = Drive::of(&spec, &dir).unwrap();
+    let d = record();
     let spencer: touchdown_rig::DamperSpec =
         touchdown_scenario::from_toml("model = \"spencer\"").unwrap();
     let damper = spencer.build().unwrap();
