@@ -66,7 +66,7 @@ mod spin_up;
 
 pub use findings::{HARD_TOP_OUT_SPEED, Impact, RESIDUAL_WARNING, Stop, Warning, WarningKind};
 pub use gear::{Aircraft, Direction, Evaluation, Forces, Gear, Mode, State, Stops};
-pub use settings::{Settings, SolveError};
+pub use settings::{REDECIDE_RTOL, REDECIDE_STEP, Settings, SolveError};
 pub use simulate::{simulate, simulate_to_failure};
 pub use spin_up::{Drag, ForeAftEnergy, Grip, LoadPeak, Spin, SpinUp, SpinUpMetrics};
 

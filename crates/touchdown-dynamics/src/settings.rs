@@ -30,8 +30,7 @@ pub struct Settings {
     /// Bound on located events.
     pub max_events: usize,
     /// The tightest relative tolerance at which a branch-sensitive landing is solved again to
-    /// decide its branch (docs/model.md, "Branch-sensitive metrics"); at or above `rtol` none
-    /// is.
+    /// decide its branch (docs/model.md, "Re-decision"); at or above `rtol` none is.
     pub redecide_rtol: f64,
 }
 
@@ -179,4 +178,40 @@ pub enum SolveError {
         /// Time [s].
         time: f64,
     },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// From any valid tolerance the re-decision's ladder falls a hundredfold a step to its floor
+    /// and stops there, `atol` with `rtol` and never below its least.
+    #[test]
+    fn the_ladder_reaches_its_floor_and_stops() {
+        for (rtol, atol) in [
+            (1e-6, 1e-9),
+            (0.1, 1.0),
+            (1e-3, 1e-15),
+            (2e-10, 1e-12),
+            (1e-10, 1e-9),
+        ] {
+            let mut s = Settings {
+                rtol,
+                atol,
+                ..Settings::new(1.0)
+            };
+            let mut steps = 0;
+            while let Some(t) = s.tightened() {
+                assert!(t.rtol < s.rtol && t.rtol >= s.redecide_rtol);
+                assert!(t.atol <= s.atol && t.atol >= MIN_ATOL);
+                assert!(t.validate().is_ok(), "{t:?}");
+                s = t;
+                steps += 1;
+            }
+            assert!(
+                s.rtol <= s.redecide_rtol && steps <= 5,
+                "{rtol}: {steps} steps"
+            );
+        }
+    }
 }
