@@ -324,8 +324,8 @@ fn every_chart_kind_renders_with_its_units_ticks_and_legend() {
     ]));
     let drawn = check_all(&cmp, render);
     for f in [
-        "drag-run1.svg",
-        "wheel-run2.svg",
+        "drag-inactive.svg",
+        "wheel-25-kpa.svg",
         "load-stroke-normalised.svg",
     ] {
         assert!(drawn.iter().any(|d| d == f), "{f} not drawn: {drawn:?}");

@@ -229,7 +229,7 @@ type SampleValue<'a> = dyn Fn(&Sample) -> f64 + 'a;
 /// The spin-up charts of runs of a gear with `[spin_up]` of rolling radius `radius` [m]: the
 /// drag with the vertical force against time (`drag.svg`), and the wheel's speed against the
 /// speed at which it would roll, `(V_H - ẋ) / r_e` (`wheel.svg`); of several runs, one pair per
-/// run (`drag-run1.svg`, `wheel-run1.svg`, ...). None unless every run has the wheel modelled.
+/// run, named by its label. None unless every run has the wheel modelled.
 pub fn spin_up_plots(
     name: &str,
     runs: &[(&str, &Simulation)],
@@ -240,13 +240,24 @@ pub fn spin_up_plots(
     }
     if runs.len() > 1 {
         // Three quantities of several runs on one chart lie on top of each other: one chart
-        // per run, `drag-run1.svg`, `wheel-run1.svg`, ..., each headed with its run's label.
+        // per run, named by its label (`drag-inactive.svg`, `wheel-25-kpa.svg`; `drag-run1.svg`
+        // where labels do not tell the files apart), each headed with the label.
+        let slugs: Vec<String> = runs.iter().map(|(label, _)| slug(label)).collect();
+        let distinct = slugs
+            .iter()
+            .enumerate()
+            .all(|(i, s)| !s.is_empty() && !slugs[..i].contains(s));
         let mut out = Vec::new();
         for (i, &(label, run)) in runs.iter().enumerate() {
             let heading = format!("{name}, {label}");
+            let tag = if distinct {
+                slugs[i].clone()
+            } else {
+                format!("run{}", i + 1)
+            };
             for (file, svg) in spin_up_plots(&heading, &[("", run)], radius)? {
                 let stem = file.trim_end_matches(".svg");
-                out.push((format!("{stem}-run{}.svg", i + 1), svg));
+                out.push((format!("{stem}-{tag}.svg"), svg));
             }
         }
         return Ok(out);
@@ -359,4 +370,36 @@ pub fn normalised_load_stroke(
     render(&chart)
         .map(|svg| (file.to_string(), svg))
         .map_err(|e| format!("plot {file}: {e}"))
+}
+
+/// A run's label as a file name's part: lower-case letters and digits, other runs of
+/// characters one `-` (`25 kPa` is `25-kpa`); at most 40 characters.
+fn slug(label: &str) -> String {
+    let mut out = String::new();
+    for c in label.chars() {
+        if c.is_ascii_alphanumeric() {
+            out.push(c.to_ascii_lowercase());
+        } else if !out.is_empty() && !out.ends_with('-') {
+            out.push('-');
+        }
+    }
+    let mut out: String = out.trim_end_matches('-').chars().take(40).collect();
+    while out.ends_with('-') {
+        out.pop();
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::slug;
+
+    #[test]
+    fn a_label_becomes_a_file_name_part() {
+        assert_eq!(slug("25 kPa"), "25-kpa");
+        assert_eq!(slug("inactive"), "inactive");
+        assert_eq!(slug("skyhook (gain = 1e5)"), "skyhook-gain-1e5");
+        assert_eq!(slug("--"), "");
+        assert_eq!(slug(&"a ".repeat(30)).len(), 39);
+    }
 }
