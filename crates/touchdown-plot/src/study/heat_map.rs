@@ -10,29 +10,20 @@ impl Study<'_> {
     /// A two-axis grid: a cell per landing, coloured by the metric, the edges between bottomed
     /// and not-bottomed cells drawn black.
     pub(super) fn heat_map(&self, m: usize, rows: &[Row]) -> Result<String, String> {
-        let distinct = |a: usize| {
-            let mut d: Vec<f64> = rows
-                .iter()
-                .map(|r| self.views[a].at(r.axes[a]))
-                .filter(|x| x.is_finite())
-                .collect();
-            d.sort_by(f64::total_cmp);
-            d.dedup();
-            d
-        };
-        let (xs, ys) = (distinct(0), distinct(1));
+        // The grid's values on each axis, gathered with the extents.
+        let [xs, ys] = self.grid_values;
         let (nx, ny) = (xs.len(), ys.len());
         let mut grid = vec![(f64::NAN, false); nx * ny];
         for r in rows {
             let (x, y) = (self.views[0].at(r.axes[0]), self.views[1].at(r.axes[1]));
             // The values came from the same text: equal to the bit.
             let find = |d: &[f64], v: f64| d.binary_search_by(|p| p.total_cmp(&v)).ok();
-            if let (Some(a), Some(b)) = (find(&xs, x), find(&ys, y)) {
+            if let (Some(a), Some(b)) = (find(xs, x), find(ys, y)) {
                 grid[a * ny + b] = (r.metrics[m], r.bottomed);
             }
         }
         let failed = grid.iter().filter(|c| !c.0.is_finite()).count() as u64;
-        self.cells(m, &edges(&xs), &edges(&ys), &grid, failed, None)
+        self.cells(m, &edges(xs), &edges(ys), &grid, failed, None)
     }
 
     /// A two-axis grid of more landings than are drawn one by one: the mean of each bin, the
