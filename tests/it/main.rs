@@ -7,6 +7,7 @@ mod branch;
 mod common;
 mod components;
 mod control;
+mod damper;
 mod dynamics;
 mod friction;
 mod metrics;

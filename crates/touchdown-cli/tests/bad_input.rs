@@ -56,8 +56,8 @@ fn bad_input_of_every_kind_is_refused_cleanly() {
             )
         ),
     );
-    let fields = "expected one of `title`, `aircraft`, `lift`, `gas`, `valve`, `fluid`, `control`, \
-                  `actuator`, `stops`, `friction`, `tyre`, `spin_up`, `simulation`";
+    let fields = "expected one of `title`, `aircraft`, `lift`, `gas`, `valve`, `fluid`, `damper`, \
+                  `control`, `actuator`, `stops`, `friction`, `tyre`, `spin_up`, `simulation`";
     refused(
         "",
         "\n[brakes]\ntorque = 1.0\n",

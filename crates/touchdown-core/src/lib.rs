@@ -52,6 +52,6 @@ pub use error::{
 pub use slit::Slit;
 pub use table::{Beyond, PiecewiseLinear};
 pub use traits::{
-    Control, Damper, FieldResponse, Friction, GasSpring, Hold, Lift, Measurement, NoFriction,
-    Rheology, Tyre,
+    Control, Damper, DamperStates, FieldResponse, Friction, GasSpring, Hold, Lift, Measurement,
+    NoFriction, Rheology, Tyre,
 };

@@ -97,7 +97,79 @@ pub trait Damper {
     fn has_kinks(&self) -> bool {
         false
     }
+
+    /// Whether the force carries memory in internal states ([`DamperStates`]) that the
+    /// integrator carries beside the motion: a hysteretic damper. A valve has none: its force
+    /// is a function of the stroke and rate.
+    fn has_states(&self) -> bool {
+        false
+    }
+
+    /// The internal states at rest at `stroke` [m] under `yield_stress` [Pa].
+    fn initial_states(&self, stroke: f64, yield_stress: f64) -> DamperStates {
+        let _ = (stroke, yield_stress);
+        [0.0; 3]
+    }
+
+    /// The force [N] with internal states `states`, held in the representation of `segment`
+    /// ([`Damper::state_margin`]), at `stroke` [m] and `rate` [m/s]: for a damper with
+    /// states, continuous through `rate = 0` (no breakaway band); without them,
+    /// [`Damper::force_at`].
+    fn force_with_states(
+        &self,
+        states: &DamperStates,
+        segment: usize,
+        stroke: f64,
+        rate: f64,
+        yield_stress: f64,
+    ) -> f64 {
+        let _ = (states, segment);
+        self.force_at(stroke, rate, yield_stress)
+    }
+
+    /// The internal states' rates in the representation of `segment` at `stroke` [m] and
+    /// `rate` [m/s] under `yield_stress` [Pa] (0 without states).
+    fn state_rates(
+        &self,
+        states: &DamperStates,
+        segment: usize,
+        stroke: f64,
+        rate: f64,
+        yield_stress: f64,
+    ) -> DamperStates {
+        let _ = (states, segment, stroke, rate, yield_stress);
+        [0.0; 3]
+    }
+
+    /// How far the states are inside `segment`, a branch of the law they follow, positive
+    /// inside; infinite for a law of one branch. An integrator locates its zeros (a kink) and
+    /// there calls [`Damper::enter_state_segment`].
+    fn state_margin(&self, segment: usize, states: &DamperStates, stroke: f64, rate: f64) -> f64 {
+        let _ = (segment, states, stroke, rate);
+        f64::INFINITY
+    }
+
+    /// The segment the states enter from `segment` at `stroke` [m] and `rate` [m/s], the
+    /// states rewritten in its representation (each representation is exact: the states
+    /// mean the same physical state in both). `crossed`: at a located zero of the margin,
+    /// which may lie on either side of zero by the location's tolerance, the next segment;
+    /// else `segment` itself while the margin is not negative.
+    fn enter_state_segment(
+        &self,
+        segment: usize,
+        states: &mut DamperStates,
+        stroke: f64,
+        rate: f64,
+        crossed: bool,
+    ) -> usize {
+        let _ = (states, stroke, rate, crossed);
+        segment
+    }
 }
+
+/// The internal states of a damper with memory (a hysteretic MR damper model's `z`, `y`, `u`);
+/// a valve has none.
+pub type DamperStates = [f64; 3];
 
 /// The pneumatic part of a strut: a gas spring over a finite stroke.
 pub trait GasSpring {
@@ -340,6 +412,12 @@ forward!(Damper {
     fn stroke_segment(&self, stroke: f64, rate: f64) -> usize;
     fn kink_margin(&self, segment: usize, stroke: f64) -> f64;
     fn has_kinks(&self) -> bool;
+    fn has_states(&self) -> bool;
+    fn initial_states(&self, stroke: f64, yield_stress: f64) -> DamperStates;
+    fn force_with_states(&self, states: &DamperStates, segment: usize, stroke: f64, rate: f64, yield_stress: f64) -> f64;
+    fn state_rates(&self, states: &DamperStates, segment: usize, stroke: f64, rate: f64, yield_stress: f64) -> DamperStates;
+    fn state_margin(&self, segment: usize, states: &DamperStates, stroke: f64, rate: f64) -> f64;
+    fn enter_state_segment(&self, segment: usize, states: &mut DamperStates, stroke: f64, rate: f64, crossed: bool) -> usize;
 });
 forward!(GasSpring {
     fn force(&self, stroke: f64) -> f64;

@@ -75,4 +75,12 @@ impl Hysteretic for BoucWen {
         let zmax = self.z_bound().min(1.0);
         (self.gamma + self.beta) * self.n * xd.abs() * crate::power(zmax, self.n - 1.0) + self.eta
     }
+
+    fn hysteresis_velocity(&self, _s: &States, _x: f64, xd: f64) -> f64 {
+        xd
+    }
+
+    fn hysteresis(&self) -> [f64; 4] {
+        [self.gamma, self.beta, self.a, self.n]
+    }
 }

@@ -13,9 +13,11 @@
 
 mod bouc_wen;
 mod spencer;
+mod strut;
 
 pub use bouc_wen::BoucWen;
 pub use spencer::{SPENCER_1997, Spencer, SpencerParams};
+pub use strut::{StrutDamper, VoltageRange};
 
 /// The internal states of a damper: `[z, y, u]` (a model uses those it has; `y` is Spencer's).
 pub type States = [f64; 3];
@@ -47,6 +49,13 @@ pub trait Hysteretic {
     /// The fastest rate of the states at velocity `xd` [m/s] [1/s]: how finely a fixed-step
     /// integration must step.
     fn stiffness(&self, xd: f64) -> f64;
+
+    /// The velocity `w` [m/s] the hysteresis is driven by, `ż = w (A - ...)`: `ẋ` for
+    /// Bouc-Wen, `ẋ - ẏ` for Spencer.
+    fn hysteresis_velocity(&self, s: &States, x: f64, xd: f64) -> f64;
+
+    /// The hysteresis's `[γ, β, A, n]`.
+    fn hysteresis(&self) -> [f64; 4];
 }
 
 /// The evolution `ż` of the Bouc-Wen hysteresis at relative velocity `w` [m/s].

@@ -135,4 +135,13 @@ impl Hysteretic for Spencer {
         let c = p.c0a + p.c1a;
         hysteresis + p.eta + (p.k0 + (p.alpha_a + 5.0 * p.alpha_b)) / c
     }
+
+    fn hysteresis_velocity(&self, s: &States, x: f64, xd: f64) -> f64 {
+        xd - self.inner_rate(s, x, xd)
+    }
+
+    fn hysteresis(&self) -> [f64; 4] {
+        let p = &self.p;
+        [p.gamma, p.beta, p.a, p.n]
+    }
 }

@@ -2,8 +2,9 @@
 //! a sine, a triangle of constant-velocity strokes, or a measured record).
 
 use serde::{Deserialize, Serialize};
-use touchdown_damper::{BoucWen, SPENCER_1997, Spencer, SpencerParams};
+use touchdown_damper::{BoucWen, Spencer};
 use touchdown_scenario::Error;
+pub use touchdown_scenario::{BoucWenKeys, SpencerKeys};
 
 pub use super::valve::MrValveKeys;
 
@@ -18,91 +19,6 @@ pub enum DamperSpec {
     /// The strut's MR valve at the flow of its piston area, its yield stress a line in the
     /// filtered voltage.
     MrValve(MrValveKeys),
-}
-
-/// Spencer's parameters as the file gives them (the preset's where absent).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct SpencerKeys {
-    /// See the model's parameter of this name (SI units).
-    pub c0a: f64,
-    /// See `c0a`.
-    pub c0b: f64,
-    /// See `c0a`.
-    pub k0: f64,
-    /// See `c0a`.
-    pub c1a: f64,
-    /// See `c0a`.
-    pub c1b: f64,
-    /// See `c0a`.
-    pub k1: f64,
-    /// See `c0a`.
-    pub x0: f64,
-    /// See `c0a`.
-    pub alpha_a: f64,
-    /// See `c0a`.
-    pub alpha_b: f64,
-    /// See `c0a`.
-    pub gamma: f64,
-    /// See `c0a`.
-    pub beta: f64,
-    /// See `c0a`.
-    pub a: f64,
-    /// See `c0a`.
-    pub n: f64,
-    /// See `c0a`.
-    pub eta: f64,
-}
-
-impl Default for SpencerKeys {
-    fn default() -> Self {
-        let p = SPENCER_1997;
-        Self {
-            c0a: p.c0a,
-            c0b: p.c0b,
-            k0: p.k0,
-            c1a: p.c1a,
-            c1b: p.c1b,
-            k1: p.k1,
-            x0: p.x0,
-            alpha_a: p.alpha_a,
-            alpha_b: p.alpha_b,
-            gamma: p.gamma,
-            beta: p.beta,
-            a: p.a,
-            n: p.n,
-            eta: p.eta,
-        }
-    }
-}
-
-/// The plain Bouc-Wen damper's parameters; every key is needed.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BoucWenKeys {
-    /// See the model's parameter of this name (SI units).
-    pub c0a: f64,
-    /// See `c0a`.
-    pub c0b: f64,
-    /// See `c0a`.
-    pub k0: f64,
-    /// See `c0a`.
-    #[serde(default)]
-    pub x0: f64,
-    /// See `c0a`.
-    pub alpha_a: f64,
-    /// See `c0a`.
-    pub alpha_b: f64,
-    /// See `c0a`.
-    pub gamma: f64,
-    /// See `c0a`.
-    pub beta: f64,
-    /// See `c0a`.
-    pub a: f64,
-    /// See `c0a`.
-    pub n: f64,
-    /// See `c0a`.
-    pub eta: f64,
 }
 
 /// A damper built from its spec.
@@ -129,40 +45,8 @@ impl DamperSpec {
             }
         };
         match self {
-            Self::Spencer(k) => Spencer::new(SpencerParams {
-                c0a: k.c0a,
-                c0b: k.c0b,
-                k0: k.k0,
-                c1a: k.c1a,
-                c1b: k.c1b,
-                k1: k.k1,
-                x0: k.x0,
-                alpha_a: k.alpha_a,
-                alpha_b: k.alpha_b,
-                gamma: k.gamma,
-                beta: k.beta,
-                a: k.a,
-                n: k.n,
-                eta: k.eta,
-            })
-            .map(Damper::Spencer)
-            .map_err(bad),
-            Self::BoucWen(k) => BoucWen {
-                c0a: k.c0a,
-                c0b: k.c0b,
-                k0: k.k0,
-                x0: k.x0,
-                alpha_a: k.alpha_a,
-                alpha_b: k.alpha_b,
-                gamma: k.gamma,
-                beta: k.beta,
-                a: k.a,
-                n: k.n,
-                eta: k.eta,
-            }
-            .checked()
-            .map(Damper::BoucWen)
-            .map_err(bad),
+            Self::Spencer(k) => k.build().map(Damper::Spencer).map_err(bad),
+            Self::BoucWen(k) => k.build().map(Damper::BoucWen).map_err(bad),
             Self::MrValve(k) => super::valve::ValveDamper::new(k)
                 .map(Damper::MrValve)
                 .map_err(bad),

@@ -81,4 +81,13 @@ impl Hysteretic for ValveDamper {
     fn stiffness(&self, _xd: f64) -> f64 {
         self.eta
     }
+
+    fn hysteresis_velocity(&self, _s: &States, _x: f64, xd: f64) -> f64 {
+        xd
+    }
+
+    /// No hysteresis: the valve's memory is its coil's alone.
+    fn hysteresis(&self) -> [f64; 4] {
+        [0.0, 0.0, 0.0, 1.0]
+    }
 }

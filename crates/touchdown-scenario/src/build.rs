@@ -69,7 +69,20 @@ pub(super) fn gear(s: &Scenario) -> Result<DynGear, Error> {
         ),
     };
     let gas = gas_spring(s)?;
-    let damper = damper(s)?;
+    let damper = match &s.damper {
+        // The valve stays the laws' model of the strut; the damper takes its place in it.
+        Some(section) => section.build().map_err(|e| {
+            // The parameter's name leads the message: the key is `damper.NAME`.
+            let text = e.to_string();
+            let name = text.split_whitespace().next().unwrap_or("");
+            Error::Invalid(Problems(vec![Problem {
+                key: format!("damper.{name}"),
+                message: text,
+                related: Vec::new(),
+            }]))
+        })?,
+        None => damper(s)?,
+    };
     let control = control(s, &aircraft)?;
     let tyre = match &s.tyre {
         TyreSpec::Linear {

@@ -14,6 +14,7 @@
 
 mod build;
 mod check;
+mod damper;
 mod overrides;
 mod parse;
 mod parts;
@@ -31,6 +32,7 @@ use touchdown_gas::Polytropic;
 
 pub use check::{Bound, Checker, between, positive};
 pub use check::{Problem, Problems, Value};
+pub use damper::{BoucWenKeys, DamperSection, HystereticSpec, SpencerKeys, VoltageKeys};
 pub use overrides::Override;
 pub use overrides::applied as overrides_applied;
 pub use overrides::{with_numbers, with_numbers_from};
@@ -76,6 +78,10 @@ pub struct Scenario {
     /// `[fluid]`, the MR valve's fluid (an orifice takes none).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fluid: Option<FluidSpec>,
+    /// `[damper]`: a damper with internal state in place of the valve's force (the valve
+    /// stays the force-target law's model of the strut).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damper: Option<DamperSection>,
     /// `[control]`; absent: the field off.
     #[serde(default)]
     pub control: ControlSpec,

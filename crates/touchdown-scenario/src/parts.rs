@@ -3,7 +3,8 @@
 //! never changes within a landing is predicted perfectly and lets the model inline, where a
 //! boxed trait object would cost an indirect call and stop inlining at it.
 
-use touchdown_core::{Damper, Lift, Tyre};
+use touchdown_core::{Damper, DamperStates, Lift, Tyre};
+use touchdown_damper::{BoucWen, Spencer, StrutDamper};
 use touchdown_lift::{ConstantLift, TableLift, TanhLift};
 use touchdown_rheology::{Bingham, HerschelBulkley, Newtonian};
 use touchdown_tyre::{LinearTyre, TableTyre};
@@ -78,6 +79,10 @@ pub enum ScenarioValve {
     Orifice(Orifice),
     /// `model = "metering_pin"`.
     MeteringPin(MeteringPin),
+    /// `[damper] model = "spencer"`, in place of the valve.
+    Spencer(StrutDamper<Spencer>),
+    /// `[damper] model = "bouc-wen"`, in place of the valve.
+    BoucWen(StrutDamper<BoucWen>),
 }
 
 macro_rules! each_valve {
@@ -88,6 +93,8 @@ macro_rules! each_valve {
             ScenarioValve::MrHerschelBulkley($v) => $e,
             ScenarioValve::Orifice($v) => $e,
             ScenarioValve::MeteringPin($v) => $e,
+            ScenarioValve::Spencer($v) => $e,
+            ScenarioValve::BoucWen($v) => $e,
         }
     };
 }
@@ -126,6 +133,57 @@ impl Damper for ScenarioValve {
     #[inline(always)]
     fn has_kinks(&self) -> bool {
         each_valve!(self, v => v.has_kinks())
+    }
+
+    #[inline(always)]
+    fn has_states(&self) -> bool {
+        each_valve!(self, v => v.has_states())
+    }
+
+    #[inline(always)]
+    fn initial_states(&self, stroke: f64, yield_stress: f64) -> DamperStates {
+        each_valve!(self, v => v.initial_states(stroke, yield_stress))
+    }
+
+    #[inline(always)]
+    fn force_with_states(
+        &self,
+        states: &DamperStates,
+        segment: usize,
+        stroke: f64,
+        rate: f64,
+        yield_stress: f64,
+    ) -> f64 {
+        each_valve!(self, v => v.force_with_states(states, segment, stroke, rate, yield_stress))
+    }
+
+    #[inline(always)]
+    fn state_rates(
+        &self,
+        states: &DamperStates,
+        segment: usize,
+        stroke: f64,
+        rate: f64,
+        yield_stress: f64,
+    ) -> DamperStates {
+        each_valve!(self, v => v.state_rates(states, segment, stroke, rate, yield_stress))
+    }
+
+    #[inline(always)]
+    fn state_margin(&self, segment: usize, states: &DamperStates, stroke: f64, rate: f64) -> f64 {
+        each_valve!(self, v => v.state_margin(segment, states, stroke, rate))
+    }
+
+    #[inline(always)]
+    fn enter_state_segment(
+        &self,
+        segment: usize,
+        states: &mut DamperStates,
+        stroke: f64,
+        rate: f64,
+        crossed: bool,
+    ) -> usize {
+        each_valve!(self, v => v.enter_state_segment(segment, states, stroke, rate, crossed))
     }
 }
 

@@ -13,7 +13,7 @@ pub const POUND_FORCE: f64 = 4.448_221_615_260_5;
 pub const SQUARE_FOOT: f64 = FOOT * FOOT;
 
 /// `(key, unit)` of every numeric key of every model; `-` is dimensionless.
-const UNITS: [(&str, &str); 59] = [
+const UNITS: [(&str, &str); 76] = [
     ("aircraft.upper_mass", "kg"),
     ("aircraft.lower_mass", "kg"),
     ("aircraft.sink_speed", "m/s"),
@@ -50,6 +50,23 @@ const UNITS: [(&str, &str); 59] = [
     ("actuator.time_constant", "s"),
     ("actuator.sample_rate", "Hz"),
     ("actuator.fail_time", "s"),
+    ("damper.c0a", "N·s/m"),
+    ("damper.c0b", "N·s/(m·V)"),
+    ("damper.k0", "N/m"),
+    ("damper.c1a", "N·s/m"),
+    ("damper.c1b", "N·s/(m·V)"),
+    ("damper.k1", "N/m"),
+    ("damper.x0", "m"),
+    ("damper.alpha_a", "N/m"),
+    ("damper.alpha_b", "N/(m·V)"),
+    ("damper.gamma", "1/mⁿ"),
+    ("damper.beta", "1/mⁿ"),
+    ("damper.a", "-"),
+    ("damper.n", "-"),
+    ("damper.eta", "1/s"),
+    ("damper.voltage_min", "V"),
+    ("damper.voltage_max", "V"),
+    ("damper.full_yield_stress", "Pa"),
     ("friction.force", "N"),
     ("friction.gas_coefficient", "-"),
     ("stops.stiffness", "N/m"),

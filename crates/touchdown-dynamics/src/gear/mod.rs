@@ -7,7 +7,9 @@ mod stops;
 
 use crate::{SpinUp, Stop};
 use nalgebra::SVector;
-use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Measurement, NoFriction, Tyre};
+use touchdown_core::{
+    Control, Damper, DamperStates, Friction, GasSpring, Lift, Measurement, NoFriction, Tyre,
+};
 
 pub use aircraft::Aircraft;
 pub use modes::{Direction, Mode};
@@ -39,8 +41,8 @@ pub struct Forces {
     pub friction: f64,
     /// An elastic stop's force, positive pushing the masses apart (0 off the stops).
     pub stop: f64,
-    /// The strut's elastic force: the gas spring's plus an elastic stop's spring. The stick
-    /// band lies around it.
+    /// The strut's elastic force: the gas spring's plus an elastic stop's spring, and held at
+    /// rest a damper with states' force there. The stick band lies around it.
     pub elastic: f64,
 }
 
@@ -293,6 +295,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
             tyre: self.tyre.force(y[2], y[3]),
             stop: None,
             gas_base: None,
+            states: None,
         };
         self.assemble(mode, t, y, yield_stress, known)
     }
@@ -339,6 +342,24 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
         yield_stress: f64,
         gas_base: Option<(f64, f64)>,
     ) -> Evaluation {
+        self.evaluate_with_states(mode, (on_ground, stop), t, y, yield_stress, gas_base, None)
+    }
+
+    /// [`Gear::evaluate_near`] for a damper with internal states ([`Damper::has_states`]),
+    /// at `states` held in the representation of a segment: its force in place of the valve law, continuous through `ṡ = 0`, and in
+    /// a locked mode part of the elastic force the stick band lies around (its breakaway is
+    /// the friction's alone). `None`: the valve law.
+    #[allow(clippy::too_many_arguments)]
+    pub fn evaluate_with_states(
+        &self,
+        mode: Mode,
+        (on_ground, stop): (bool, Option<Stop>),
+        t: f64,
+        y: &State,
+        yield_stress: f64,
+        gas_base: Option<(f64, f64)>,
+        states: Option<(&DamperStates, usize)>,
+    ) -> Evaluation {
         let tyre = if on_ground {
             self.tyre.contact_force(y[2], y[3])
         } else {
@@ -348,6 +369,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
             tyre,
             stop,
             gas_base,
+            states,
         };
         self.assemble(mode, t, y, yield_stress, known)
     }
@@ -362,6 +384,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
             tyre,
             stop,
             gas_base,
+            states,
         }: Known,
     ) -> Evaluation {
         let a = &self.aircraft;
@@ -370,7 +393,11 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
         let stroke = y[0] - y[2];
         let rate = y[1] - y[3];
         let tau = sanitize(yield_stress);
-        let valve_breakaway = self.damper.breakaway_force(tau);
+        // A damper with states has no breakaway band: its force is continuous through rest.
+        let valve_breakaway = match states {
+            Some(_) => 0.0,
+            None => self.damper.breakaway_force(tau),
+        };
         let lift = self.lift.force(t);
         let gas = match gas_base {
             Some((base_stroke, base_force)) => self.gas.force_near(stroke, base_stroke, base_force),
@@ -384,7 +411,12 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
         let (strut, friction, stop_force, acc_u, acc_l) = match mode {
             Mode::Stroking(direction) => {
                 let friction = direction.sign() * friction_magnitude;
-                let valve = self.hydraulic_force(direction, stroke, rate, tau, valve_breakaway);
+                let valve = match states {
+                    Some((z, segment)) => {
+                        self.damper.force_with_states(z, segment, stroke, rate, tau)
+                    }
+                    None => self.hydraulic_force(direction, stroke, rate, tau, valve_breakaway),
+                };
                 let strut = gas + valve + friction + stop_force;
                 (
                     strut,
@@ -399,6 +431,13 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
                 (locking, 0.0, stop_spring, acc, acc)
             }
         };
+        // Held at rest, a damper with states pushes with its force at zero rate.
+        let held = match (states, mode) {
+            (Some((z, segment)), m) if m.is_locked() => {
+                self.damper.force_with_states(z, segment, stroke, 0.0, tau)
+            }
+            _ => 0.0,
+        };
         Evaluation {
             derivative: State::new(y[1], acc_u, y[3], acc_l),
             forces: Forces {
@@ -411,7 +450,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
                 breakaway,
                 friction,
                 stop: stop_force,
-                elastic: gas + stop_spring,
+                elastic: gas + stop_spring + held,
             },
             yield_stress: tau,
         }
@@ -419,11 +458,12 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
 }
 
 /// What [`Gear::assemble`] is given beside the state: the tyre force, the elastic stop in
-/// contact, and the gas force at a nearby point if the caller has one.
-struct Known {
+/// contact, the gas force at a nearby point if the caller has one, and a damper's states.
+struct Known<'a> {
     tyre: f64,
     stop: Option<Stop>,
     gas_base: Option<(f64, f64)>,
+    states: Option<(&'a DamperStates, usize)>,
 }
 
 /// A yield stress as the valve may take it: negative, NaN or infinite count as zero.

@@ -83,8 +83,16 @@ pub(super) enum Decision {
     Law,
 }
 
-impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
-    Driver<'_, G, D, T, L, C, F>
+impl<
+    G: GasSpring,
+    D: Damper,
+    T: Tyre,
+    L: Lift,
+    C: Control,
+    F: Friction,
+    const N: usize,
+    const M: usize,
+> Driver<'_, G, D, T, L, C, F, N, M>
 {
     /// Keep the earliest branch-sensitive decision, at time `t`.
     /// Whether the first stroke's end was still undecided then (open, or paused in a stick it
@@ -107,7 +115,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     }
 
     /// The speed [m/s] below which a rate at `y` is inside the integration's error.
-    pub(super) fn speed_resolution(&self, y: &Full) -> f64 {
+    pub(super) fn speed_resolution(&self, y: &Full<N>) -> f64 {
         BRANCH_FACTOR * (self.settings.atol + self.settings.rtol * y[V_U].abs().max(y[V_L].abs()))
     }
 

@@ -5,8 +5,17 @@ use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
 use super::*;
 
-impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
-    Driver<'a, G, D, T, L, C, F>
+impl<
+    'a,
+    G: GasSpring,
+    D: Damper,
+    T: Tyre,
+    L: Lift,
+    C: Control,
+    F: Friction,
+    const N: usize,
+    const M: usize,
+> Driver<'a, G, D, T, L, C, F, N, M>
 {
     pub(super) fn finish(mut self) -> Simulation {
         self.insert_extremum_rows();

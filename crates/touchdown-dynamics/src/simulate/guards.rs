@@ -4,8 +4,10 @@
 use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
 use super::locate::{EVENT_THETA_TOL, hermite_dip, locate};
+use nalgebra::SVector;
+
+use super::rhs::damper_states;
 use super::{Driver, Full, Strut, V_L, X_L};
-use crate::gear::State;
 use crate::gear::{Direction, Evaluation, Mode};
 use crate::rk;
 
@@ -57,14 +59,28 @@ pub(super) const SLOTS: usize = 4;
 /// Guard values, by slot: the mode's guard, the stop guard, the contact guard, the kink guard.
 pub(super) type Guards = [(Guard, f64); SLOTS];
 
-impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
-    Driver<'_, G, D, T, L, C, F>
+impl<
+    G: GasSpring,
+    D: Damper,
+    T: Tyre,
+    L: Lift,
+    C: Control,
+    F: Friction,
+    const N: usize,
+    const M: usize,
+> Driver<'_, G, D, T, L, C, F, N, M>
 {
-    pub(super) fn guards(&self, mode: Mode, on_ground: bool, y: &Full, ev: &Evaluation) -> Guards {
+    pub(super) fn guards(
+        &self,
+        mode: Mode,
+        on_ground: bool,
+        y: &Full<N>,
+        ev: &Evaluation,
+    ) -> Guards {
         let f = &ev.forces;
         let never = (Guard::Never, f64::INFINITY);
-        let motion = Self::mech(y);
-        let state = |kind| (kind, self.state_guard(kind, mode, on_ground, &motion));
+        let head = Self::head(y);
+        let state = |kind| (kind, self.state_guard(kind, mode, on_ground, &head));
         let (first, second) = match mode {
             Mode::LockedTop => (
                 (Guard::Breakout, f.elastic + f.breakaway - f.locking),
@@ -101,7 +117,13 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
 
     /// The value of a guard of the state alone ([`Guard::of_state_alone`]); infinite for the
     /// others.
-    pub(super) fn state_guard(&self, kind: Guard, mode: Mode, on_ground: bool, y: &State) -> f64 {
+    pub(super) fn state_guard(
+        &self,
+        kind: Guard,
+        mode: Mode,
+        on_ground: bool,
+        y: &SVector<f64, M>,
+    ) -> f64 {
         let stroke = y.stroke();
         match (kind, mode) {
             (Guard::RateZero, Mode::Stroking(dir)) => dir.sign() * (y.stroke_rate()),
@@ -126,12 +148,18 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
                 } else {
                     f64::INFINITY
                 };
+                let damper = self.gear.damper();
                 let valve = if mode.is_locked() {
                     f64::INFINITY
                 } else {
-                    self.gear.damper().kink_margin(self.valve_segment, stroke)
+                    damper.kink_margin(self.valve_segment, stroke)
                 };
-                tyre.min(valve)
+                // A damper's states switch branch in every mode: held, its inner motion goes on.
+                let states = match damper_states(y) {
+                    Some(s) => damper.state_margin(self.valve_segment, &s, stroke, y.stroke_rate()),
+                    None => f64::INFINITY,
+                };
+                tyre.min(valve).min(states)
             }
             _ => f64::INFINITY,
         }
@@ -174,7 +202,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// a force guard.
     pub(super) fn earliest_crossing(
         &self,
-        step: &rk::Step<8>,
+        step: &rk::Step<N>,
         ends: (&Evaluation, &Evaluation),
         before: &Guards,
         after: &Guards,
@@ -183,7 +211,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     ) -> Option<(usize, f64)> {
         const INSIDE: [f64; 3] = [0.25, 0.5, 0.75];
         // The guards of the state alone read the motion only.
-        let mut inside: [Option<State>; 3] = [None; 3];
+        let mut inside: [Option<SVector<f64, M>>; 3] = [None; 3];
         let mut best: Option<(usize, f64)> = None;
         for slot in 0..SLOTS {
             let (kind, offset) = (before[slot].0, offsets[slot]);

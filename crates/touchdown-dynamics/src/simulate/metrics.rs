@@ -5,21 +5,29 @@
 use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
 use super::locate::{PEAK_THETA_TOL, locate};
-use super::{Driver, Full, STOP_WORK, Strut, V_L, V_U, VALVE_WORK, X_L};
+use super::{Driver, Full, STOP_WORK, Strut, V_L, V_U, VALVE_WORK, WITH_STATES, X_L};
 use crate::gear::{Evaluation, Mode};
 use crate::rk;
 use crate::{Row, Sample};
 
-impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
-    Driver<'_, G, D, T, L, C, F>
+impl<
+    G: GasSpring,
+    D: Damper,
+    T: Tyre,
+    L: Lift,
+    C: Control,
+    F: Friction,
+    const N: usize,
+    const M: usize,
+> Driver<'_, G, D, T, L, C, F, N, M>
 {
     /// Locate and record the interior maxima and minima the metrics need: max x_u (ẋ_u = 0),
     /// min ẋ_u (ẍ_u = 0), peak tyre force and, during the first compression stroke, peak strut
     /// force (zero of their rate along the flow).
     pub(super) fn observe_extrema(
         &mut self,
-        step: &rk::Step<8>,
-        f0: &Full,
+        step: &rk::Step<N>,
+        f0: &Full<N>,
         ev0: &Evaluation,
         ev1: &Evaluation,
     ) {
@@ -30,7 +38,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         let at = |theta: f64| {
             let y = step.interpolate(theta);
             let t = step.t0 + theta * step.h;
-            let (f, ev) = self.rhs(mode, t, &Self::mech(&y), None);
+            let (f, ev) = self.rhs(mode, t, &Self::head(&y), None);
             (t, y, f, ev)
         };
         let mut found: [Option<f64>; 4] = [None; 4];
@@ -89,7 +97,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             found[3] = Some(locate(&|th| rate_at(1, th), r0[1], r1[1], PEAK_THETA_TOL));
         }
         // Evaluated first, observed after: the tracker cannot be borrowed while `at` is.
-        let mut points: [Option<(f64, Full, Evaluation)>; 4] = [None; 4];
+        let mut points: [Option<(f64, Full<N>, Evaluation)>; 4] = [None; 4];
         for (point, theta) in points.iter_mut().zip(found) {
             if let Some(theta) = theta {
                 let (t, y, _, ev) = at(theta);
@@ -100,7 +108,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         // In time order: the max stroke's time follows the latest point of a compression.
         if points.iter().flatten().count() > 1 {
             let time =
-                |p: &Option<(f64, Full, Evaluation)>| p.as_ref().map_or(f64::INFINITY, |p| p.0);
+                |p: &Option<(f64, Full<N>, Evaluation)>| p.as_ref().map_or(f64::INFINITY, |p| p.0);
             points.sort_by(|a, b| time(a).total_cmp(&time(b)));
         }
         for (t, y, ev) in points.iter().flatten() {
@@ -113,8 +121,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// step's end's, and the end's may have been asked for before the step was finished.
     pub(super) fn end_rates(
         &mut self,
-        step: &rk::Step<8>,
-        f0: &Full,
+        step: &rk::Step<N>,
+        f0: &Full<N>,
         ev0: &Evaluation,
         ev1: &Evaluation,
     ) -> ([f64; 2], [f64; 2]) {
@@ -133,7 +141,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
 
     /// Observe a point of the current mode for the metrics, with its history row at hand for
     /// the extrema it sets.
-    pub(super) fn observe(&mut self, t: f64, y: &Full, ev: &Evaluation) {
+    pub(super) fn observe(&mut self, t: f64, y: &Full<N>, ev: &Evaluation) {
         let mode = self.mode;
         let row = self.row_maker(t, y, ev);
         self.tracker.observe_point(t, y, ev, mode, row);
@@ -145,9 +153,9 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     pub(super) fn row_maker<'p>(
         &self,
         t: f64,
-        y: &'p Full,
+        y: &'p Full<N>,
         ev: &'p Evaluation,
-    ) -> impl Fn() -> Sample + use<'p, G, D, T, L, C, F> {
+    ) -> impl Fn() -> Sample + use<'p, G, D, T, L, C, F, N, M> {
         let discrete = self.discrete();
         let drag = self.drag_at(t, ev.forces.tyre);
         move || super::record::row(t, y, ev, discrete, drag, Row::Sample)
@@ -156,7 +164,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// `∫F_s ds` from touch-down to the state `y` [J], with every force of the strut: the gas
     /// spring's energy, the valve's dissipation, the friction's work and an elastic stop's.
     /// The efficiency's numerator, from the same strut force as its peak.
-    pub(super) fn strut_work(&self, y: &Full) -> f64 {
+    pub(super) fn strut_work(&self, y: &Full<N>) -> f64 {
         let gas = self.gear.gas().energy(y.stroke());
         gas + y[VALVE_WORK] + self.friction_work_at(y, gas) + y[STOP_WORK]
     }
@@ -168,7 +176,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
 
     /// The tyre force's rate of change [N/s] along the flow at `y` with derivative `f`, by a
     /// central difference along the motion (zero off the ground).
-    fn tyre_rate(&self, y: &Full, f: &Full) -> f64 {
+    fn tyre_rate(&self, y: &Full<N>, f: &Full<N>) -> f64 {
         if !self.on_ground {
             return 0.0;
         }
@@ -191,8 +199,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         &self,
         mode: Mode,
         t: f64,
-        y: &Full,
-        f: &Full,
+        y: &Full<N>,
+        f: &Full<N>,
         ev: &Evaluation,
     ) -> [f64; 2] {
         let delta = self.rate_delta();
@@ -212,7 +220,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             return [tyre_rate, strut_rate];
         }
         let y_ahead = y + f * delta;
-        let ahead = if mode.is_locked() {
+        // A damper's states move the force too: the whole evaluation reads them.
+        let ahead = if mode.is_locked() || N >= WITH_STATES {
             self.evaluate(mode, t + delta, &y_ahead).forces.strut
         } else {
             // The gas force ahead from its stiffness: its error, of the stroke step squared, is
@@ -241,8 +250,8 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     fn strut_rate_in_closed_form(
         &self,
         mode: Mode,
-        y: &Full,
-        f: &Full,
+        y: &Full<N>,
+        f: &Full<N>,
         ev: &Evaluation,
         delta: f64,
     ) -> Option<f64> {

@@ -35,9 +35,10 @@ use crate::{Event, EventKind, Metrics, Sample, Simulation};
 use guards::Guard;
 use tracker::Tracker;
 
-/// Integrated state: the motion `[x_u, ẋ_u, x_l, ẋ_l]` and the energy integrals (valve
-/// dissipation, tyre work, work against lift), read by the names below.
-type Full = SVector<f64, 8>;
+/// Integrated state: the motion `[x_u, ẋ_u, x_l, ẋ_l]`, the energy integrals (valve
+/// dissipation, tyre work, work against lift, work on elastic stops), read by the names
+/// below, and for a damper with internal states ([`Damper::has_states`]) those states.
+type Full<const N: usize> = SVector<f64, N>;
 
 /// x_u, the sprung mass's displacement [m].
 const X_U: usize = 0;
@@ -57,6 +58,17 @@ const LIFT_WORK: usize = 6;
 /// integrand is a function of the controlled motion).
 const STOP_WORK: usize = 7;
 
+/// The integrated vector's width for a gear whose damper has no internal states; its stages
+/// read the motion alone.
+const WIDTH: usize = 8;
+/// What those stages read: the motion.
+const HEAD: usize = 4;
+/// Where a damper's internal states `[z, y, u]` sit, after the integrals, in the vector of a
+/// gear that has them (the stages then read the whole vector).
+const DAMPER_STATES: usize = WIDTH;
+/// That vector's width.
+const WITH_STATES: usize = WIDTH + 3;
+
 /// The strut's stroke and rate from the integrated vector.
 trait Strut {
     /// `s = x_u - x_l` [m].
@@ -65,7 +77,7 @@ trait Strut {
     fn stroke_rate(&self) -> f64;
 }
 
-/// The motion alone (`State`) and the integrated vector (`Full`) both lead with the motion.
+/// The motion alone (`State`) and the integrated vector (`Full<N>`) both lead with the motion.
 impl<const N: usize> Strut for SVector<f64, N> {
     fn stroke(&self) -> f64 {
         const { assert!(N >= 4, "the motion's four components lead") };
@@ -96,8 +108,8 @@ enum Point {
 
 /// The start of the step to come: the derivative and evaluation there, the guards and the
 /// offsets that arm them.
-struct Phase {
-    f0: Full,
+struct Phase<const N: usize> {
+    f0: Full<N>,
     ev: Evaluation,
     guards: guards::Guards,
     offsets: [f64; guards::SLOTS],
@@ -141,14 +153,14 @@ where
     Ok(redecide::solved(gear, settings))
 }
 
-struct Driver<'a, G, D, T, L, C, F> {
+struct Driver<'a, G, D, T, L, C, F, const N: usize, const M: usize> {
     gear: &'a Gear<G, D, T, L, C, F>,
     settings: &'a Settings,
     /// The two velocities share their scale; displacements and energy integrals have their own.
-    tolerance: rk::Tolerance<8>,
+    tolerance: rk::Tolerance<N>,
     force_tol: f64,
     t: f64,
-    y: Full,
+    y: Full<N>,
     mode: Mode,
     on_ground: bool,
     impact_loss: f64,
@@ -225,8 +237,17 @@ struct Driver<'a, G, D, T, L, C, F> {
     pending_graze: Option<f64>,
 }
 
-impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
-    Driver<'a, G, D, T, L, C, F>
+impl<
+    'a,
+    G: GasSpring,
+    D: Damper,
+    T: Tyre,
+    L: Lift,
+    C: Control,
+    F: Friction,
+    const N: usize,
+    const M: usize,
+> Driver<'a, G, D, T, L, C, F, N, M>
 {
     /// Integrate the landing to its end; an error leaves the driver where it failed.
     fn integrate(&mut self) -> Result<(), SolveError> {
@@ -418,7 +439,7 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// derivative `f`: what [`approach::Approach`] reads. `None` in a locked mode. Inlined:
     /// the loop asks at every trial.
     #[inline(always)]
-    fn stroking_approach(&self, y: &Full, f: &Full) -> Option<(f64, f64)> {
+    fn stroking_approach(&self, y: &Full<N>, f: &Full<N>) -> Option<(f64, f64)> {
         let Mode::Stroking(direction) = self.mode else {
             return None;
         };
@@ -428,9 +449,9 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
 
     /// Start a phase at the current point: its right-hand side, the point observed for the
     /// metrics (and recorded, after a transition, as the events' rows), the guards armed.
-    fn begin_phase(&mut self, after_transition: bool) -> Phase {
+    fn begin_phase(&mut self, after_transition: bool) -> Phase<N> {
         self.approach = approach::Approach::default();
-        let (f0, ev) = self.rhs(self.mode, self.t, &Self::mech(&self.y), None);
+        let (f0, ev) = self.rhs(self.mode, self.t, &Self::head(&self.y), None);
         self.evaluations += 1;
         if after_transition {
             self.record(self.t, &self.y.clone(), &ev.clone(), Point::Event);
@@ -456,15 +477,15 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     fn step(
         &mut self,
         t0: f64,
-        y0: &Full,
-        (f0, gas0): (&Full, f64),
+        y0: &Full<N>,
+        (f0, gas0): (&Full<N>, f64),
         h: f64,
         end: &mut Evaluation,
-    ) -> rk::Step<8> {
+    ) -> rk::Step<N> {
         let mode = self.mode;
         self.evaluations += rk::EVALUATIONS;
         let base = Some((y0.stroke(), gas0));
-        let mut f = |t: f64, x: &State, at_end: bool| {
+        let mut f = |t: f64, x: &SVector<f64, M>, at_end: bool| {
             let (d, e) = self.rhs(mode, t, x, if at_end { None } else { base });
             if at_end {
                 *end = e;

@@ -24,9 +24,9 @@ pub(super) struct Discrete {
 
 /// The history row of `(t, y)` with evaluation `ev` in the discrete state `d`, with the
 /// fore-aft state `drag` of a gear with spin-up.
-pub(super) fn row(
+pub(super) fn row<const N: usize>(
     t: f64,
-    y: &Full,
+    y: &Full<N>,
     ev: &Evaluation,
     d: Discrete,
     drag: Option<Drag>,
@@ -61,15 +61,23 @@ pub(super) fn row(
     }
 }
 
-impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
-    Driver<'_, G, D, T, L, C, F>
+impl<
+    G: GasSpring,
+    D: Damper,
+    T: Tyre,
+    L: Lift,
+    C: Control,
+    F: Friction,
+    const N: usize,
+    const M: usize,
+> Driver<'_, G, D, T, L, C, F, N, M>
 {
     /// Bookkeeping for an accepted step that ends without a switch: extrema inside it, the
     /// sampled history, and the step's end point.
     pub(super) fn finish_step(
         &mut self,
-        step: &rk::Step<8>,
-        f0: &Full,
+        step: &rk::Step<N>,
+        f0: &Full<N>,
         ev0: &Evaluation,
         ev1: &Evaluation,
     ) -> Result<(), SolveError> {
@@ -115,7 +123,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
 
     /// Add rows to the history: a sample, the state before an impact, or one row for each
     /// event pushed since the last event row (a transition may push several).
-    pub(super) fn record(&mut self, t: f64, y: &Full, ev: &Evaluation, point: Point) {
+    pub(super) fn record(&mut self, t: f64, y: &Full<N>, ev: &Evaluation, point: Point) {
         let drag = self.drag_at(t, ev.forces.tyre);
         let sample = row(t, y, ev, self.discrete(), drag, Row::Sample);
         // Every row the history shows bounds the peaks the summary reports.
@@ -189,7 +197,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
 
     /// Track the largest energy residual, at step ends and event points, where the gas force
     /// `gas_force` [N] is at hand.
-    pub(super) fn check_energy(&mut self, y: &Full, gas_force: f64) {
+    pub(super) fn check_energy(&mut self, y: &Full<N>, gas_force: f64) {
         let gas = self.gear.gas().energy_at_force(y.stroke(), gas_force);
         let residual = self.residual(y, gas);
         self.tracker.residual_max = self.tracker.residual_max.max(residual.abs());
@@ -197,7 +205,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
 
     /// The account's terms that close it, summed with the gas energy `gas` [J]: everything the
     /// touch-down energy went into, and the friction's work [J].
-    fn booked(&self, y: &Full, gas: f64) -> (f64, f64) {
+    fn booked(&self, y: &Full<N>, gas: f64) -> (f64, f64) {
         let a = self.gear.aircraft();
         let (m_u, m_l, g) = (a.upper_mass(), a.lower_mass(), a.gravity());
         let kinetic = 0.5 * (m_u * y[V_U] * y[V_U] + m_l * y[V_L] * y[V_L]);
@@ -219,7 +227,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// The imbalance over the energy scale at `y` with the gas energy `gas` [J] (with spin-up,
     /// plus the fore-aft account's over its own): what each step checks, without the rest of
     /// the account.
-    fn residual(&self, y: &Full, gas: f64) -> f64 {
+    fn residual(&self, y: &Full<N>, gas: f64) -> f64 {
         let a = self.gear.aircraft();
         let initial = a.touchdown_energy();
         let scale = initial.max(a.total_weight() * self.gear.stroke_limit());
@@ -230,7 +238,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         }
     }
 
-    pub(super) fn account(&self, y: &Full) -> EnergyAccount {
+    pub(super) fn account(&self, y: &Full<N>) -> EnergyAccount {
         let a = self.gear.aircraft();
         let (m_u, m_l, g) = (a.upper_mass(), a.lower_mass(), a.gravity());
         let tyre_stored = self.gear.tyre().stored_energy(y[X_L]);

@@ -3,7 +3,7 @@
 
 use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
-use super::Driver;
+use super::{Driver, HEAD, WIDTH, WITH_STATES};
 use crate::Simulation;
 use crate::gear::Gear;
 use crate::settings::{Settings, SolveError};
@@ -78,7 +78,27 @@ where
     C: Control,
     F: Friction,
 {
-    let mut driver = Driver::new(gear, settings);
+    if gear.damper().has_states() {
+        run::<_, _, _, _, _, _, WITH_STATES, WITH_STATES>(gear, settings)
+    } else {
+        run::<_, _, _, _, _, _, WIDTH, HEAD>(gear, settings)
+    }
+}
+
+/// [`solve`] with the integrated vector `N` wide, its stages reading the first `M`.
+fn run<G, D, T, L, C, F, const N: usize, const M: usize>(
+    gear: &Gear<G, D, T, L, C, F>,
+    settings: &Settings,
+) -> (Simulation, Option<SolveError>)
+where
+    G: GasSpring,
+    D: Damper,
+    T: Tyre,
+    L: Lift,
+    C: Control,
+    F: Friction,
+{
+    let mut driver = Driver::<G, D, T, L, C, F, N, M>::new(gear, settings);
     let error = driver.integrate().err();
     (driver.finish(), error)
 }

@@ -1,12 +1,31 @@
 //! The driver's right-hand side: the gear's evaluation in the phase's mode and contact, the
-//! energy integrals' rates beside the motion's.
+//! energy integrals' rates beside the motion's, and a damper's internal states' rates.
 
-use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
+use touchdown_core::{Control, Damper, DamperStates, Friction, GasSpring, Lift, Tyre};
 
 use super::*;
 
-impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
-    Driver<'a, G, D, T, L, C, F>
+/// A damper's internal states in `v`, a vector that leads with the motion and carries them
+/// from [`DAMPER_STATES`] on; `None` in a vector too short to carry them (a gear without).
+#[inline(always)]
+pub(super) fn damper_states<const K: usize>(v: &SVector<f64, K>) -> Option<DamperStates> {
+    (K >= WITH_STATES).then(|| {
+        let i = DAMPER_STATES;
+        [v[i], v[i + 1], v[i + 2]]
+    })
+}
+
+impl<
+    'a,
+    G: GasSpring,
+    D: Damper,
+    T: Tyre,
+    L: Lift,
+    C: Control,
+    F: Friction,
+    const N: usize,
+    const M: usize,
+> Driver<'a, G, D, T, L, C, F, N, M>
 {
     /// Steps taken, rejected and stops made, the fore-aft integration's included: what
     /// `Settings::max_steps` bounds.
@@ -18,40 +37,60 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         self.steps + self.rejected + self.stops + wheel
     }
 
-    pub(super) fn mech(y: &Full) -> State {
+    pub(super) fn mech<const K: usize>(y: &SVector<f64, K>) -> State {
         y.fixed_rows::<4>(0).into_owned()
     }
 
-    /// The gear's evaluation in `mode` at `(t, y)`: forces and the mechanical derivative.
-    pub(super) fn evaluate(&self, mode: Mode, t: f64, y: &Full) -> Evaluation {
-        self.evaluate_motion(mode, t, &Self::mech(y), None)
+    /// What the stages read of the integrated vector: the motion, and the damper's states
+    /// with the integrals for a gear that has them.
+    pub(super) fn head(y: &Full<N>) -> SVector<f64, M> {
+        y.fixed_rows::<M>(0).into_owned()
     }
 
-    /// [`Driver::evaluate`] from the motion alone, all the gear reads; with `gas_base`, the
-    /// gas force at a nearby stroke ([`Gear::evaluate_near`]).
+    /// The gear's evaluation in `mode` at `(t, y)`: forces and the mechanical derivative.
+    pub(super) fn evaluate(&self, mode: Mode, t: f64, y: &Full<N>) -> Evaluation {
+        self.evaluate_motion(mode, t, &Self::mech(y), damper_states(y).as_ref(), None)
+    }
+
+    /// [`Driver::evaluate`] from the motion and the damper's states, all the gear reads;
+    /// with `gas_base`, the gas force at a nearby stroke ([`Gear::evaluate_near`]).
     pub(super) fn evaluate_motion(
         &self,
         mode: Mode,
         t: f64,
         x: &State,
+        states: Option<&DamperStates>,
         gas_base: Option<(f64, f64)>,
     ) -> Evaluation {
         let tau = self.applied_yield_stress(t, x);
         let contact = (self.on_ground, self.in_stop);
-        self.gear.evaluate_near(mode, contact, t, x, tau, gas_base)
+        match states {
+            None => self.gear.evaluate_near(mode, contact, t, x, tau, gas_base),
+            Some(s) => self.gear.evaluate_with_states(
+                mode,
+                contact,
+                t,
+                x,
+                tau,
+                gas_base,
+                Some((s, self.valve_segment)),
+            ),
+        }
     }
 
-    /// The full right-hand side in `mode` at the motion `x` (`gas_base` as for
+    /// The full right-hand side in `mode` at the stages' vector `x` (`gas_base` as for
     /// [`Driver::evaluate_motion`]): the energy integrals' rates are functions of the motion,
     /// so no stage forms them.
     pub(super) fn rhs(
         &self,
         mode: Mode,
         t: f64,
-        x: &State,
+        x: &SVector<f64, M>,
         gas_base: Option<(f64, f64)>,
-    ) -> (Full, Evaluation) {
-        let ev = self.evaluate_motion(mode, t, x, gas_base);
+    ) -> (Full<N>, Evaluation) {
+        let motion = Self::mech(x);
+        let states = damper_states(x);
+        let ev = self.evaluate_motion(mode, t, &motion, states.as_ref(), gas_base);
         let d = ev.derivative;
         let rate = x[V_U] - x[V_L];
         let valve_power = if mode.is_locked() {
@@ -59,7 +98,8 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         } else {
             (ev.forces.hydraulic - ev.forces.friction) * rate
         };
-        let full = Full::from([
+        let mut full = Full::<N>::zeros();
+        let rates = [
             d[X_U],
             d[V_U],
             d[X_L],
@@ -68,7 +108,19 @@ impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             ev.forces.tyre * x[V_L],
             ev.forces.lift * x[V_U],
             ev.forces.stop * rate,
-        ]);
+        ];
+        full.fixed_rows_mut::<WIDTH>(0).copy_from_slice(&rates);
+        if let Some(s) = states {
+            let stroke = x[X_U] - x[X_L];
+            let ds = self.gear.damper().state_rates(
+                &s,
+                self.valve_segment,
+                stroke,
+                rate,
+                ev.yield_stress,
+            );
+            full.fixed_rows_mut::<3>(DAMPER_STATES).copy_from_slice(&ds);
+        }
         (full, ev)
     }
 }

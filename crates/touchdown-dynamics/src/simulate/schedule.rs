@@ -8,8 +8,16 @@ use super::{Driver, Strut};
 use crate::gear::{Mode, State};
 use crate::settings::SolveError;
 
-impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
-    Driver<'_, G, D, T, L, C, F>
+impl<
+    G: GasSpring,
+    D: Damper,
+    T: Tyre,
+    L: Lift,
+    C: Control,
+    F: Friction,
+    const N: usize,
+    const M: usize,
+> Driver<'_, G, D, T, L, C, F, N, M>
 {
     /// The yield stress applied at `(t, x)` [Pa]: the sampled command's held response, or the
     /// continuous law's.

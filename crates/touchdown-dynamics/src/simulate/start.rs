@@ -4,22 +4,40 @@ use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
 use super::*;
 
-impl<'a, G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
-    Driver<'a, G, D, T, L, C, F>
+impl<
+    'a,
+    G: GasSpring,
+    D: Damper,
+    T: Tyre,
+    L: Lift,
+    C: Control,
+    F: Friction,
+    const N: usize,
+    const M: usize,
+> Driver<'a, G, D, T, L, C, F, N, M>
 {
     pub(super) fn new(gear: &'a Gear<G, D, T, L, C, F>, settings: &'a Settings) -> Self {
         let a = gear.aircraft();
         let energy_scale = a
             .touchdown_energy()
             .max(a.total_weight() * gear.stroke_limit());
-        let mut atol = Full::repeat(settings.atol);
+        let mut atol = Full::<N>::repeat(settings.atol);
         for i in VALVE_WORK..=LIFT_WORK {
             atol[i] = settings.atol * energy_scale;
         }
         atol[STOP_WORK] = f64::INFINITY;
         let y0 = gear.initial_state();
-        let mut y = Full::zeros();
+        let mut y = Full::<N>::zeros();
         y.fixed_rows_mut::<4>(0).copy_from(&y0);
+        if N >= WITH_STATES {
+            // The coil of a law that commands a constant is on before contact; any other
+            // starts from off, as a sampled law's first hold does.
+            let tau = gear.constant_yield_stress().unwrap_or(0.0);
+            let states = gear.damper().initial_states(0.0, tau);
+            for (i, s) in states.into_iter().enumerate() {
+                y[DAMPER_STATES + i] = s;
+            }
+        }
         let mut breakpoints: Vec<f64> = (gear.lift().breakpoints().iter())
             .chain(gear.control().breakpoints())
             .copied()

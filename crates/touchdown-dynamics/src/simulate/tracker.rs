@@ -132,7 +132,7 @@ impl Tracker {
     /// A stick ends the first compression stroke unless the strut slips on in compression
     /// (a law can lock it for a moment early in the stroke): keep the end pending until then.
     /// `work` is `∫F_s ds` up to `y` [J].
-    pub(super) fn pause_first_stroke(&mut self, t: f64, y: &Full, work: f64) {
+    pub(super) fn pause_first_stroke<const N: usize>(&mut self, t: f64, y: &Full<N>, work: f64) {
         if self.first_stroke_open() && self.broke_out {
             self.paused = Some((
                 FirstStroke {
@@ -164,10 +164,10 @@ impl Tracker {
 
     /// Observe the point `(t, y)` with evaluation `ev` in `mode`; `row` makes its history row,
     /// kept (only when it is called) as the row of each extremum the point sets.
-    pub(super) fn observe_point(
+    pub(super) fn observe_point<const N: usize>(
         &mut self,
         t: f64,
-        y: &Full,
+        y: &Full<N>,
         ev: &Evaluation,
         mode: Mode,
         row: impl Fn() -> Sample,
@@ -211,7 +211,7 @@ impl Tracker {
     /// After a branch decision: how near the point comes to each running extremum. Out of
     /// line: most landings take no such decision, and the point's other work is the hot path.
     #[inline(never)]
-    fn observe_revisits(&mut self, y: &Full, ev: &Evaluation) {
+    fn observe_revisits<const N: usize>(&mut self, y: &Full<N>, ev: &Evaluation) {
         if let Some(after) = &mut self.after_decision {
             after.stroke.observe(y.stroke(), self.max_stroke.value);
             after
@@ -270,7 +270,7 @@ impl Tracker {
     }
 
     /// `work` is `∫F_s ds` up to `y` [J].
-    pub(super) fn end_first_stroke(&mut self, t: f64, y: &Full, work: f64) {
+    pub(super) fn end_first_stroke<const N: usize>(&mut self, t: f64, y: &Full<N>, work: f64) {
         if let Some((end, _)) = self.paused.take() {
             self.rows.paused = None;
             self.first_stroke = self.first_stroke.or(Some(end));

@@ -25,8 +25,16 @@ fn stop_decision(guard: Guard) -> Decision {
     }
 }
 
-impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
-    Driver<'_, G, D, T, L, C, F>
+impl<
+    G: GasSpring,
+    D: Damper,
+    T: Tyre,
+    L: Lift,
+    C: Control,
+    F: Friction,
+    const N: usize,
+    const M: usize,
+> Driver<'_, G, D, T, L, C, F, N, M>
 {
     /// Apply the switch a guard reported, then settle into a consistent mode.
     pub(super) fn transition(&mut self, guard: Guard, ev: &Evaluation) -> Result<(), SolveError> {
@@ -153,7 +161,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
             Guard::Never => {}
             // A kink of a force law: the field is smooth on the segment entered.
             Guard::Kink => {
-                self.refresh_segments();
+                self.refresh_segments(true);
                 return Ok(());
             }
             Guard::Contact => {
@@ -172,7 +180,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         } else {
             self.settle()
         };
-        self.refresh_segments();
+        self.refresh_segments(false);
         settled?;
         self.settle_grip()
     }
@@ -193,7 +201,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
 
     /// The friction's work [J] up to the state `y` of the phase under way, where the gas
     /// energy is `gas` [J]: the closed phases and this one.
-    pub(super) fn friction_work_at(&self, y: &Full, gas: f64) -> f64 {
+    pub(super) fn friction_work_at(&self, y: &Full<N>, gas: f64) -> f64 {
         match self.friction_phase {
             Some((s0, e0)) => {
                 let travel = y.stroke() - s0;
@@ -204,15 +212,33 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     }
 
     /// The segments of the piecewise-smooth laws at the current point, for the motion there.
-    pub(super) fn refresh_segments(&mut self) {
+    /// At a kink (`at_kink`), a damper's states enter their next branch if theirs is the
+    /// margin that crossed: the least of the kink guard's margins.
+    pub(super) fn refresh_segments(&mut self, at_kink: bool) {
         self.tyre_segment = self
             .gear
             .tyre()
             .deflection_segment(self.y[X_L], self.y[V_L]);
-        self.valve_segment = self
-            .gear
-            .damper()
-            .stroke_segment(self.y.stroke(), self.y.stroke_rate());
+        let (stroke, rate) = (self.y.stroke(), self.y.stroke_rate());
+        let damper = self.gear.damper();
+        self.valve_segment = match super::rhs::damper_states(&self.y) {
+            // The branch the states enter, and the states in its representation.
+            Some(mut s) => {
+                let crossed = at_kink && {
+                    let margin = damper.state_margin(self.valve_segment, &s, stroke, rate);
+                    let head = Self::head(&self.y);
+                    let least = self.state_guard(Guard::Kink, self.mode, self.on_ground, &head);
+                    margin <= least
+                };
+                let segment =
+                    damper.enter_state_segment(self.valve_segment, &mut s, stroke, rate, crossed);
+                for (i, v) in s.into_iter().enumerate() {
+                    self.y[super::DAMPER_STATES + i] = v;
+                }
+                segment
+            }
+            None => damper.stroke_segment(stroke, rate),
+        };
     }
 
     pub(super) fn end_first_stroke(&mut self) {
@@ -371,7 +397,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
         &mut self,
         kind: EventKind,
         t: f64,
-        y: &Full,
+        y: &Full<N>,
         ev: &Evaluation,
     ) -> Result<(), SolveError> {
         let window = BURST_WINDOW * self.settings.duration;

@@ -12,8 +12,16 @@ use crate::settings::SolveError;
 use crate::spin_up::Drag;
 use crate::{EventKind, Row, Sample};
 
-impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
-    Driver<'_, G, D, T, L, C, F>
+impl<
+    G: GasSpring,
+    D: Damper,
+    T: Tyre,
+    L: Lift,
+    C: Control,
+    F: Friction,
+    const N: usize,
+    const M: usize,
+> Driver<'_, G, D, T, L, C, F, N, M>
 {
     /// The fore-aft state at `t` [s] of the piece under way, for a row whose tyre force is
     /// `tyre` [N]; `None` without spin-up.
@@ -27,7 +35,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// switches inside it, for their rows.
     pub(super) fn advance_wheel(
         &mut self,
-        step: &rk::Step<8>,
+        step: &rk::Step<N>,
     ) -> Result<Vec<GripEvent>, SolveError> {
         let gear = self.gear;
         let budget = Budget {
@@ -85,7 +93,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
     /// piece's dense output `step`, the fore-aft state after the switch.
     pub(super) fn record_grip_event(
         &mut self,
-        step: &rk::Step<8>,
+        step: &rk::Step<N>,
         event: &GripEvent,
     ) -> Result<(), SolveError> {
         let y = step.at(event.time);
@@ -106,7 +114,7 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction>
 
     /// Make the history rows of the fore-aft extrema found since the last call, the vertical
     /// state at each from `vertical(t)`.
-    fn make_extremum_rows(&mut self, vertical: &dyn Fn(f64) -> Full) {
+    fn make_extremum_rows(&mut self, vertical: &dyn Fn(f64) -> Full<N>) {
         let Some(fa) = self.fore_aft.as_ref() else {
             return;
         };

@@ -3,6 +3,7 @@
 //! a drone's to an airliner's, and keep the solve well posed; the README lists them.
 
 mod control;
+mod damper;
 mod valve;
 
 use super::Scenario;
@@ -44,6 +45,7 @@ pub fn validate(s: &Scenario) -> Result<(), Problems> {
     gas(&mut c, s);
     valve(&mut c, &s.valve);
     fluid(&mut c, s);
+    damper::damper(&mut c, s);
     control(&mut c, s);
     if let Some(a) = &s.actuator {
         actuator(&mut c, a, s.simulation.duration);

@@ -1,0 +1,227 @@
+//! A damper with internal state in a landing gear's strut: the strut's stroke is its
+//! displacement, the control law's command its voltage.
+
+use touchdown_core::{Damper, DamperStates, ParamError, check_finite, check_non_negative};
+
+use super::{Hysteretic, States, U, Y, Z};
+
+/// How a control law's command [Pa], a yield stress, sets the damper's voltage: linearly from
+/// `voltage_min` at no command to `voltage_max` at `full_yield_stress` and above.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VoltageRange {
+    /// The voltage with the field off [V].
+    pub voltage_min: f64,
+    /// The voltage at full command [V].
+    pub voltage_max: f64,
+    /// The command that sets `voltage_max` [Pa].
+    pub full_yield_stress: f64,
+}
+
+impl VoltageRange {
+    /// Check the range: finite, non-negative voltages with `voltage_max >= voltage_min`, and
+    /// a positive full command.
+    pub fn checked(self) -> Result<Self, ParamError> {
+        check_non_negative("voltage_min", self.voltage_min)?;
+        check_non_negative("voltage_max", self.voltage_max)?;
+        check_finite("voltage_max", self.voltage_max)?;
+        if self.voltage_max < self.voltage_min {
+            return Err(ParamError::BelowMinimum {
+                name: "voltage_max",
+                value: self.voltage_max,
+                min: self.voltage_min,
+            });
+        }
+        touchdown_core::check_positive("full_yield_stress", self.full_yield_stress)?;
+        check_finite("full_yield_stress", self.full_yield_stress)?;
+        Ok(self)
+    }
+
+    /// The voltage [V] a command `yield_stress` [Pa] sets (a negative or non-finite command
+    /// counts as none).
+    #[inline]
+    pub fn voltage(&self, yield_stress: f64) -> f64 {
+        let fraction = if yield_stress > 0.0 && yield_stress.is_finite() {
+            (yield_stress / self.full_yield_stress).min(1.0)
+        } else {
+            0.0
+        };
+        self.voltage_min + (self.voltage_max - self.voltage_min) * fraction
+    }
+}
+
+/// A hysteretic damper as a strut's [`Damper`]: displacement `x = s`, velocity `ẋ = ṡ`
+/// (compression positive), its force resisting compression, its states `[z, y, u]` carried by
+/// the integrator. The valve's stateless laws read the damper at rest (`z = 0`, `y = s`,
+/// `u` the commanded voltage); it has no breakaway band.
+///
+/// For `n = 2` the hysteresis has two branches in the distance `p` it is driven over
+/// (`ṗ = w`): loading (`w z > 0`), `dz/dp = A - (β + γ) z²`, which saturates at
+/// `r = sqrt(A / (β + γ))`, and unloading, `dz/dp = A - (β - γ) z²`. Integrated as `z`,
+/// the loading branch is stiff near `r` (the rate `2 sqrt(A (β + γ)) |w|`, some 10^5 /s at
+/// 1 m/s for a laboratory damper), which holds an explicit integrator's steps to microseconds
+/// for the whole stroke. Loading is therefore carried as `φ` with `z = d r tanh φ`
+/// (`d = sign w`), whose rate `φ̇ = sqrt(A (β + γ)) |w|` is exact and not stiff; unloading as
+/// `z` itself. The branch is a segment ([`Damper::state_margin`]): its switches (a reversal
+/// `w = 0` while loading, `w z = 0` while unloading) are located, and each representation
+/// is exact, so the switch from unloading may come at any point of loading.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StrutDamper<H> {
+    /// The model.
+    pub model: H,
+    /// How the command sets its voltage.
+    pub range: VoltageRange,
+}
+
+/// The segment whose state is `z` itself: unloading, and every state of a law without the
+/// loading branch's closed form.
+const DIRECT: usize = 0;
+/// Loading in compression (`d = +1`): the state is `φ`.
+const LOADING_UP: usize = 1;
+/// Loading in extension (`d = -1`).
+const LOADING_DOWN: usize = 2;
+
+impl<H: Hysteretic> StrutDamper<H> {
+    fn at_rest(&self, stroke: f64, yield_stress: f64) -> States {
+        self.model.at_rest(stroke, self.range.voltage(yield_stress))
+    }
+
+    /// `(r, k)` = `(sqrt(A / (β + γ)), sqrt(A (β + γ)))` of a hysteresis with the closed-form
+    /// loading branch (`n = 2`, `β + γ > 0`, `A > 0`).
+    #[inline]
+    fn loading_branch(&self) -> Option<(f64, f64)> {
+        let [gamma, beta, a, n] = self.model.hysteresis();
+        let c = beta + gamma;
+        (n.to_bits() == 2.0_f64.to_bits() && c > 0.0 && a > 0.0)
+            .then(|| ((a / c).sqrt(), (a * c).sqrt()))
+    }
+
+    /// The direction `d` of a loading segment.
+    #[inline]
+    fn direction(segment: usize) -> f64 {
+        if segment == LOADING_DOWN { -1.0 } else { 1.0 }
+    }
+
+    /// The physical states `[z, y, u]` of `s` held in `segment`'s representation.
+    #[inline]
+    fn physical(&self, segment: usize, s: &States) -> States {
+        match (segment, self.loading_branch()) {
+            (LOADING_UP | LOADING_DOWN, Some((r, _))) => {
+                [Self::direction(segment) * r * s[Z].tanh(), s[Y], s[U]]
+            }
+            _ => *s,
+        }
+    }
+}
+
+// The stateless laws are out of line: a landing reads the states' force, and inlined into
+// every valve call of a scenario's part enum they would crowd the valves' own code out.
+impl<H: Hysteretic> Damper for StrutDamper<H> {
+    #[inline(never)]
+    fn force(&self, rate: f64, yield_stress: f64) -> f64 {
+        self.force_at(0.0, rate, yield_stress)
+    }
+
+    fn breakaway_force(&self, _yield_stress: f64) -> f64 {
+        0.0
+    }
+
+    #[inline(never)]
+    fn force_at(&self, stroke: f64, rate: f64, yield_stress: f64) -> f64 {
+        let s = self.at_rest(stroke, yield_stress);
+        self.model.force(&s, stroke, rate)
+    }
+
+    fn has_kinks(&self) -> bool {
+        self.loading_branch().is_some()
+    }
+
+    #[inline]
+    fn has_states(&self) -> bool {
+        true
+    }
+
+    fn initial_states(&self, stroke: f64, yield_stress: f64) -> DamperStates {
+        self.at_rest(stroke, yield_stress)
+    }
+
+    #[inline]
+    fn force_with_states(
+        &self,
+        states: &DamperStates,
+        segment: usize,
+        stroke: f64,
+        rate: f64,
+        _yield_stress: f64,
+    ) -> f64 {
+        self.model
+            .force(&self.physical(segment, states), stroke, rate)
+    }
+
+    #[inline]
+    fn state_rates(
+        &self,
+        states: &DamperStates,
+        segment: usize,
+        stroke: f64,
+        rate: f64,
+        yield_stress: f64,
+    ) -> DamperStates {
+        let s = self.physical(segment, states);
+        let mut rates = self
+            .model
+            .rates(&s, stroke, rate, self.range.voltage(yield_stress));
+        if let (LOADING_UP | LOADING_DOWN, Some((_, k))) = (segment, self.loading_branch()) {
+            let w = self.model.hysteresis_velocity(&s, stroke, rate);
+            rates[Z] = k * Self::direction(segment) * w;
+        }
+        rates
+    }
+
+    fn state_margin(&self, segment: usize, states: &DamperStates, stroke: f64, rate: f64) -> f64 {
+        let Some((r, _)) = self.loading_branch() else {
+            return f64::INFINITY;
+        };
+        let s = self.physical(segment, states);
+        let w = self.model.hysteresis_velocity(&s, stroke, rate);
+        match segment {
+            LOADING_UP | LOADING_DOWN => Self::direction(segment) * w,
+            // Unloading while `w` and `z` have opposite signs (scaled to a velocity).
+            _ => -w * s[Z] / r,
+        }
+    }
+
+    fn enter_state_segment(
+        &self,
+        segment: usize,
+        states: &mut DamperStates,
+        stroke: f64,
+        rate: f64,
+        crossed: bool,
+    ) -> usize {
+        let Some((r, _)) = self.loading_branch() else {
+            return DIRECT;
+        };
+        if !crossed && self.state_margin(segment, states, stroke, rate) >= 0.0 {
+            return segment;
+        }
+        let s = self.physical(segment, states);
+        if segment != DIRECT {
+            // A reversal: unloading from here.
+            *states = s;
+            return DIRECT;
+        }
+        // Loading from here: in the direction of `z`, or at a zero of `z` of `w`.
+        let (z, w) = (s[Z], self.model.hysteresis_velocity(&s, stroke, rate));
+        let d = if z.abs() > 1e-6 * r {
+            z.signum()
+        } else {
+            w.signum()
+        };
+        if d == 0.0 || d.is_nan() {
+            return DIRECT;
+        }
+        // |z| < r on every branch; the bound keeps atanh finite at rounding.
+        states[Z] = (d * z / r).clamp(-1.0, 1.0 - f64::EPSILON).atanh();
+        if d > 0.0 { LOADING_UP } else { LOADING_DOWN }
+    }
+}
