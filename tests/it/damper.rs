@@ -254,3 +254,41 @@ fn a_damper_section_reports_each_bad_value_under_its_key() {
     let e = Scenario::from_toml(&lagging).unwrap_err();
     assert!(e.to_string().contains("actuator.time_constant"), "{e}");
 }
+
+/// Every control law drives the damper through its voltage: each lands on the damper with its
+/// energy account closed, a semi-active law within the passive ones' stroke range, and a
+/// stronger constant command (more volts) strokes less.
+#[test]
+fn every_control_law_drives_the_damper_through_its_voltage() {
+    let landing = |control: &str| {
+        let text = DEFAULT_SCENARIO
+            .replace("model = \"constant\"", "")
+            .replace("yield_stress = 25000.0", "")
+            .replace("[control]", &format!("[control]\n{control}"));
+        let s = Scenario::from_toml(&format!("{text}\n{SPENCER_X10}")).unwrap();
+        let run = touchdown::simulate_metrics(s).unwrap();
+        assert!(
+            run.metrics.energy_residual_max < 1e-6,
+            "{control}: {}",
+            run.metrics.energy_residual_max
+        );
+        run.metrics.stroke_max
+    };
+    let off = landing("model = \"off\"");
+    let half = landing("model = \"constant\"\nyield_stress = 25000.0");
+    let full = landing("model = \"constant\"\nyield_stress = 50000.0");
+    assert!(off > half && half > full, "{off} {half} {full}");
+    for law in [
+        "model = \"skyhook\"\ngain = 2e4",
+        "model = \"skyhook\"\ngain = 2e4\nswitching = \"on-off\"",
+        "model = \"groundhook\"\ngain = 2e4",
+        "model = \"hybrid\"\ngain = 2e4\nalpha = 0.5\nswitching = \"on-off\"",
+        "model = \"force-target\"",
+    ] {
+        let stroke = landing(law);
+        assert!(
+            stroke <= off * 1.0001 && stroke >= full * 0.9999,
+            "{law}: {stroke} outside {full}..{off}"
+        );
+    }
+}

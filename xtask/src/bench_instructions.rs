@@ -152,6 +152,25 @@ pub fn section(root: &Path, exe: &Path, default_toml: &Path, md: &mut String) ->
         "spin-up and springback (`scenarios/spin-up.toml`)",
         landing(root, "10", Some(path(&spin_up)?))? as f64,
     ));
+    let damped = root.join("scenarios/spencer-gear.toml");
+    let damped_full = landing(root, "10", Some(path(&damped)?))? as f64;
+    // Over the first 0.4 s (the impact and the rebound): the valve's strut then sticks at rest,
+    // where a damper without a yield keeps turning small hysteresis loops.
+    let short = |file: &Path, name: &str| -> Result<f64> {
+        let text = fs::read_to_string(file)?;
+        let mut scenario: toml::Table = text.parse().context("parse a scenario")?;
+        let simulation = scenario
+            .entry("simulation")
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        if let Some(t) = simulation.as_table_mut() {
+            t.insert("duration".into(), toml::Value::Float(0.4));
+        }
+        let short = dir.join(format!("{name}-0.4s.toml"));
+        fs::write(&short, toml::to_string(&scenario)?)?;
+        Ok(landing(root, "10", Some(path(&short)?))? as f64)
+    };
+    let valve_short = short(default_toml, "default")?;
+    let damped_short = short(&damped, "spencer-gear")?;
     let study = study_landing(root, exe, &dir, &[])?;
     let undecided = study_landing(root, exe, &dir, &["simulation.redecide_rtol=1e-6"])?;
 
@@ -175,6 +194,10 @@ pub fn section(root: &Path, exe: &Path, default_toml: &Path, md: &mut String) ->
     for (name, count) in &parts {
         row(&format!("default + {name}"), *count);
     }
+    row(
+        "the Spencer damper identified from the valve (`scenarios/spencer-gear.toml`)",
+        damped_full,
+    );
     row("a study landing (the grid above, no history)", study);
     row(
         "the same without re-decision (`--set simulation.redecide_rtol=1e-6`)",
@@ -188,6 +211,22 @@ pub fn section(root: &Path, exe: &Path, default_toml: &Path, md: &mut String) ->
         millions(STUDY_TARGET),
         if study <= STUDY_TARGET { "met" } else { "not met" },
         100.0 * (metrics / compiled_out - 1.0),
+    ));
+    s.push_str(&format!(
+        "A landing on a damper with internal state costs {:.2}x the valve's over the default's\n\
+         1 s and {:.2}x over its first 0.4 s (the impact and the rebound: {} against {}; target\n\
+         at most 2x, {} there): the valve's strut then sticks on its yield stress and its\n\
+         landing costs little more, where the damper, which has no yield, keeps turning small\n\
+         hysteresis loops whose reversals are located.\n\n",
+        damped_full / metrics,
+        damped_short / valve_short,
+        millions(damped_short),
+        millions(valve_short),
+        if damped_short <= 2.0 * valve_short {
+            "met"
+        } else {
+            "not met"
+        },
     ));
     eprint!("{s}");
     md.push_str(&s);

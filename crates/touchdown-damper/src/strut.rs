@@ -225,3 +225,166 @@ impl<H: Hysteretic> Damper for StrutDamper<H> {
         if d > 0.0 { LOADING_UP } else { LOADING_DOWN }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{BoucWen, SPENCER_1997, Spencer, SpencerParams};
+    use proptest::prelude::*;
+
+    const RANGE: VoltageRange = VoltageRange {
+        voltage_min: 0.0,
+        voltage_max: 2.25,
+        full_yield_stress: 5.0e4,
+    };
+
+    /// Spencer's preset with its forces scaled by `scale` and its hysteresis by `shape`.
+    fn spencer(scale: f64, shape: f64) -> StrutDamper<Spencer> {
+        let p = SPENCER_1997;
+        let model = Spencer::new(SpencerParams {
+            c0a: p.c0a * scale,
+            c0b: p.c0b * scale,
+            k0: p.k0 * scale,
+            c1a: p.c1a * scale,
+            c1b: p.c1b * scale,
+            alpha_a: p.alpha_a * scale,
+            alpha_b: p.alpha_b * scale,
+            gamma: p.gamma * shape,
+            beta: p.beta / shape,
+            ..p
+        })
+        .unwrap();
+        StrutDamper {
+            model,
+            range: RANGE,
+        }
+    }
+
+    fn bouc_wen() -> StrutDamper<BoucWen> {
+        let model = BoucWen {
+            c0a: 2.1e3,
+            c0b: 3.5e2,
+            k0: 4.69e3,
+            x0: 0.0,
+            alpha_a: 1.4e4,
+            alpha_b: 6.95e4,
+            gamma: 3.63e6,
+            beta: 3.63e6,
+            a: 301.0,
+            n: 2.0,
+            eta: 190.0,
+        };
+        StrutDamper {
+            model,
+            range: RANGE,
+        }
+    }
+
+    /// `ż` from the loading representation's `φ̇`: `d r sech²φ φ̇`.
+    fn z_rate<H: Hysteretic>(d: &StrutDamper<H>, seg: usize, s: &States, rates: &States) -> f64 {
+        match (seg, d.loading_branch()) {
+            (LOADING_UP | LOADING_DOWN, Some((r, _))) => {
+                let sech = 1.0 / s[Z].cosh();
+                StrutDamper::<H>::direction(seg) * r * sech * sech * rates[Z]
+            }
+            _ => rates[Z],
+        }
+    }
+
+    /// Every representation means the same damper: entering the loading branch from the
+    /// direct one keeps `z`, the force and `ż` (within 1e-9); its margin is then positive;
+    /// a reversal back keeps them too. States with `|z|` up to 0.999 of the bound, strokes
+    /// ±0.3 m, rates ±5 m/s, 0-2.25 V; forces 1-100 times the preset's, γ/β 0.3-3.
+    fn representations_agree<H: Hysteretic>(
+        d: &StrutDamper<H>,
+        z_fraction: f64,
+        x: f64,
+        xd: f64,
+        tau: f64,
+    ) -> Result<(), TestCaseError> {
+        let (r, _) = d.loading_branch().unwrap();
+        let v = d.range.voltage(tau);
+        let direct: States = [z_fraction * r, x + 1e-3 * z_fraction, v];
+        let w = d.model.hysteresis_velocity(&direct, x, xd);
+        prop_assume!((w * direct[Z]).abs() > 1e-9 * r);
+        let mut moved = direct;
+        let seg = d.enter_state_segment(DIRECT, &mut moved, x, xd, false);
+        if w * direct[Z] < 0.0 {
+            // Unloading: the direct representation holds.
+            prop_assert_eq!(seg, DIRECT);
+            prop_assert!(d.state_margin(DIRECT, &direct, x, xd) > 0.0);
+            return Ok(());
+        }
+        prop_assert!(seg == LOADING_UP || seg == LOADING_DOWN);
+        prop_assert!(d.state_margin(seg, &moved, x, xd) > 0.0);
+        let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-9 * scale;
+        let physical = d.physical(seg, &moved);
+        prop_assert!(
+            close(physical[Z], direct[Z], r),
+            "{:?} {:?}",
+            physical,
+            direct
+        );
+        let (f0, f1) = (
+            d.force_with_states(&direct, DIRECT, x, xd, tau),
+            d.force_with_states(&moved, seg, x, xd, tau),
+        );
+        prop_assert!(close(f0, f1, f0.abs().max(1.0)), "{} {}", f0, f1);
+        let (r0, r1) = (
+            d.state_rates(&direct, DIRECT, x, xd, tau),
+            d.state_rates(&moved, seg, x, xd, tau),
+        );
+        let zd = z_rate(d, seg, &moved, &r1);
+        prop_assert!(close(zd, r0[Z], r0[Z].abs().max(1e-6)), "{} {}", zd, r0[Z]);
+        prop_assert!(close(r1[Y], r0[Y], r0[Y].abs().max(1e-9)));
+        prop_assert!(close(r1[U], r0[U], r0[U].abs().max(1e-9)));
+        // A located reversal returns to the direct representation with the same states.
+        let mut back = moved;
+        prop_assert_eq!(d.enter_state_segment(seg, &mut back, x, xd, true), DIRECT);
+        prop_assert!(close(back[Z], direct[Z], r));
+        Ok(())
+    }
+
+    proptest! {
+        #[test]
+        fn spencer_representations_agree(
+            scale in 1.0..100.0_f64, shape in 0.3..3.0_f64, zf in -0.999..0.999_f64,
+            x in -0.3..0.3_f64, xd in -5.0..5.0_f64, tau in 0.0..6e4_f64,
+        ) {
+            representations_agree(&spencer(scale, shape), zf, x, xd, tau)?;
+        }
+
+        #[test]
+        fn bouc_wen_representations_agree(
+            zf in -0.999..0.999_f64, x in -0.3..0.3_f64, xd in -5.0..5.0_f64, tau in 0.0..6e4_f64,
+        ) {
+            representations_agree(&bouc_wen(), zf, x, xd, tau)?;
+        }
+
+        /// The command's voltage rises with it from `voltage_min` and holds at `voltage_max`
+        /// from `full_yield_stress`; a bad command is none.
+        #[test]
+        fn the_voltage_follows_the_command(a in 0.0..1e5_f64, b in 0.0..1e5_f64) {
+            let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
+            prop_assert!(RANGE.voltage(lo) <= RANGE.voltage(hi));
+            prop_assert!((0.0..=2.25).contains(&RANGE.voltage(hi)));
+            prop_assert!((RANGE.voltage(5.0e4 + lo) - 2.25).abs() < 1e-15);
+            prop_assert!(RANGE.voltage(-lo).abs() < f64::MIN_POSITIVE);
+            prop_assert!(RANGE.voltage(f64::NAN).abs() < f64::MIN_POSITIVE);
+        }
+    }
+
+    /// A law without the closed-form branch (`n != 2`) stays in the direct representation.
+    #[test]
+    fn other_exponents_integrate_z_itself() {
+        let mut d = bouc_wen();
+        d.model.n = 1.5;
+        assert!(d.loading_branch().is_none() && !d.has_kinks());
+        let mut s = [1e-3, 0.0, 1.0];
+        assert_eq!(
+            d.enter_state_segment(DIRECT, &mut s, 0.0, 1.0, true),
+            DIRECT
+        );
+        assert!(d.state_margin(DIRECT, &s, 0.0, 1.0).is_infinite());
+    }
+}

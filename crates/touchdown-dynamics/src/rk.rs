@@ -105,8 +105,7 @@ impl<const N: usize> Step<N> {
     #[inline]
     pub fn interpolate_head<const M: usize>(&self, theta: f64) -> SVector<f64, M> {
         const { assert!(M <= N, "a head of at most the whole state") };
-        let head = |v: &SVector<f64, N>| -> SVector<f64, M> { v.fixed_rows::<M>(0).into_owned() };
-        let [p0, p1, p2, p3, p4] = self.dense.each_ref().map(head);
+        let [p0, p1, p2, p3, p4] = self.dense.each_ref().map(head::<N, M>);
         p0 + (p1 + (p2 + (p3 + p4 * theta) * theta) * theta) * theta
     }
 
@@ -192,6 +191,15 @@ impl<const N: usize> Tolerance<N> {
 /// Right-hand-side evaluations in one step (the first stage is the last step's end).
 pub const EVALUATIONS: usize = 6;
 
+/// The first `M` components of `v`, copied element by element from its array (a view's
+/// `into_owned` goes through a generic iterator, several times the cost for a wide head).
+#[inline(always)]
+pub fn head<const N: usize, const M: usize>(v: &SVector<f64, N>) -> SVector<f64, M> {
+    const { assert!(M <= N, "a head of at most the whole vector") };
+    let a: [f64; N] = (*v).into();
+    SVector::from(std::array::from_fn(|i| a[i]))
+}
+
 /// Take one Tsitouras step of size `h` from `(t0, y0)` with `f0 = f(t0, y0)`, its error
 /// measured by `tol`.
 /// The right-hand side reads the first `M` components of the state (`M = N` for a system that
@@ -220,7 +228,7 @@ pub fn step_marking_end<const N: usize, const M: usize>(
     tol: &Tolerance<N>,
 ) -> Step<N> {
     const { assert!(M <= N, "the stages read at most the whole state") };
-    let head = |v: &SVector<f64, N>| -> SVector<f64, M> { v.fixed_rows::<M>(0).into_owned() };
+    let head = head::<N, M>;
     let k1 = f0;
     let (y0m, k1m) = (head(y0), head(k1));
     // Each stage's point is summed with its newest stage last and its weight times `h` taken

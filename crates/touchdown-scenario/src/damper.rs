@@ -183,11 +183,11 @@ impl<'de> Deserialize<'de> for DamperSection {
                 voltage.insert(key.into(), v);
             }
         }
+        // The message alone: the scenario's reader locates it.
+        let bad = |e: toml::de::Error| D::Error::custom(e.message().trim().to_string());
         Ok(Self {
-            model: HystereticSpec::deserialize(toml::Value::Table(model))
-                .map_err(D::Error::custom)?,
-            voltage: VoltageKeys::deserialize(toml::Value::Table(voltage))
-                .map_err(D::Error::custom)?,
+            model: HystereticSpec::deserialize(toml::Value::Table(model)).map_err(bad)?,
+            voltage: VoltageKeys::deserialize(toml::Value::Table(voltage)).map_err(bad)?,
         })
     }
 }

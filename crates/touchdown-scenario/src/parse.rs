@@ -192,6 +192,14 @@ fn line_of_key<'t>(text: &'t str, section: &str, name: &str) -> Option<(usize, &
 
 /// What moved since the previous format, if `table` is written in it.
 fn moved(table: &toml::Table) -> Option<(String, String)> {
+    if table.contains_key("drive") && !table.contains_key("aircraft") {
+        return Some((
+            "drive".to_string(),
+            "this is a damper rig file (it has [drive] and no [aircraft]): run it with \
+             `touchdown damper`"
+                .to_string(),
+        ));
+    }
     let control = table.get("control").and_then(toml::Value::as_table);
     if let Some(control) = control {
         let old: Vec<&str> = ACTUATOR_KEYS

@@ -38,13 +38,13 @@ impl<
     }
 
     pub(super) fn mech<const K: usize>(y: &SVector<f64, K>) -> State {
-        y.fixed_rows::<4>(0).into_owned()
+        rk::head(y)
     }
 
     /// What the stages read of the integrated vector: the motion, and the damper's states
     /// with the integrals for a gear that has them.
     pub(super) fn head(y: &Full<N>) -> SVector<f64, M> {
-        y.fixed_rows::<M>(0).into_owned()
+        rk::head(y)
     }
 
     /// The gear's evaluation in `mode` at `(t, y)`: forces and the mechanical derivative.
@@ -98,7 +98,6 @@ impl<
         } else {
             (ev.forces.hydraulic - ev.forces.friction) * rate
         };
-        let mut full = Full::<N>::zeros();
         let rates = [
             d[X_U],
             d[V_U],
@@ -109,18 +108,23 @@ impl<
             ev.forces.lift * x[V_U],
             ev.forces.stop * rate,
         ];
-        full.fixed_rows_mut::<WIDTH>(0).copy_from_slice(&rates);
-        if let Some(s) = states {
-            let stroke = x[X_U] - x[X_L];
-            let ds = self.gear.damper().state_rates(
-                &s,
-                self.valve_segment,
-                stroke,
-                rate,
-                ev.yield_stress,
-            );
-            full.fixed_rows_mut::<3>(DAMPER_STATES).copy_from_slice(&ds);
-        }
+        let ds = match states {
+            Some(s) => {
+                let stroke = x[X_U] - x[X_L];
+                self.gear.damper().state_rates(
+                    &s,
+                    self.valve_segment,
+                    stroke,
+                    rate,
+                    ev.yield_stress,
+                )
+            }
+            None => [0.0; 3],
+        };
+        let full = Full::<N>::from(std::array::from_fn(|i| match i {
+            0..WIDTH => rates[i],
+            _ => ds[i - DAMPER_STATES],
+        }));
         (full, ev)
     }
 }
