@@ -292,3 +292,17 @@ fn every_control_law_drives_the_damper_through_its_voltage() {
         );
     }
 }
+
+/// A rig file read as a scenario, and a scenario read as a rig file, say which command takes
+/// them.
+#[test]
+fn rig_files_and_scenarios_name_their_command() {
+    let rig = "[damper]\nmodel = \"spencer\"\n[drive]\nkind = \"sine\"\namplitude = 0.01\n\
+               frequency = 2.0\ncycles = 1\n";
+    let e = Scenario::from_toml(rig).unwrap_err();
+    assert!(e.to_string().contains("`touchdown damper`"), "{e}");
+    let e =
+        touchdown::rig::Rig::from_toml(DEFAULT_SCENARIO, std::path::Path::new(".")).unwrap_err();
+    assert!(e.to_string().contains("`touchdown run`"), "{e}");
+    assert!(touchdown::rig::Rig::from_toml(rig, std::path::Path::new(".")).is_ok());
+}

@@ -207,6 +207,15 @@ impl Rig {
 
     /// A rig from its TOML text, a record read relative to `dir`.
     pub fn from_toml(text: &str, dir: &std::path::Path) -> Result<Self, touchdown_scenario::Error> {
+        let table: toml::Table = touchdown_scenario::from_toml(text)?;
+        if table.contains_key("aircraft") && !table.contains_key("drive") {
+            return Err(touchdown_scenario::Error::Syntax {
+                key: "aircraft".into(),
+                message: "this is a landing scenario (it has [aircraft] and no [drive]): run it \
+                          with `touchdown run`"
+                    .into(),
+            });
+        }
         let spec: RigSpec = touchdown_scenario::from_toml(text)?;
         let damper = spec.damper.build()?;
         let drive = Drive::of(&spec.drive, dir)?;
