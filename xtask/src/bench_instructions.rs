@@ -215,9 +215,11 @@ pub fn section(root: &Path, exe: &Path, default_toml: &Path, md: &mut String) ->
     s.push_str(&format!(
         "A landing on a damper with internal state costs {:.2}x the valve's over the default's\n\
          1 s and {:.2}x over its first 0.4 s (the impact and the rebound: {} against {}; target\n\
-         at most 2x, {} there): the valve's strut then sticks on its yield stress and its\n\
-         landing costs little more, where the damper, which has no yield, keeps turning small\n\
-         hysteresis loops whose reversals are located.\n\n",
+         at most 2x, {} there). Near `z = 0` Spencer's hysteresis is a spring `α A` against the\n\
+         dashpot `c0 + c1`, a rate of 1880 /s for this damper at 1.125 V, which holds an explicit\n\
+         step to about 2 ms wherever the hysteresis is unloaded: after every reversal, and in the\n\
+         air with the strut held at its top, where the valve's landing costs almost nothing\n\
+         (docs/model.md).\n\n",
         damped_full / metrics,
         damped_short / valve_short,
         millions(damped_short),
