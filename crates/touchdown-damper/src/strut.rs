@@ -113,10 +113,7 @@ impl<H: Hysteretic> StrutDamper<H> {
     }
 }
 
-// The stateless laws are out of line: a landing reads the states' force, and inlined into
-// every valve call of a scenario's part enum they would crowd the valves' own code out.
 impl<H: Hysteretic> Damper for StrutDamper<H> {
-    #[inline(never)]
     fn force(&self, rate: f64, yield_stress: f64) -> f64 {
         self.force_at(0.0, rate, yield_stress)
     }
@@ -125,7 +122,6 @@ impl<H: Hysteretic> Damper for StrutDamper<H> {
         0.0
     }
 
-    #[inline(never)]
     fn force_at(&self, stroke: f64, rate: f64, yield_stress: f64) -> f64 {
         let s = self.at_rest(stroke, yield_stress);
         self.model.force(&s, stroke, rate)

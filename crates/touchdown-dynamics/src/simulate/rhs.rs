@@ -80,8 +80,8 @@ impl<
 
     /// The full right-hand side in `mode` at the stages' vector `x` (`gas_base` as for
     /// [`Driver::evaluate_motion`]): the energy integrals' rates are functions of the motion,
-    /// so no stage forms them. Inlined into the step, as it was before the damper's states
-    /// (a call per stage costs the default landing's composition 5 %).
+    /// so no stage forms them. Inlined into the step: a call per stage cost a gear run
+    /// through the scenario's part enums 1.5 % of its instructions.
     #[inline(always)]
     pub(super) fn rhs(
         &self,
