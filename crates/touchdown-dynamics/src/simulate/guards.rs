@@ -1,11 +1,10 @@
 //! The guards: one function per switch, positive while its mode holds, and the location of
 //! their zeros on the dense output.
 
+use nalgebra::SVector;
 use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
 use super::locate::{EVENT_THETA_TOL, hermite_dip, locate};
-use nalgebra::SVector;
-
 use super::rhs::damper_states;
 use super::{Driver, Full, Strut, V_L, X_L};
 use crate::gear::{Direction, Evaluation, Mode};
@@ -210,7 +209,8 @@ impl<
         rates: Option<([f64; 2], [f64; 2])>,
     ) -> Option<(usize, f64)> {
         const INSIDE: [f64; 3] = [0.25, 0.5, 0.75];
-        // The guards of the state alone read the motion only.
+        // The guards of the state alone read what the stages read: the motion, and a
+        // damper's states.
         let mut inside: [Option<SVector<f64, M>>; 3] = [None; 3];
         let mut best: Option<(usize, f64)> = None;
         for slot in 0..SLOTS {
