@@ -119,7 +119,7 @@ mod tests {
     use proptest::prelude::*;
 
     /// A Bouc-Wen damper of the same size as Spencer's preset.
-    fn bouc_wen() -> BoucWen {
+    pub(crate) fn bouc_wen() -> BoucWen {
         BoucWen {
             c0a: 2.1e3,
             c0b: 3.5e2,

@@ -66,10 +66,10 @@ impl VoltageRange {
 /// is exact, so the switch from unloading may come at any point of loading.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StrutDamper<H> {
-    /// The model.
-    pub model: H,
-    /// How the command sets its voltage.
-    pub range: VoltageRange,
+    model: H,
+    range: VoltageRange,
+    /// The loading branch's `(r, k)`, from the model once ([`StrutDamper::new`]).
+    loading: Option<(f64, f64)>,
 }
 
 /// The segment whose state is `z` itself: unloading, and every state of a law without the
@@ -81,6 +81,29 @@ const LOADING_UP: usize = 1;
 const LOADING_DOWN: usize = 2;
 
 impl<H: Hysteretic> StrutDamper<H> {
+    /// `model` in a strut, its voltage set by the command over `range`.
+    pub fn new(model: H, range: VoltageRange) -> Self {
+        let [gamma, beta, a, n] = model.hysteresis();
+        let c = beta + gamma;
+        let loading = (n.to_bits() == 2.0_f64.to_bits() && c > 0.0 && a > 0.0)
+            .then(|| ((a / c).sqrt(), (a * c).sqrt()));
+        Self {
+            model,
+            range,
+            loading,
+        }
+    }
+
+    /// The model.
+    pub fn model(&self) -> &H {
+        &self.model
+    }
+
+    /// How the command sets its voltage.
+    pub fn range(&self) -> &VoltageRange {
+        &self.range
+    }
+
     fn at_rest(&self, stroke: f64, yield_stress: f64) -> States {
         self.model.at_rest(stroke, self.range.voltage(yield_stress))
     }
@@ -89,10 +112,7 @@ impl<H: Hysteretic> StrutDamper<H> {
     /// loading branch (`n = 2`, `β + γ > 0`, `A > 0`).
     #[inline]
     fn loading_branch(&self) -> Option<(f64, f64)> {
-        let [gamma, beta, a, n] = self.model.hysteresis();
-        let c = beta + gamma;
-        (n.to_bits() == 2.0_f64.to_bits() && c > 0.0 && a > 0.0)
-            .then(|| ((a / c).sqrt(), (a * c).sqrt()))
+        self.loading
     }
 
     /// The direction `d` of a loading segment.
@@ -250,30 +270,11 @@ mod tests {
             ..p
         })
         .unwrap();
-        StrutDamper {
-            model,
-            range: RANGE,
-        }
+        StrutDamper::new(model, RANGE)
     }
 
     fn bouc_wen() -> StrutDamper<BoucWen> {
-        let model = BoucWen {
-            c0a: 2.1e3,
-            c0b: 3.5e2,
-            k0: 4.69e3,
-            x0: 0.0,
-            alpha_a: 1.4e4,
-            alpha_b: 6.95e4,
-            gamma: 3.63e6,
-            beta: 3.63e6,
-            a: 301.0,
-            n: 2.0,
-            eta: 190.0,
-        };
-        StrutDamper {
-            model,
-            range: RANGE,
-        }
+        StrutDamper::new(crate::tests::bouc_wen(), RANGE)
     }
 
     /// `ż` from the loading representation's `φ̇`: `d r sech²φ φ̇`.
@@ -373,8 +374,11 @@ mod tests {
     /// A law without the closed-form branch (`n != 2`) stays in the direct representation.
     #[test]
     fn other_exponents_integrate_z_itself() {
-        let mut d = bouc_wen();
-        d.model.n = 1.5;
+        let model = BoucWen {
+            n: 1.5,
+            ..crate::tests::bouc_wen()
+        };
+        let d = StrutDamper::new(model, RANGE);
         assert!(d.loading_branch().is_none() && !d.has_kinks());
         let mut s = [1e-3, 0.0, 1.0];
         assert_eq!(

@@ -219,14 +219,12 @@ impl DamperSection {
         }
         .checked()?;
         Ok(match self.model {
-            HystereticSpec::Spencer(m) => ScenarioValve::Spencer(StrutDamper {
-                model: m.build()?,
-                range,
-            }),
-            HystereticSpec::BoucWen(m) => ScenarioValve::BoucWen(StrutDamper {
-                model: m.build()?,
-                range,
-            }),
+            HystereticSpec::Spencer(m) => {
+                ScenarioValve::Spencer(StrutDamper::new(m.build()?, range))
+            }
+            HystereticSpec::BoucWen(m) => {
+                ScenarioValve::BoucWen(StrutDamper::new(m.build()?, range))
+            }
         })
     }
 }
