@@ -467,7 +467,7 @@ struct Known<'a> {
 }
 
 /// A yield stress as the valve may take it: negative, NaN or infinite count as zero.
-fn sanitize(tau: f64) -> f64 {
+pub(crate) fn sanitize(tau: f64) -> f64 {
     if tau > 0.0 && tau.is_finite() {
         tau
     } else {

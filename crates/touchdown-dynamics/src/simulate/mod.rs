@@ -12,6 +12,7 @@ mod branch;
 mod finish;
 mod fore_aft;
 mod guards;
+mod kernel;
 mod locate;
 mod max_stroke;
 mod metrics;
@@ -235,6 +236,11 @@ struct Driver<'a, G, D, T, L, C, F, const N: usize, const M: usize> {
     /// When a step of the stroking phase under way ended grazing `ṡ = 0`, while it is not yet
     /// known whether the zero follows.
     pending_graze: Option<f64>,
+    /// The stroking phase under way found the damper's states stiff and takes the additive
+    /// kernel ([`Driver::watch_stiffness`]).
+    stiff: bool,
+    /// Accepted steps in a row that would switch the kernel.
+    switch_votes: u32,
 }
 
 impl<
@@ -323,6 +329,7 @@ impl<
             }
             self.steps += 1;
             h = control.accept(h_try, trial.error);
+            self.watch_stiffness(h_try, trial.stiffness);
             if let Some((_, deceleration)) = self.stroking_approach(&y0, &phase.f0) {
                 self.approach.accepted(t0, deceleration);
             }
@@ -451,6 +458,9 @@ impl<
     /// metrics (and recorded, after a transition, as the events' rows), the guards armed.
     fn begin_phase(&mut self, after_transition: bool) -> Phase<N> {
         self.approach = approach::Approach::default();
+        if after_transition {
+            (self.stiff, self.switch_votes) = (false, 0);
+        }
         let (f0, ev) = self.rhs(self.mode, self.t, &Self::head(&self.y), None);
         self.evaluations += 1;
         if after_transition {
@@ -466,32 +476,5 @@ impl<
             guards,
             offsets,
         }
-    }
-
-    /// One trial step in the current mode, with the evaluation at its end written to `end`
-    /// (the last stage is evaluated there, so its forces come for free). The step is returned
-    /// as the integrator builds it, not moved: it is the loop's largest value.
-    /// `gas0` is the gas force at `y0` (the start's evaluation has it): the inner stages take
-    /// theirs from its expansion, the last from the law, so that no step's start inherits
-    /// another's rounding.
-    fn step(
-        &mut self,
-        t0: f64,
-        y0: &Full<N>,
-        (f0, gas0): (&Full<N>, f64),
-        h: f64,
-        end: &mut Evaluation,
-    ) -> rk::Step<N> {
-        let mode = self.mode;
-        self.evaluations += rk::EVALUATIONS;
-        let base = Some((y0.stroke(), gas0));
-        let mut f = |t: f64, x: &SVector<f64, M>, at_end: bool| {
-            let (d, e) = self.rhs(mode, t, x, if at_end { None } else { base });
-            if at_end {
-                *end = e;
-            }
-            d
-        };
-        rk::step_marking_end(&mut f, t0, y0, f0, h, &self.tolerance)
     }
 }

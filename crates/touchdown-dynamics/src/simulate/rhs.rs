@@ -111,16 +111,7 @@ impl<
             ev.forces.stop * rate,
         ];
         let ds = match states {
-            Some(s) => {
-                let stroke = x[X_U] - x[X_L];
-                self.gear.damper().state_rates(
-                    &s,
-                    self.valve_segment,
-                    stroke,
-                    rate,
-                    ev.yield_stress,
-                )
-            }
+            Some(s) => self.damper_rates(&s, x, ev.yield_stress),
             None => [0.0; 3],
         };
         let full = Full::<N>::from(std::array::from_fn(|i| match i {
@@ -128,5 +119,26 @@ impl<
             _ => ds[i - DAMPER_STATES],
         }));
         (full, ev)
+    }
+
+    /// The damper's internal states' rates alone at the stages' vector `x`, as [`Driver::rhs`]
+    /// forms them: what an additive step's implicit stages solve with.
+    #[inline(always)]
+    pub(super) fn state_rates_at(&self, t: f64, x: &SVector<f64, M>) -> DamperStates {
+        let Some(s) = damper_states(x) else {
+            return [0.0; 3];
+        };
+        let tau = crate::gear::sanitize(self.applied_yield_stress(t, &Self::mech(x)));
+        self.damper_rates(&s, x, tau)
+    }
+
+    /// The damper's states' rates at `x` under the applied yield stress `tau` [Pa].
+    #[inline(always)]
+    fn damper_rates(&self, s: &DamperStates, x: &SVector<f64, M>, tau: f64) -> DamperStates {
+        let stroke = x[X_U] - x[X_L];
+        let rate = x[V_U] - x[V_L];
+        self.gear
+            .damper()
+            .state_rates(s, self.valve_segment, stroke, rate, tau)
     }
 }

@@ -112,6 +112,8 @@ impl<
             near_dip: std::cell::Cell::new(None),
             approach: approach::Approach::default(),
             pending_graze: None,
+            stiff: false,
+            switch_votes: 0,
             fore_aft: gear.spin_up().map(|model| {
                 fore_aft::ForeAft::new(
                     *model,
