@@ -306,3 +306,92 @@ fn rig_files_and_scenarios_name_their_command() {
     assert!(e.to_string().contains("`touchdown run`"), "{e}");
     assert!(touchdown::rig::Rig::from_toml(rig, std::path::Path::new(".")).is_ok());
 }
+
+/// A Bouc-Wen damper of `n = 1.5`, its hysteresis carried as `z` itself: near saturation
+/// `ż` relaxes at `n (β + γ) |z|^(n-1) |ẋ|`, some 10^5 /s at a metre per second here.
+const BOUC_WEN_N15: &str = r#"
+[damper]
+model = "bouc-wen"
+c0a = 20000.0
+c0b = 4000.0
+k0 = 1000.0
+alpha_a = 300000.0
+alpha_b = 100000.0
+gamma = 3.0e6
+beta = 3.0e6
+a = 300.0
+n = 1.5
+eta = 100.0
+voltage_max = 2.25
+full_yield_stress = 50000.0
+"#;
+
+/// The landing of `scenario` at `rtol = 1e-6` and at `1e-10` (both `atol = 1e-13`): the
+/// looser run and the worst relative deviation of its metrics from the tighter.
+fn against_a_tight_run(scenario: &Scenario) -> (touchdown::Simulation, f64) {
+    let mut loose = scenario.clone();
+    loose.simulation.atol = 1e-13;
+    let mut tight = loose.clone();
+    tight.simulation.rtol = 1e-10;
+    let (a, b) = (
+        touchdown::simulate(&loose).unwrap(),
+        touchdown::simulate(&tight).unwrap(),
+    );
+    let (ma, mb) = (&a.metrics, &b.metrics);
+    let worst = [
+        (ma.stroke_max, mb.stroke_max),
+        (ma.strut_force_max, mb.strut_force_max),
+        (ma.tyre_force_max, mb.tyre_force_max),
+        (ma.time_of_stroke_max, mb.time_of_stroke_max),
+        (ma.efficiency.unwrap_or(0.0), mb.efficiency.unwrap_or(1.0)),
+    ]
+    .into_iter()
+    .map(|(x, y)| (x - y).abs() / y.abs())
+    .fold(0.0, f64::max);
+    (a, worst)
+}
+
+/// A stroke whose damper saturates stiffly switches to the kernel implicit in the damper's
+/// states once Tsitouras's steps are held at their stability bound: a few hundred steps where
+/// Tsitouras alone took 28 000, and the landing converges with the tolerance.
+#[test]
+fn a_stiff_saturation_switches_the_stroke_to_the_implicit_states() {
+    let (run, worst) = against_a_tight_run(&with(BOUC_WEN_N15));
+    assert!(run.steps < 1500, "{} steps", run.steps);
+    assert!(worst < 1e-5, "{worst:e}");
+    assert!(
+        run.metrics.energy_residual_max < 1e-8,
+        "{}",
+        run.metrics.energy_residual_max
+    );
+}
+
+/// Held at full extension in the air, a Spencer damper's hysteresis relaxes to rest at its
+/// pre-yield rate (some 10^3 /s): the held phase takes the implicit kernel, so the landing
+/// after top-out takes a handful of steps as the valve's does, not one per ~2 ms, and converges
+/// with the tolerance.
+#[test]
+fn a_held_damper_relaxes_without_holding_the_steps() {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenarios/spencer-gear.toml"
+    );
+    let scenario = Scenario::load(std::path::Path::new(file)).unwrap();
+    let (run, worst) = against_a_tight_run(&scenario);
+    let top_out = run
+        .events
+        .iter()
+        .find(|e| e.kind == touchdown_dynamics::EventKind::TopOut)
+        .unwrap();
+    assert!(top_out.time < 0.5, "{top_out:?}");
+    // 0.6 s held in the air: the landing takes 597 steps with Tsitouras alone, 272 now, the
+    // valve's 163.
+    let valve = touchdown::simulate(&Scenario::default()).unwrap();
+    assert!(
+        run.steps < valve.steps + 200,
+        "{} against the valve's {}",
+        run.steps,
+        valve.steps
+    );
+    assert!(worst < 1e-5, "{worst:e}");
+}

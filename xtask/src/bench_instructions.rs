@@ -154,8 +154,8 @@ pub fn section(root: &Path, exe: &Path, default_toml: &Path, md: &mut String) ->
     ));
     let damped = root.join("scenarios/spencer-gear.toml");
     let damped_full = landing(root, "10", Some(path(&damped)?))? as f64;
-    // Over the first 0.4 s (the impact and the rebound): the valve's strut then sticks at rest,
-    // where a damper without a yield keeps turning small hysteresis loops.
+    // Over the first 0.4 s (the impact and the rebound): the valve's strut sticks at the
+    // maximum stroke, where a damper without a yield keeps turning small hysteresis loops.
     let short = |file: &Path, name: &str| -> Result<f64> {
         let text = fs::read_to_string(file)?;
         let mut scenario: toml::Table = text.parse().context("parse a scenario")?;
@@ -215,11 +215,14 @@ pub fn section(root: &Path, exe: &Path, default_toml: &Path, md: &mut String) ->
     s.push_str(&format!(
         "A landing on a damper with internal state costs {:.2}x the valve's over the default's\n\
          1 s and {:.2}x over its first 0.4 s (the impact and the rebound: {} against {}; target\n\
-         at most 2x, {} there). Near `z = 0` Spencer's hysteresis is a spring `α A` against the\n\
-         dashpot `c0 + c1`, a rate of 1880 /s for this damper at 1.125 V, which holds an explicit\n\
-         step to about 2 ms wherever the hysteresis is unloaded: after every reversal, and in the\n\
-         air with the strut held at its top, where the valve's landing costs almost nothing\n\
-         (docs/model.md).\n\n",
+         at most 2x, {} there). Held, in the air after the top-out, the damper's states relax\n\
+         at their pre-yield rate (1880 /s for this damper at 1.125 V) and take the implicit\n\
+         kernel, so the steps grow there as the valve's do (docs/model.md, \"Step-size\n\
+         control\"). What is left is the stroke: its steps, which the accuracy sets where the\n\
+         hysteresis turns (the breakout, the reversal at the maximum stroke, where the valve's\n\
+         strut sticks and the damper's keeps turning small loops), and the damper's states\n\
+         beside the motion at each evaluation (`touchdown run FILE --set\n\
+         simulation.duration=0.4`: 258 steps and 1845 evaluations against 151 and 1026).\n\n",
         damped_full / metrics,
         damped_short / valve_short,
         millions(damped_short),

@@ -351,9 +351,9 @@ fn solve_stage<const M: usize>(
     false
 }
 
-/// The inverse of `I - hγ ∂g/∂s` at `x`, the Jacobian by forward differences scaled to the
-/// components' error scale `w`, and the Jacobian's largest row sum (a bound on its spectral
-/// radius); `None` when singular or not finite.
+/// The inverse of `I - hγ ∂g/∂s` at `x` and the spectral radius of `∂g/∂s`
+/// ([`states_jacobian`] at `x`, where `g` is `rates`); `None` when singular or not finite.
+#[allow(clippy::too_many_arguments)]
 fn newton_matrix<const M: usize>(
     g: &mut impl FnMut(f64, &SVector<f64, M>) -> [f64; K],
     t: f64,
@@ -363,6 +363,38 @@ fn newton_matrix<const M: usize>(
     first: usize,
     w: &[f64; K],
 ) -> Option<(Matrix3<f64>, f64)> {
+    let jacobian = jacobian_from(g, t, x, rates, first, w);
+    let inverse = (Matrix3::identity() - jacobian * h_gamma).try_inverse()?;
+    inverse
+        .iter()
+        .all(|v| v.is_finite())
+        .then(|| (inverse, spectral_radius(&jacobian, w)))
+}
+
+/// The spectral radius [1/s] of the stiff components' Jacobian `∂g/∂s` at `x` (those from
+/// `first` on, their error scales `w`): what a stroke's stiffness is confirmed by before its
+/// kernel switches. Four evaluations of `g`.
+pub fn states_stiffness<const M: usize>(
+    g: &mut impl FnMut(f64, &SVector<f64, M>) -> [f64; K],
+    t: f64,
+    x: &SVector<f64, M>,
+    first: usize,
+    w: &[f64; K],
+) -> f64 {
+    let rates = g(t, x);
+    spectral_radius(&jacobian_from(g, t, x, &rates, first, w), w)
+}
+
+/// `∂g/∂s` at `x`, where `g` is `rates`, by forward differences of a step scaled to the
+/// components' magnitudes or error scales `w`.
+fn jacobian_from<const M: usize>(
+    g: &mut impl FnMut(f64, &SVector<f64, M>) -> [f64; K],
+    t: f64,
+    x: &SVector<f64, M>,
+    rates: &[f64; K],
+    first: usize,
+    w: &[f64; K],
+) -> Matrix3<f64> {
     let mut jacobian = Matrix3::<f64>::zeros();
     for q in 0..K {
         let mut shifted = *x;
@@ -374,11 +406,7 @@ fn newton_matrix<const M: usize>(
             jacobian[(p, q)] = (moved[p] - rates[p]) / delta;
         }
     }
-    let inverse = (Matrix3::identity() - jacobian * h_gamma).try_inverse()?;
-    inverse
-        .iter()
-        .all(|v| v.is_finite())
-        .then(|| (inverse, spectral_radius(&jacobian, w)))
+    jacobian
 }
 
 /// An estimate of the spectral radius of `jacobian`: Gelfand's `‖J⁸‖^(1/8)` in the 1-norm of

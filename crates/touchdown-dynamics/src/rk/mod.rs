@@ -156,6 +156,11 @@ impl<const N: usize> Tolerance<N> {
         self
     }
 
+    /// Component `i`'s error scale at magnitude `y` [its unit]: `atol[i] + rtol |y|`.
+    pub fn scale(&self, i: usize, y: f64) -> f64 {
+        self.atol[i] + self.rtol * y.abs()
+    }
+
     /// The RMS of the error `err` over the controlled components, scaled at the ends `y0`, `y1`.
     fn norm(&self, err: &SVector<f64, N>, y0: &SVector<f64, N>, y1: &SVector<f64, N>) -> f64 {
         // Plain comparisons rather than `f64::max`: a NaN end counts as no magnitude (its error

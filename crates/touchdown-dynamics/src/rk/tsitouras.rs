@@ -92,29 +92,28 @@ pub fn step_marking_end<const N: usize, const M: usize>(
     h: f64,
     tol: &Tolerance<N>,
 ) -> Step<N> {
-    tsitouras::<N, M, false>(f, 0, t0, y0, f0, h, tol)
+    tsitouras::<N, M, false>(f, t0, y0, f0, h, tol)
 }
 
-/// [`step_marking_end`] with [`Step::stiffness`] estimated over the three components from
-/// `first` on, from the last two stages (both at the step's end: Hairer & Wanner, *Solving
-/// ODEs I*, §II.10, as DOPRI5 detects stiffness): `‖k7 - k6‖ / ‖y1 - Y6‖`.
+/// [`step_marking_end`] with [`Step::stiffness`] estimated from the last two stages, both at
+/// the step's end (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.10, as DOPRI5 detects
+/// stiffness): `‖k7 - k6‖ / ‖y1 - Y6‖` over the components the stages read, each scaled to its
+/// error scale.
 pub fn step_estimating_stiffness<const N: usize, const M: usize>(
     f: &mut impl FnMut(f64, &SVector<f64, M>, bool) -> SVector<f64, N>,
-    first: usize,
     t0: f64,
     y0: &SVector<f64, N>,
     f0: &SVector<f64, N>,
     h: f64,
     tol: &Tolerance<N>,
 ) -> Step<N> {
-    tsitouras::<N, M, true>(f, first, t0, y0, f0, h, tol)
+    tsitouras::<N, M, true>(f, t0, y0, f0, h, tol)
 }
 
 /// The step, with the stiffness estimated when `ESTIMATE`.
 #[inline(always)]
 fn tsitouras<const N: usize, const M: usize, const ESTIMATE: bool>(
     f: &mut impl FnMut(f64, &SVector<f64, M>, bool) -> SVector<f64, N>,
-    first: usize,
     t0: f64,
     y0: &SVector<f64, N>,
     f0: &SVector<f64, N>,
@@ -154,11 +153,16 @@ fn tsitouras<const N: usize, const M: usize, const ESTIMATE: bool>(
     let p3 = (k1 * R13 + k2 * R23 + k3 * R33 + k4 * R43 + k5 * R53 + k6 * R63 + k7 * R73) * h;
     let p4 = (y1 - y0) - p1 - p2 - p3;
     let dense = [*y0, p1, p2, p3, p4];
-    let stiffness = if ESTIMATE && first + 3 <= M {
+    let stiffness = if ESTIMATE {
+        // Each component against its error scale: the quotient then reads the Jacobian
+        // scaled alike, whose eigenvalues are its own, and no unit outweighs another.
         let (mut rise, mut run) = (0.0, 0.0);
-        for q in first..first + 3 {
-            rise += (k7[q] - k6[q]).powi(2);
-            run += (y1[q] - point6[q]).powi(2);
+        for q in 0..M {
+            let scale = tol.atol[q] + tol.rtol * y1[q].abs();
+            if scale < f64::INFINITY {
+                rise += ((k7[q] - k6[q]) / scale).powi(2);
+                run += ((y1[q] - point6[q]) / scale).powi(2);
+            }
         }
         (rise / run).sqrt()
     } else {

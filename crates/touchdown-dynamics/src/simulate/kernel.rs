@@ -1,5 +1,5 @@
 //! One trial step of the phase under way, by its kernel: Tsitouras 5(4), or ARK5(4)8L[2]SA where
-//! a damper's internal states are stiff (held, or found so while stroking).
+//! a damper's internal states are stiff (a held strut; a stroke that finds them so).
 
 use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
@@ -30,42 +30,68 @@ impl<
     const M: usize,
 > Driver<'a, G, D, T, L, C, F, N, M>
 {
-    /// Whether the phase under way takes the additive kernel, for a gear whose damper has
-    /// states: held, or stroking where they were found stiff. Held, the damper's hysteresis
-    /// relaxes to rest at its pre-yield rate, which would hold an explicit step to a few
-    /// times its inverse for as long as the strut is held (the motion about it is a rigid
-    /// body's). Stroking, the accuracy mostly sets the steps and a Tsitouras step costs less,
-    /// but where the hysteresis saturates stiffly (`n != 2`, carried as `z` itself) or relaxes
-    /// at length, the states' stiffness does.
+    /// Whether the step takes the additive kernel: a gear whose damper has states, where they
+    /// are stiff ([`Driver::watch_stiffness`]). Held, the damper's hysteresis relaxes to rest at
+    /// its pre-yield rate, which would hold an explicit step to a few times its inverse for as
+    /// long as the strut is held (the motion about it is a rigid body's); stroking, the
+    /// accuracy mostly sets the steps and a Tsitouras step costs less, but where the hysteresis
+    /// saturates stiffly (`n != 2`, carried as `z` itself) or relaxes at length, the states'
+    /// stiffness does.
     pub(super) fn additive(&self) -> bool {
-        N >= WITH_STATES && (self.mode.is_locked() || self.stiff)
+        N >= WITH_STATES && self.stiff
     }
 
-    /// After an accepted stroking step of size `h` whose kernel estimated the states'
-    /// stiffness `rho` [1/s]: switch to the additive kernel after [`STIFF_AFTER`] steps in a
-    /// row held near Tsitouras's stability bound (`h ρ` above [`STIFF_SPAN`]), back after
-    /// [`NON_STIFF_AFTER`] well inside it (below [`NON_STIFF_SPAN`]). The gap between the two keeps the
-    /// kernel from flapping; a phase starts on Tsitouras.
-    pub(super) fn watch_stiffness(&mut self, h: f64, rho: f64) {
-        if N < WITH_STATES || self.mode.is_locked() || !rho.is_finite() {
+    /// The kernel a phase starts on: the additive one for a held strut.
+    pub(super) fn start_kernel(&mut self) {
+        (self.stiff, self.switch_votes) = (N >= WITH_STATES && self.mode.is_locked(), 0);
+    }
+
+    /// After accepting `step`, whose kernel estimated the states' stiffness: switch to the
+    /// additive kernel after [`STIFF_AFTER`] steps in a row held near Tsitouras's stability
+    /// bound (`h ρ` above [`STIFF_SPAN`]), back after [`NON_STIFF_AFTER`] well inside it
+    /// (below [`NON_STIFF_SPAN`]). The gap between the two keeps the kernel from flapping.
+    /// Tsitouras's estimate from its stages reads the whole coupled Jacobian, whose scaled
+    /// coupling of the states to the motion is far from normal and can put it orders above
+    /// the radius; so the last of a run of stiff steps is confirmed by the states' own
+    /// Jacobian ([`rk::imex::states_stiffness`], as the additive kernel's Newton Jacobian
+    /// reads it), and an unconfirmed run starts again. A held strut stays on the additive
+    /// kernel: its states relax, and a Tsitouras step there would cost as much.
+    pub(super) fn watch_stiffness(&mut self, step: &rk::Step<N>) {
+        if N < WITH_STATES || self.mode.is_locked() || !step.stiffness.is_finite() {
             return;
         }
-        let span = h * rho;
-        let votes = if self.stiff {
-            span < NON_STIFF_SPAN
+        let span = step.h * step.stiffness;
+        if self.stiff {
+            self.switch_votes = if span < NON_STIFF_SPAN {
+                self.switch_votes + 1
+            } else {
+                0
+            };
+            if self.switch_votes >= NON_STIFF_AFTER {
+                (self.stiff, self.switch_votes) = (false, 0);
+            }
+            return;
+        }
+        self.switch_votes = if span > STIFF_SPAN {
+            self.switch_votes + 1
         } else {
-            span > STIFF_SPAN
+            0
         };
-        self.switch_votes = if votes { self.switch_votes + 1 } else { 0 };
-        let needed = if self.stiff {
-            NON_STIFF_AFTER
-        } else {
-            STIFF_AFTER
-        };
-        if self.switch_votes >= needed {
-            self.stiff = !self.stiff;
+        if self.switch_votes >= STIFF_AFTER {
+            self.stiff = step.h * self.states_stiffness(step) > STIFF_SPAN;
             self.switch_votes = 0;
         }
+    }
+
+    /// The spectral radius of the damper's states' Jacobian at the end of `step` [1/s].
+    fn states_stiffness(&self, step: &rk::Step<N>) -> f64 {
+        let x: SVector<f64, M> = rk::head(&step.y1);
+        let w: [f64; 3] = std::array::from_fn(|q| {
+            self.tolerance
+                .scale(DAMPER_STATES + q, x[DAMPER_STATES + q])
+        });
+        let mut g = |t: f64, x: &SVector<f64, M>| self.state_rates_at(t, x);
+        rk::imex::states_stiffness(&mut g, step.t1(), &x, DAMPER_STATES, &w)
     }
 
     /// One trial step in the current mode, with the evaluation at its end written to `end`
@@ -111,8 +137,7 @@ impl<
             );
         }
         if N >= WITH_STATES {
-            let first = DAMPER_STATES;
-            return rk::step_estimating_stiffness(&mut f, first, t0, y0, f0, h, &self.tolerance);
+            return rk::step_estimating_stiffness(&mut f, t0, y0, f0, h, &self.tolerance);
         }
         rk::step_marking_end(&mut f, t0, y0, f0, h, &self.tolerance)
     }

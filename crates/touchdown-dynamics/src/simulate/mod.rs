@@ -236,8 +236,8 @@ struct Driver<'a, G, D, T, L, C, F, const N: usize, const M: usize> {
     /// When a step of the stroking phase under way ended grazing `ṡ = 0`, while it is not yet
     /// known whether the zero follows.
     pending_graze: Option<f64>,
-    /// The stroking phase under way found the damper's states stiff and takes the additive
-    /// kernel ([`Driver::watch_stiffness`]).
+    /// The damper's states are stiff: the steps take the additive kernel
+    /// ([`Driver::watch_stiffness`]).
     stiff: bool,
     /// Accepted steps in a row that would switch the kernel.
     switch_votes: u32,
@@ -329,7 +329,7 @@ impl<
             }
             self.steps += 1;
             h = control.accept(h_try, trial.error);
-            self.watch_stiffness(h_try, trial.stiffness);
+            self.watch_stiffness(&trial);
             if let Some((_, deceleration)) = self.stroking_approach(&y0, &phase.f0) {
                 self.approach.accepted(t0, deceleration);
             }
@@ -459,7 +459,7 @@ impl<
     fn begin_phase(&mut self, after_transition: bool) -> Phase<N> {
         self.approach = approach::Approach::default();
         if after_transition {
-            (self.stiff, self.switch_votes) = (false, 0);
+            self.start_kernel();
         }
         let (f0, ev) = self.rhs(self.mode, self.t, &Self::head(&self.y), None);
         self.evaluations += 1;
