@@ -196,16 +196,15 @@ const K: usize = 3;
 
 /// Take one step of size `h` from `(t0, y0)` with `f0 = f(t0, y0)`, its error measured by
 /// `tol`: `f` the whole right-hand side (told, as for [`super::step_marking_end`], whether it is
-/// evaluated at the step's end), `g` the rates of the three stiff components `first..first + 3`
+/// evaluated at the step's end), `g` the rates of the three stiff components `FIRST..FIRST + 3`
 /// alone, which must agree with `f`'s. Both read the first `M` components.
 ///
 /// A stage whose Newton iteration does not converge returns a step of infinite error: the
 /// caller rejects it and shrinks the step, as for an error too large.
 #[allow(clippy::too_many_arguments)]
-pub fn step<const N: usize, const M: usize>(
+pub fn step<const N: usize, const M: usize, const FIRST: usize>(
     f: &mut impl FnMut(f64, &SVector<f64, M>, bool) -> SVector<f64, N>,
     g: &mut impl FnMut(f64, &SVector<f64, M>) -> [f64; K],
-    first: usize,
     t0: f64,
     y0: &SVector<f64, N>,
     f0: &SVector<f64, N>,
@@ -213,10 +212,12 @@ pub fn step<const N: usize, const M: usize>(
     tol: &Tolerance<N>,
 ) -> Step<N> {
     const { assert!(M <= N, "the stages read at most the whole state") };
-    assert!(
-        first + K <= M,
-        "the stiff components lie within what the stages read"
-    );
+    if FIRST + K > M {
+        // Stiff components beyond what the stages read: no step (an instantiation the caller
+        // never takes, as for a vector without a damper's states).
+        return Step::hermite(t0, h, y0, f0, *y0, *f0, f64::INFINITY);
+    }
+    let first = FIRST;
     let stiff = first..first + K;
     let scale = |s: &[f64; K]| -> [f64; K] {
         std::array::from_fn(|q| tol.atol[first + q] + tol.rtol * s[q].abs())
@@ -539,7 +540,7 @@ mod tests {
         for i in 0..n {
             let t = i as f64 * h;
             let f0 = f(t, &y, false);
-            let s = step(&mut f, &mut g, 2, t, &y, &f0, h, &tol);
+            let s = step::<5, 5, 2>(&mut f, &mut g, t, &y, &f0, h, &tol);
             assert!(s.error.is_finite(), "step {i} at λ = {lambda}");
             y = s.y1;
         }
@@ -570,8 +571,8 @@ mod tests {
         let (mut f, mut g) = (coupled(1.0), stiff_part(1.0));
         let y = V5::from([0.3, 0.9, 0.3, 0.9, 0.09]);
         let f0 = f(0.0, &y, false);
-        let e1 = step(&mut f, &mut g, 2, 0.0, &y, &f0, 0.08, &tol).error;
-        let e2 = step(&mut f, &mut g, 2, 0.0, &y, &f0, 0.04, &tol).error;
+        let e1 = step::<5, 5, 2>(&mut f, &mut g, 0.0, &y, &f0, 0.08, &tol).error;
+        let e2 = step::<5, 5, 2>(&mut f, &mut g, 0.0, &y, &f0, 0.04, &tol).error;
         let order = (e1 / e2).log2();
         assert!((4.6..5.4).contains(&order), "order {order}: {e1:e}, {e2:e}");
     }
@@ -582,7 +583,7 @@ mod tests {
         let (mut f, mut g) = (coupled(50.0), stiff_part(50.0));
         let y0 = V5::from([0.2, 0.8, 0.25, 0.7, 0.05]);
         let f0 = f(0.0, &y0, false);
-        let s = step(&mut f, &mut g, 2, 0.0, &y0, &f0, 0.05, &tol);
+        let s = step::<5, 5, 2>(&mut f, &mut g, 0.0, &y0, &f0, 0.05, &tol);
         assert_eq!(s.interpolate(0.0), y0);
         let d = 1e-6;
         for i in 0..5 {
@@ -633,8 +634,12 @@ mod tests {
         let mut g = |_t: f64, _y: &V5| [f64::NAN; 3];
         let y0 = V5::from([0.0, 1.0, 0.0, 1.0, 0.0]);
         let f0 = f(0.0, &y0, false);
-        let s = step(&mut f, &mut g, 2, 0.0, &y0, &f0, 0.1, &tol);
+        let s = step::<5, 5, 2>(&mut f, &mut g, 0.0, &y0, &f0, 0.1, &tol);
         assert!(s.error.is_infinite() && s.error > 0.0);
         assert_eq!(s.y1, y0);
+        // Stiff components past what the stages read: no step either.
+        let mut g = stiff_part(1.0);
+        let s = step::<5, 5, 3>(&mut f, &mut g, 0.0, &y0, &f0, 0.1, &tol);
+        assert!(s.error.is_infinite() && s.error > 0.0);
     }
 }

@@ -33,8 +33,9 @@ pub struct Step<const N: usize> {
     pub f1: SVector<f64, N>,
     /// RMS error norm relative to the tolerances.
     pub error: f64,
-    /// An estimate of the spectral radius of the stiff components' Jacobian [1/s], where the
-    /// kernel forms one ([`step_estimating_stiffness`], [`imex::step`]); NaN elsewhere.
+    /// An estimate of a Jacobian's spectral radius [1/s], what the step's stiffness is judged
+    /// by: Tsitouras's from its last two stages ([`step_estimating_stiffness`]), the additive
+    /// kernel's of its stiff components' Newton Jacobian ([`imex::step`]); NaN where neither.
     pub stiffness: f64,
     /// The interpolant's coefficients of `θ⁰ … θ⁴`.
     dense: [SVector<f64, N>; 5],

@@ -125,10 +125,9 @@ impl<
         };
         if self.additive() {
             let mut g = |t: f64, x: &SVector<f64, M>| this.state_rates_at(t, x);
-            return rk::imex::step(
+            return rk::imex::step::<N, M, DAMPER_STATES>(
                 &mut f,
                 &mut g,
-                DAMPER_STATES,
                 t0,
                 y0,
                 f0,
