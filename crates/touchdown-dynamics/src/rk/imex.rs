@@ -219,12 +219,9 @@ pub fn step<const N: usize, const M: usize, const FIRST: usize>(
     }
     let first = FIRST;
     let stiff = first..first + K;
-    let scale = |s: &[f64; K]| -> [f64; K] {
-        std::array::from_fn(|q| tol.atol[first + q] + tol.rtol * s[q].abs())
-    };
+    let scale = |s: &[f64; K]| -> [f64; K] { std::array::from_fn(|q| tol.scale(first + q, s[q])) };
     let mut k = [*f0; STAGES];
     let mut newton: Option<(Matrix3<f64>, f64)> = None;
-    let mut stiffness = f64::NAN;
     let y0m = head::<N, M>(y0);
     for i in 1..STAGES {
         let t = t0 + C[i] * h;
@@ -251,9 +248,6 @@ pub fn step<const N: usize, const M: usize, const FIRST: usize>(
             &scale,
             &mut newton,
         );
-        if let Some((_, norm)) = newton {
-            stiffness = norm;
-        }
         if !solved {
             return Step::hermite(t0, h, y0, f0, *y0, *f0, f64::INFINITY);
         }
@@ -279,7 +273,8 @@ pub fn step<const N: usize, const M: usize, const FIRST: usize>(
     }
     let error = tol.norm(&err, y0, &y1);
     let mut step = Step::hermite(t0, h, y0, f0, y1, f1, error);
-    step.stiffness = stiffness;
+    // The radius of the Newton Jacobian formed last.
+    step.stiffness = newton.map_or(f64::NAN, |(_, radius)| radius);
     step
 }
 

@@ -158,7 +158,7 @@ fn tsitouras<const N: usize, const M: usize, const ESTIMATE: bool>(
         // scaled alike, whose eigenvalues are its own, and no unit outweighs another.
         let (mut rise, mut run) = (0.0, 0.0);
         for q in 0..M {
-            let scale = tol.atol[q] + tol.rtol * y1[q].abs();
+            let scale = tol.scale(q, y1[q]);
             if scale < f64::INFINITY {
                 rise += ((k7[q] - k6[q]) / scale).powi(2);
                 run += ((y1[q] - point6[q]) / scale).powi(2);

@@ -109,7 +109,8 @@ impl<
         end: &mut Evaluation,
     ) -> rk::Step<N> {
         let mode = self.mode;
-        self.evaluations += if self.additive() {
+        let additive = self.additive();
+        self.evaluations += if additive {
             rk::imex::EVALUATIONS
         } else {
             rk::EVALUATIONS
@@ -123,7 +124,7 @@ impl<
             }
             d
         };
-        if self.additive() {
+        if additive {
             let mut g = |t: f64, x: &SVector<f64, M>| this.state_rates_at(t, x);
             return rk::imex::step::<N, M, DAMPER_STATES>(
                 &mut f,
