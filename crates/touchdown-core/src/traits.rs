@@ -141,6 +141,22 @@ pub trait Damper {
         [0.0; 3]
     }
 
+    /// [`Damper::force_with_states`] and [`Damper::state_rates`] at once, as a stroking
+    /// strut's evaluation takes both: a hysteretic damper shares its inner motion between them.
+    fn force_and_state_rates(
+        &self,
+        states: &DamperStates,
+        segment: usize,
+        stroke: f64,
+        rate: f64,
+        yield_stress: f64,
+    ) -> (f64, DamperStates) {
+        (
+            self.force_with_states(states, segment, stroke, rate, yield_stress),
+            self.state_rates(states, segment, stroke, rate, yield_stress),
+        )
+    }
+
     /// How far the states are inside `segment`, a branch of the law they follow, positive
     /// inside; infinite for a law of one branch. An integrator locates its zeros (a kink) and
     /// there calls [`Damper::enter_state_segment`].
@@ -416,6 +432,7 @@ forward!(Damper {
     fn initial_states(&self, stroke: f64, yield_stress: f64) -> DamperStates;
     fn force_with_states(&self, states: &DamperStates, segment: usize, stroke: f64, rate: f64, yield_stress: f64) -> f64;
     fn state_rates(&self, states: &DamperStates, segment: usize, stroke: f64, rate: f64, yield_stress: f64) -> DamperStates;
+    fn force_and_state_rates(&self, states: &DamperStates, segment: usize, stroke: f64, rate: f64, yield_stress: f64) -> (f64, DamperStates);
     fn state_margin(&self, segment: usize, states: &DamperStates, stroke: f64, rate: f64) -> f64;
     fn enter_state_segment(&self, segment: usize, states: &mut DamperStates, stroke: f64, rate: f64, crossed: bool) -> usize;
 });

@@ -2,7 +2,7 @@
 
 use touchdown_core::{ParamError, check_non_negative, check_positive};
 
-use super::{Hysteretic, States, U, Z, bound, hysteresis_rate};
+use super::{Hysteretic, States, U, Z, bound};
 
 /// `F = c0 ẋ + k0 (x - x0) + α z`, with `c0` and `α` linear in the filtered voltage.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,9 +55,12 @@ impl BoucWen {
 }
 
 impl Hysteretic for BoucWen {
-    fn rates(&self, s: &States, _x: f64, xd: f64, v: f64) -> States {
-        let zd = hysteresis_rate(s[Z], xd, self.gamma, self.beta, self.a, self.n);
-        [zd, 0.0, -self.eta * (s[U] - v)]
+    fn drive(&self, _s: &States, _x: f64, xd: f64) -> (f64, f64) {
+        (xd, 0.0)
+    }
+
+    fn filter_rate(&self, u: f64, v: f64) -> f64 {
+        -self.eta * (u - v)
     }
 
     fn force(&self, s: &States, x: f64, xd: f64) -> f64 {
@@ -74,10 +77,6 @@ impl Hysteretic for BoucWen {
     fn stiffness(&self, xd: f64) -> f64 {
         let zmax = self.z_bound().min(1.0);
         (self.gamma + self.beta) * self.n * xd.abs() * crate::power(zmax, self.n - 1.0) + self.eta
-    }
-
-    fn hysteresis_velocity(&self, _s: &States, _x: f64, xd: f64) -> f64 {
-        xd
     }
 
     fn hysteresis(&self) -> [f64; 4] {

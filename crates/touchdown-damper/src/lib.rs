@@ -38,10 +38,33 @@ pub trait Hysteretic {
     }
 
     /// The states' rates at displacement `x` [m], velocity `xd` [m/s] and voltage `v` [V].
-    fn rates(&self, s: &States, x: f64, xd: f64, v: f64) -> States;
+    fn rates(&self, s: &States, x: f64, xd: f64, v: f64) -> States {
+        let (w, yd) = self.drive(s, x, xd);
+        let [gamma, beta, a, n] = self.hysteresis();
+        [
+            hysteresis_rate(s[Z], w, gamma, beta, a, n),
+            yd,
+            self.filter_rate(s[U], v),
+        ]
+    }
+
+    /// The velocity `w` [m/s] the hysteresis is driven by (`ż = w (A - ...)`) and the inner
+    /// displacement's rate `ẏ` [m/s], from one evaluation of the model's inner motion: `(ẋ, 0)`
+    /// for Bouc-Wen, `(ẋ - ẏ, ẏ)` for Spencer.
+    fn drive(&self, s: &States, x: f64, xd: f64) -> (f64, f64);
+
+    /// The filtered voltage's rate `u̇ = -η (u - v)` [V/s] at `u` under voltage `v` [V].
+    fn filter_rate(&self, u: f64, v: f64) -> f64;
 
     /// The force [N] (positive resisting extension `x > 0`).
     fn force(&self, s: &States, x: f64, xd: f64) -> f64;
+
+    /// [`Hysteretic::force`] with the inner displacement's rate `yd` [m/s] known from
+    /// [`Hysteretic::drive`] at the same point.
+    fn force_driven(&self, s: &States, x: f64, xd: f64, yd: f64) -> f64 {
+        let _ = yd;
+        self.force(s, x, xd)
+    }
 
     /// The bound of `|z|` [m]: `(A / (β + γ))^(1/n)` where `β + γ > 0`.
     fn z_bound(&self) -> f64;
@@ -50,9 +73,10 @@ pub trait Hysteretic {
     /// integration must step.
     fn stiffness(&self, xd: f64) -> f64;
 
-    /// The velocity `w` [m/s] the hysteresis is driven by, `ż = w (A - ...)`: `ẋ` for
-    /// Bouc-Wen, `ẋ - ẏ` for Spencer.
-    fn hysteresis_velocity(&self, s: &States, x: f64, xd: f64) -> f64;
+    /// The velocity `w` [m/s] the hysteresis is driven by ([`Hysteretic::drive`]).
+    fn hysteresis_velocity(&self, s: &States, x: f64, xd: f64) -> f64 {
+        self.drive(s, x, xd).0
+    }
 
     /// The hysteresis's `[γ, β, A, n]`.
     fn hysteresis(&self) -> [f64; 4];

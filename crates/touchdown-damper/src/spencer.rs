@@ -2,7 +2,7 @@
 
 use touchdown_core::{ParamError, check_non_negative, check_positive};
 
-use super::{Hysteretic, States, U, Y, Z, bound, hysteresis_rate};
+use super::{Hysteretic, States, U, Y, Z, bound};
 
 /// The parameters of Spencer's model, in SI; `_a` the value at 0 V, `_b` its rise per volt of
 /// the filtered voltage.
@@ -111,17 +111,25 @@ impl Spencer {
 }
 
 impl Hysteretic for Spencer {
-    fn rates(&self, s: &States, x: f64, xd: f64, v: f64) -> States {
-        let p = &self.p;
+    fn drive(&self, s: &States, x: f64, xd: f64) -> (f64, f64) {
         let yd = self.inner_rate(s, x, xd);
-        let zd = hysteresis_rate(s[Z], xd - yd, p.gamma, p.beta, p.a, p.n);
-        [zd, yd, -p.eta * (s[U] - v)]
+        (xd - yd, yd)
+    }
+
+    fn filter_rate(&self, u: f64, v: f64) -> f64 {
+        -self.p.eta * (u - v)
     }
 
     fn force(&self, s: &States, x: f64, xd: f64) -> f64 {
         let p = &self.p;
         let c1 = p.c1a + p.c1b * s[U];
         c1 * self.inner_rate(s, x, xd) + p.k1 * (x - p.x0)
+    }
+
+    fn force_driven(&self, s: &States, x: f64, _xd: f64, yd: f64) -> f64 {
+        let p = &self.p;
+        let c1 = p.c1a + p.c1b * s[U];
+        c1 * yd + p.k1 * (x - p.x0)
     }
 
     fn z_bound(&self) -> f64 {
@@ -134,10 +142,6 @@ impl Hysteretic for Spencer {
         let hysteresis = (p.gamma + p.beta) * p.n * xd.abs() * crate::power(zmax, p.n - 1.0);
         let c = p.c0a + p.c1a;
         hysteresis + p.eta + (p.k0 + (p.alpha_a + 5.0 * p.alpha_b)) / c
-    }
-
-    fn hysteresis_velocity(&self, s: &States, x: f64, xd: f64) -> f64 {
-        xd - self.inner_rate(s, x, xd)
     }
 
     fn hysteresis(&self) -> [f64; 4] {

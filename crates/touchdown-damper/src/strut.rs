@@ -3,7 +3,7 @@
 
 use touchdown_core::{Damper, DamperStates, ParamError, check_finite, check_non_negative};
 
-use super::{Hysteretic, States, U, Y, Z};
+use super::{Hysteretic, States, U, Y, Z, hysteresis_rate};
 
 /// How a control law's command [Pa], a yield stress, sets the damper's voltage: linearly from
 /// `voltage_min` at no command to `voltage_max` at `full_yield_stress` and above.
@@ -121,6 +121,30 @@ impl<H: Hysteretic> StrutDamper<H> {
         if segment == LOADING_DOWN { -1.0 } else { 1.0 }
     }
 
+    /// The inner displacement's rate `ẏ` and the states' rates in `segment`'s representation,
+    /// at the physical states `s`: the inner motion once, as it drives both the hysteresis
+    /// and `y`.
+    #[inline]
+    fn rates_of(
+        &self,
+        segment: usize,
+        s: &States,
+        stroke: f64,
+        rate: f64,
+        yield_stress: f64,
+    ) -> (f64, States) {
+        let (w, yd) = self.model.drive(s, stroke, rate);
+        let zd = match (segment, self.loading_branch()) {
+            (LOADING_UP | LOADING_DOWN, Some((_, k))) => k * Self::direction(segment) * w,
+            _ => {
+                let [gamma, beta, a, n] = self.model.hysteresis();
+                hysteresis_rate(s[Z], w, gamma, beta, a, n)
+            }
+        };
+        let v = self.range.voltage(yield_stress);
+        (yd, [zd, yd, self.model.filter_rate(s[U], v)])
+    }
+
     /// The physical states `[z, y, u]` of `s` held in `segment`'s representation.
     #[inline]
     fn physical(&self, segment: usize, s: &States) -> States {
@@ -183,14 +207,21 @@ impl<H: Hysteretic> Damper for StrutDamper<H> {
         yield_stress: f64,
     ) -> DamperStates {
         let s = self.physical(segment, states);
-        let mut rates = self
-            .model
-            .rates(&s, stroke, rate, self.range.voltage(yield_stress));
-        if let (LOADING_UP | LOADING_DOWN, Some((_, k))) = (segment, self.loading_branch()) {
-            let w = self.model.hysteresis_velocity(&s, stroke, rate);
-            rates[Z] = k * Self::direction(segment) * w;
-        }
-        rates
+        self.rates_of(segment, &s, stroke, rate, yield_stress).1
+    }
+
+    #[inline]
+    fn force_and_state_rates(
+        &self,
+        states: &DamperStates,
+        segment: usize,
+        stroke: f64,
+        rate: f64,
+        yield_stress: f64,
+    ) -> (f64, DamperStates) {
+        let s = self.physical(segment, states);
+        let (yd, rates) = self.rates_of(segment, &s, stroke, rate, yield_stress);
+        (self.model.force_driven(&s, stroke, rate, yd), rates)
     }
 
     fn state_margin(&self, segment: usize, states: &DamperStates, stroke: f64, rate: f64) -> f64 {

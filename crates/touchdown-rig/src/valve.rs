@@ -66,7 +66,15 @@ impl ValveDamper {
 
 impl Hysteretic for ValveDamper {
     fn rates(&self, s: &States, _x: f64, _xd: f64, v: f64) -> States {
-        [0.0, 0.0, -self.eta * (s[U] - v)]
+        [0.0, 0.0, self.filter_rate(s[U], v)]
+    }
+
+    fn drive(&self, _s: &States, _x: f64, xd: f64) -> (f64, f64) {
+        (xd, 0.0)
+    }
+
+    fn filter_rate(&self, u: f64, v: f64) -> f64 {
+        -self.eta * (u - v)
     }
 
     fn force(&self, s: &States, _x: f64, xd: f64) -> f64 {
@@ -80,10 +88,6 @@ impl Hysteretic for ValveDamper {
 
     fn stiffness(&self, _xd: f64) -> f64 {
         self.eta
-    }
-
-    fn hysteresis_velocity(&self, _s: &States, _x: f64, xd: f64) -> f64 {
-        xd
     }
 
     /// No hysteresis: the valve's memory is its coil's alone.

@@ -170,6 +170,18 @@ impl Damper for ScenarioValve {
     }
 
     #[inline(always)]
+    fn force_and_state_rates(
+        &self,
+        states: &DamperStates,
+        segment: usize,
+        stroke: f64,
+        rate: f64,
+        yield_stress: f64,
+    ) -> (f64, DamperStates) {
+        each_valve!(self, v => v.force_and_state_rates(states, segment, stroke, rate, yield_stress))
+    }
+
+    #[inline(always)]
     fn state_margin(&self, segment: usize, states: &DamperStates, stroke: f64, rate: f64) -> f64 {
         each_valve!(self, v => v.state_margin(segment, states, stroke, rate))
     }

@@ -1,7 +1,8 @@
 //! The gear: the two masses, the strut's parts, the tyre, the lift and the control law, and
-//! the right-hand side of its equations of motion in each mode.
+//! the right-hand side of its equations of motion in each mode (`evaluate`).
 
 mod aircraft;
+mod evaluate;
 mod modes;
 mod stops;
 
@@ -12,6 +13,7 @@ use touchdown_core::{
 };
 
 pub use aircraft::Aircraft;
+pub(crate) use evaluate::sanitize;
 pub use modes::{Direction, Mode};
 pub use stops::Stops;
 
@@ -279,199 +281,26 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
         }
     }
 
-    /// The right-hand side of the equations of motion (seed eq. 7) in `mode` at `(t, y)`:
-    /// `m_u ẍ_u = W_u - F_L - F_s`, `m_l ẍ_l = W_l + F_s - F_t`. Stroking, the strut force is
-    /// `F_g(s) + F_h(ṡ)` with the valve law continued at its breakaway value past `ṡ = 0` (so an
-    /// integrator may overshoot the stop of the stroke smoothly); locked, the masses move
-    /// together and `F_s` is the constraint force. Total: any finite input gives finite output.
-    pub fn evaluate(&self, mode: Mode, t: f64, y: &State) -> Evaluation {
-        self.evaluate_with(mode, t, y, self.yield_stress(t, y))
-    }
-
-    /// [`Gear::evaluate`] with the applied yield stress `yield_stress` [Pa] given, as for a
-    /// sampled controller whose output between samples is a function of time alone.
-    pub fn evaluate_with(&self, mode: Mode, t: f64, y: &State, yield_stress: f64) -> Evaluation {
-        let known = Known {
-            tyre: self.tyre.force(y[2], y[3]),
-            stop: None,
-            gas_base: None,
-            states: None,
-        };
-        self.assemble(mode, t, y, yield_stress, known)
-    }
-
-    /// [`Gear::evaluate_with`] with the contact state given rather than read from the tyre's
-    /// force law: on the ground the tyre's contact law, continued past lift-off, and off it no
-    /// tyre force. This is the vector field of one phase of the hybrid system, smooth up to and
-    /// past its contact switch, which the integrator locates.
-    pub fn evaluate_on_ground(
-        &self,
-        mode: Mode,
-        on_ground: bool,
-        t: f64,
-        y: &State,
-        yield_stress: f64,
-    ) -> Evaluation {
-        self.evaluate_in_contact(mode, on_ground, None, t, y, yield_stress)
-    }
-
-    /// [`Gear::evaluate_on_ground`] with the contact of an elastic stop given too: in contact
-    /// with `stop`, its contact law continued past its release.
-    pub fn evaluate_in_contact(
-        &self,
-        mode: Mode,
-        on_ground: bool,
-        stop: Option<Stop>,
-        t: f64,
-        y: &State,
-        yield_stress: f64,
-    ) -> Evaluation {
-        self.evaluate_near(mode, (on_ground, stop), t, y, yield_stress, None)
-    }
-
-    /// [`Gear::evaluate_in_contact`] (the contacts as `(on_ground, stop)`) where the caller has
-    /// the gas force at a nearby point, `gas_base` = `(stroke, force)` [m, N], as an
-    /// integrator has at its step's start: the gas force from there
-    /// ([`GasSpring::force_near`]), equal to the law's within a relative 1e-14.
-    pub fn evaluate_near(
-        &self,
-        mode: Mode,
-        (on_ground, stop): (bool, Option<Stop>),
-        t: f64,
-        y: &State,
-        yield_stress: f64,
-        gas_base: Option<(f64, f64)>,
-    ) -> Evaluation {
-        self.evaluate_with_states(mode, (on_ground, stop), t, y, yield_stress, gas_base, None)
-    }
-
-    /// [`Gear::evaluate_near`] for a damper with internal states ([`Damper::has_states`]),
-    /// at `states` held in the representation of a segment: its force in place of the valve law, continuous through `ṡ = 0`, and in
-    /// a locked mode part of the elastic force the stick band lies around (its breakaway is
-    /// the friction's alone). `None`: the valve law.
+    /// [`Gear::strut_force_in_contact`] of a stroking strut whose damper has internal states,
+    /// at `states` held in the representation of `segment`: the strut force as the
+    /// evaluation composes it, without the rest of the evaluation.
     #[allow(clippy::too_many_arguments)]
-    pub fn evaluate_with_states(
+    pub(crate) fn strut_force_with_states(
         &self,
-        mode: Mode,
-        (on_ground, stop): (bool, Option<Stop>),
-        t: f64,
-        y: &State,
-        yield_stress: f64,
-        gas_base: Option<(f64, f64)>,
-        states: Option<(&DamperStates, usize)>,
-    ) -> Evaluation {
-        let tyre = if on_ground {
-            self.tyre.contact_force(y[2], y[3])
-        } else {
-            0.0
-        };
-        let known = Known {
-            tyre,
-            stop,
-            gas_base,
-            states,
-        };
-        self.assemble(mode, t, y, yield_stress, known)
-    }
-
-    fn assemble(
-        &self,
-        mode: Mode,
-        t: f64,
-        y: &State,
-        yield_stress: f64,
-        Known {
-            tyre,
-            stop,
-            gas_base,
-            states,
-        }: Known,
-    ) -> Evaluation {
-        let a = &self.aircraft;
-        let (m_u, m_l, g) = (a.upper_mass, a.lower_mass, a.gravity);
-        let [inv_u, inv_l, inv_total] = self.inverse_masses;
-        let stroke = y[0] - y[2];
-        let rate = y[1] - y[3];
-        let tau = sanitize(yield_stress);
-        // A damper with states has no breakaway band: its force is continuous through rest.
-        let valve_breakaway = match states {
-            Some(_) => 0.0,
-            None => self.damper.breakaway_force(tau),
-        };
-        let lift = self.lift.force(t);
-        let gas = match gas_base {
-            Some((base_stroke, base_force)) => self.gas.force_near(stroke, base_stroke, base_force),
-            None => self.gas.force(stroke),
-        };
-        let friction_magnitude = self.friction.force(gas);
-        let breakaway = valve_breakaway + friction_magnitude;
-        let (stop_force, stop_spring) = self.stops.force(stop, stroke, rate, self.stroke_limit());
-        // m_r ((W_u - F_L)/m_u - (W_l - F_t)/m_l), with the weights cancelled.
-        let locking = (m_u * tyre - m_l * lift) * inv_total;
-        let (strut, friction, stop_force, acc_u, acc_l) = match mode {
-            Mode::Stroking(direction) => {
-                let friction = direction.sign() * friction_magnitude;
-                let valve = match states {
-                    Some((z, segment)) => {
-                        self.damper.force_with_states(z, segment, stroke, rate, tau)
-                    }
-                    None => self.hydraulic_force(direction, stroke, rate, tau, valve_breakaway),
-                };
-                let strut = gas + valve + friction + stop_force;
-                (
-                    strut,
-                    friction,
-                    stop_force,
-                    g - (lift + strut) * inv_u,
-                    g + (strut - tyre) * inv_l,
-                )
-            }
-            _ => {
-                let acc = g - (lift + tyre) * inv_total;
-                (locking, 0.0, stop_spring, acc, acc)
-            }
-        };
-        // Held at rest, a damper with states pushes with its force at zero rate.
-        let held = match (states, mode) {
-            (Some((z, segment)), m) if m.is_locked() => {
-                self.damper.force_with_states(z, segment, stroke, 0.0, tau)
-            }
-            _ => 0.0,
-        };
-        Evaluation {
-            derivative: State::new(y[1], acc_u, y[3], acc_l),
-            forces: Forces {
-                gas,
-                hydraulic: strut - gas - stop_force,
-                strut,
-                tyre,
-                lift,
-                locking,
-                breakaway,
-                friction,
-                stop: stop_force,
-                elastic: gas + stop_spring + held,
-            },
-            yield_stress: tau,
-        }
-    }
-}
-
-/// What [`Gear::assemble`] is given beside the state: the tyre force, the elastic stop in
-/// contact, the gas force at a nearby point if the caller has one, and a damper's states.
-struct Known<'a> {
-    tyre: f64,
-    stop: Option<Stop>,
-    gas_base: Option<(f64, f64)>,
-    states: Option<(&'a DamperStates, usize)>,
-}
-
-/// A yield stress as the valve may take it: negative, NaN or infinite count as zero.
-pub(crate) fn sanitize(tau: f64) -> f64 {
-    if tau > 0.0 && tau.is_finite() {
-        tau
-    } else {
-        0.0
+        direction: Direction,
+        stop: Option<Stop>,
+        stroke: f64,
+        rate: f64,
+        tau: f64,
+        gas: f64,
+        (states, segment): (&DamperStates, usize),
+    ) -> f64 {
+        let friction = direction.sign() * self.friction.force(gas);
+        let (stop_force, _) = self.stops.force(stop, stroke, rate, self.stroke_limit());
+        let valve = self
+            .damper
+            .force_with_states(states, segment, stroke, rate, sanitize(tau));
+        gas + valve + friction + stop_force
     }
 }
 

@@ -5,7 +5,8 @@
 use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
 use super::locate::{PEAK_THETA_TOL, locate};
-use super::{Driver, Full, STOP_WORK, Strut, V_L, V_U, VALVE_WORK, WITH_STATES, X_L};
+use super::rhs::damper_states;
+use super::{Driver, Full, STOP_WORK, Strut, V_L, V_U, VALVE_WORK, X_L};
 use crate::gear::{Evaluation, Mode};
 use crate::rk;
 use crate::{Row, Sample};
@@ -220,8 +221,7 @@ impl<
             return [tyre_rate, strut_rate];
         }
         let y_ahead = y + f * delta;
-        // A damper's states move the force too: the whole evaluation reads them.
-        let ahead = if mode.is_locked() || N >= WITH_STATES {
+        let ahead = if mode.is_locked() {
             self.evaluate(mode, t + delta, &y_ahead).forces.strut
         } else {
             // The gas force ahead from its stiffness: its error, of the stroke step squared, is
@@ -229,14 +229,28 @@ impl<
             let (stroke, gas) = (y.stroke(), ev.forces.gas);
             let stiffness = self.gear.gas().stiffness_at_force(stroke, gas);
             let gas_ahead = gas + stiffness * (y_ahead.stroke() - stroke);
-            self.gear.strut_force_in_contact(
-                mode,
-                self.in_stop,
-                y_ahead.stroke(),
-                y_ahead.stroke_rate(),
-                self.applied_yield_stress(t + delta, &Self::mech(&y_ahead)),
-                gas_ahead,
-            )
+            let (stroke, rate) = (y_ahead.stroke(), y_ahead.stroke_rate());
+            let tau = self.applied_yield_stress(t + delta, &Self::mech(&y_ahead));
+            // A damper's states move the force too: its force reads them ahead.
+            match (mode, damper_states(&y_ahead)) {
+                (Mode::Stroking(direction), Some(states)) => self.gear.strut_force_with_states(
+                    direction,
+                    self.in_stop,
+                    stroke,
+                    rate,
+                    tau,
+                    gas_ahead,
+                    (&states, self.valve_segment),
+                ),
+                _ => self.gear.strut_force_in_contact(
+                    mode,
+                    self.in_stop,
+                    stroke,
+                    rate,
+                    tau,
+                    gas_ahead,
+                ),
+            }
         };
         let strut_rate = (ahead - ev.forces.strut) / delta;
         [tyre_rate, strut_rate]

@@ -78,6 +78,29 @@ impl<
         }
     }
 
+    /// [`Driver::evaluate_motion`] with the damper's states `s`, and their rates beside it
+    /// from the same evaluation of the damper.
+    fn evaluate_with_rates(
+        &self,
+        mode: Mode,
+        t: f64,
+        x: &State,
+        s: &DamperStates,
+        gas_base: Option<(f64, f64)>,
+    ) -> (Evaluation, DamperStates) {
+        let tau = self.applied_yield_stress(t, x);
+        let contact = (self.on_ground, self.in_stop);
+        self.gear.evaluate_with_state_rates(
+            mode,
+            contact,
+            t,
+            x,
+            tau,
+            gas_base,
+            Some((s, self.valve_segment)),
+        )
+    }
+
     /// The full right-hand side in `mode` at the stages' vector `x` (`gas_base` as for
     /// [`Driver::evaluate_motion`]): the energy integrals' rates are functions of the motion,
     /// so no stage forms them. Inlined into the step: a call per stage cost a gear run
@@ -91,8 +114,25 @@ impl<
         gas_base: Option<(f64, f64)>,
     ) -> (Full<N>, Evaluation) {
         let motion = Self::mech(x);
-        let states = damper_states(x);
-        let ev = self.evaluate_motion(mode, t, &motion, states.as_ref(), gas_base);
+        if let Some(s) = damper_states(x) {
+            // The damper's states' rates from the evaluation of its force.
+            let (ev, ds) = self.evaluate_with_rates(mode, t, &motion, &s, gas_base);
+            return (self.full_rates(mode, x, &ev, &ds), ev);
+        }
+        let ev = self.evaluate_motion(mode, t, &motion, None, gas_base);
+        (self.full_rates(mode, x, &ev, &[0.0; 3]), ev)
+    }
+
+    /// The whole vector's rates at the stages' vector `x` from its evaluation `ev` in `mode`
+    /// and the damper's states' rates `ds`.
+    #[inline(always)]
+    fn full_rates(
+        &self,
+        mode: Mode,
+        x: &SVector<f64, M>,
+        ev: &Evaluation,
+        ds: &DamperStates,
+    ) -> Full<N> {
         let d = ev.derivative;
         let rate = x[V_U] - x[V_L];
         let valve_power = if mode.is_locked() {
@@ -110,15 +150,10 @@ impl<
             ev.forces.lift * x[V_U],
             ev.forces.stop * rate,
         ];
-        let ds = match states {
-            Some(s) => self.damper_rates(&s, x, ev.yield_stress),
-            None => [0.0; 3],
-        };
-        let full = Full::<N>::from(std::array::from_fn(|i| match i {
+        Full::<N>::from(std::array::from_fn(|i| match i {
             0..WIDTH => rates[i],
             _ => ds[i - DAMPER_STATES],
-        }));
-        (full, ev)
+        }))
     }
 
     /// The damper's internal states' rates alone at the stages' vector `x`, as [`Driver::rhs`]
