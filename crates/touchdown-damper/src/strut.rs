@@ -149,11 +149,24 @@ impl<H: Hysteretic> StrutDamper<H> {
     #[inline]
     fn physical(&self, segment: usize, s: &States) -> States {
         match (segment, self.loading_branch()) {
-            (LOADING_UP | LOADING_DOWN, Some((r, _))) => {
-                [Self::direction(segment) * r * s[Z].tanh(), s[Y], s[U]]
-            }
+            (LOADING_UP | LOADING_DOWN, Some((r, _))) => [
+                Self::direction(segment) * r * saturating_tanh(s[Z]),
+                s[Y],
+                s[U],
+            ],
             _ => *s,
         }
+    }
+}
+
+/// `tanh φ`, without the library's call where it is `±1` to the last bit (`|φ| >= 22`, the
+/// library's own bound): a loading branch spends most of its stroke saturated there.
+#[inline]
+fn saturating_tanh(phi: f64) -> f64 {
+    if phi.abs() >= 22.0 {
+        phi.signum()
+    } else {
+        phi.tanh()
     }
 }
 
@@ -400,6 +413,18 @@ mod tests {
             prop_assert!(RANGE.voltage(-lo).abs() < f64::MIN_POSITIVE);
             prop_assert!(RANGE.voltage(f64::NAN).abs() < f64::MIN_POSITIVE);
         }
+    }
+
+    /// The shortcut is the library's `tanh` to the bit, on both sides of its bound.
+    #[test]
+    fn the_saturated_tanh_is_the_librarys() {
+        for i in 0..20_000 {
+            let phi = f64::from(i) * 2.3e-3 + 18.0;
+            for x in [phi, -phi, 1e3 * phi, f64::INFINITY] {
+                assert_eq!(saturating_tanh(x).to_bits(), x.tanh().to_bits(), "{x}");
+            }
+        }
+        assert!(saturating_tanh(f64::NAN).is_nan());
     }
 
     /// A law without the closed-form branch (`n != 2`) stays in the direct representation.

@@ -88,16 +88,9 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
         gas_base: Option<(f64, f64)>,
         states: Option<(&DamperStates, usize)>,
     ) -> Evaluation {
-        self.evaluate_with_state_rates(
-            mode,
-            (on_ground, stop),
-            t,
-            y,
-            yield_stress,
-            gas_base,
-            states,
-        )
-        .0
+        let known = self.known((on_ground, stop), y, gas_base, states);
+        self.assemble_with_rates::<false>(mode, t, y, yield_stress, known)
+            .0
     }
 
     /// [`Gear::evaluate_with_states`] and, beside it, the damper's states' rates (zero
@@ -113,18 +106,30 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
         gas_base: Option<(f64, f64)>,
         states: Option<(&DamperStates, usize)>,
     ) -> (Evaluation, DamperStates) {
+        let known = self.known((on_ground, stop), y, gas_base, states);
+        self.assemble_with_rates::<true>(mode, t, y, yield_stress, known)
+    }
+
+    /// What the evaluation is given beside the state, in contact `(on_ground, stop)`.
+    #[inline(always)]
+    fn known<'s>(
+        &self,
+        (on_ground, stop): (bool, Option<Stop>),
+        y: &State,
+        gas_base: Option<(f64, f64)>,
+        states: Option<(&'s DamperStates, usize)>,
+    ) -> Known<'s> {
         let tyre = if on_ground {
             self.tyre.contact_force(y[2], y[3])
         } else {
             0.0
         };
-        let known = Known {
+        Known {
             tyre,
             stop,
             gas_base,
             states,
-        };
-        self.assemble_with_rates(mode, t, y, yield_stress, known)
+        }
     }
 
     fn assemble(
@@ -135,12 +140,15 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
         yield_stress: f64,
         known: Known,
     ) -> Evaluation {
-        self.assemble_with_rates(mode, t, y, yield_stress, known).0
+        self.assemble_with_rates::<false>(mode, t, y, yield_stress, known)
+            .0
     }
 
-    /// The evaluation, and the damper's states' rates beside it.
+    /// The evaluation, and with `RATES` the damper's states' rates beside it (zero without
+    /// states or without `RATES`): a compile-time choice, so that an evaluation without them
+    /// compiles as it would alone.
     #[inline(always)]
-    fn assemble_with_rates(
+    fn assemble_with_rates<const RATES: bool>(
         &self,
         mode: Mode,
         t: f64,
@@ -179,12 +187,15 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
             Mode::Stroking(direction) => {
                 let friction = direction.sign() * friction_magnitude;
                 let valve = match states {
-                    Some((z, segment)) => {
+                    Some((z, segment)) if RATES => {
                         let (force, rates) = self
                             .damper
                             .force_and_state_rates(z, segment, stroke, rate, tau);
                         state_rates = rates;
                         force
+                    }
+                    Some((z, segment)) => {
+                        self.damper.force_with_states(z, segment, stroke, rate, tau)
                     }
                     None => self.hydraulic_force(direction, stroke, rate, tau, valve_breakaway),
                 };
@@ -205,7 +216,9 @@ impl<G: GasSpring, D: Damper, T: Tyre, L: Lift, C: Control, F: Friction> Gear<G,
         // Held at rest, a damper with states pushes with its force at zero rate.
         let held = match (states, mode) {
             (Some((z, segment)), m) if m.is_locked() => {
-                state_rates = self.damper.state_rates(z, segment, stroke, rate, tau);
+                if RATES {
+                    state_rates = self.damper.state_rates(z, segment, stroke, rate, tau);
+                }
                 self.damper.force_with_states(z, segment, stroke, 0.0, tau)
             }
             _ => 0.0,

@@ -6,7 +6,7 @@ use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
 use super::locate::{EVENT_THETA_TOL, hermite_dip, locate};
 use super::rhs::damper_states;
-use super::{Driver, Full, Strut, V_L, X_L};
+use super::{Driver, Full, Strut, V_L, WITH_STATES, X_L};
 use crate::gear::{Direction, Evaluation, Mode};
 use crate::rk;
 
@@ -198,10 +198,12 @@ impl<
     /// is positive at both ends is also checked inside the step, so that a dip below zero and
     /// back (a wheel that touches and leaves within one step) is not missed.
     /// `rates` are the tyre and strut force rates at the step's two ends, where the phase has
-    /// a force guard.
+    /// a force guard; `start` the step's start and the derivative there.
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn earliest_crossing(
         &self,
         step: &rk::Step<N>,
+        start: (&Full<N>, &Full<N>),
         ends: (&Evaluation, &Evaluation),
         before: &Guards,
         after: &Guards,
@@ -223,6 +225,13 @@ impl<
             let state_only = kind.of_state_alone();
             let end = if g1 <= 0.0 {
                 Some((1.0, g1))
+            } else if kind == Guard::Kink && N >= WITH_STATES {
+                self.kink_dip(step, start, (before[slot].1, after[slot].1))
+                    .and_then(|theta| {
+                        let y = step.interpolate_head(theta);
+                        let g = self.state_guard(kind, self.mode, self.on_ground, &y) + offset;
+                        (g <= 0.0).then_some((theta, g))
+                    })
             } else if state_only {
                 INSIDE.iter().enumerate().find_map(|(i, &theta)| {
                     let y = *inside[i].get_or_insert_with(|| step.interpolate_head(theta));
@@ -278,6 +287,46 @@ impl<
             }
         }
         best
+    }
+}
+
+impl<
+    'a,
+    G: GasSpring,
+    D: Damper,
+    T: Tyre,
+    L: Lift,
+    C: Control,
+    F: Friction,
+    const N: usize,
+    const M: usize,
+> Driver<'a, G, D, T, L, C, F, N, M>
+{
+    /// Where inside `step` the kink guard of a damper with states (its branch's margin) may
+    /// dip below zero and back: the minimum of the cubic through its values `g` and its rates
+    /// along the flow at the step's ends ([`hermite_dip`]), the rates by forward differences
+    /// and the start's that of the last step's end. One margin a step, where sampling its
+    /// inside took three interpolations and three margins, and a dip between the samples is
+    /// not missed.
+    fn kink_dip(
+        &self,
+        step: &rk::Step<N>,
+        (y0, f0): (&Full<N>, &Full<N>),
+        (g0, g1): (f64, f64),
+    ) -> Option<f64> {
+        let delta = 1e-7 * step.h;
+        let rate = |y: &Full<N>, f: &Full<N>, g: f64| {
+            let ahead: SVector<f64, M> = rk::head(&(y + f * delta));
+            (self.state_guard(Guard::Kink, self.mode, self.on_ground, &ahead) - g) / delta
+        };
+        let d0 = match self.kink_rate.get() {
+            // The same instant to the bit: the last accepted step ended here.
+            Some((t, d)) if t.to_bits() == step.t0.to_bits() => d,
+            _ => rate(y0, f0, g0),
+        };
+        let d1 = rate(&step.y1, &step.f1, g1);
+        self.kink_rate.set(Some((step.t1(), d1)));
+        hermite_dip(g0, d0, g1, d1, step.h)
     }
 }
 

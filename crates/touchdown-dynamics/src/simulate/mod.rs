@@ -231,6 +231,9 @@ struct Driver<'a, G, D, T, L, C, F, const N: usize, const M: usize> {
     /// When a load guard's dip inside the last step came within the error of zero (set while
     /// the step's crossings are sought, noted as a branch after).
     near_dip: std::cell::Cell<Option<f64>>,
+    /// The rate along the flow [1/s] of a damper's kink guard at the end of the last accepted
+    /// step, and that end's time: the next step's start, within the phase.
+    kink_rate: std::cell::Cell<Option<(f64, f64)>>,
     /// What the stroking phase under way has learned of steps that cross `ṡ = 0`.
     approach: approach::Approach,
     /// When a step of the stroking phase under way ended grazing `ṡ = 0`, while it is not yet
@@ -339,6 +342,7 @@ impl<
                 .then(|| self.end_rates(&trial, &phase.f0, &phase.ev, &ev1));
             let crossing = self.earliest_crossing(
                 &trial,
+                (&y0, &phase.f0),
                 (&phase.ev, &ev1),
                 &phase.guards,
                 &new_guards,
@@ -458,6 +462,7 @@ impl<
     /// metrics (and recorded, after a transition, as the events' rows), the guards armed.
     fn begin_phase(&mut self, after_transition: bool) -> Phase<N> {
         self.approach = approach::Approach::default();
+        self.kink_rate.set(None);
         if after_transition {
             self.start_kernel();
         }

@@ -110,6 +110,7 @@ impl<
             branch: None,
             force_watch: branch::ForceWatch::default(),
             near_dip: std::cell::Cell::new(None),
+            kink_rate: std::cell::Cell::new(None),
             approach: approach::Approach::default(),
             pending_graze: None,
             stiff: false,
