@@ -123,6 +123,27 @@ fn study_landing(root: &Path, exe: &Path, dir: &Path, sets: &[&str]) -> Result<f
     Ok(counts[1].saturating_sub(counts[0]) as f64 / 400.0)
 }
 
+/// The right-hand-side evaluations of one landing (`touchdown run`, summary.json's
+/// `solver.evaluations`): of `file`, or of the embedded default.
+fn evaluations(exe: &Path, dir: &Path, file: Option<&Path>, name: &str) -> Result<f64> {
+    let out = dir.join(format!("evaluations-{name}"));
+    let mut command = Command::new(exe);
+    command.arg("run");
+    if let Some(file) = file {
+        command.arg(path(file)?);
+    }
+    let status = command
+        .args(["--out", path(&out)?])
+        .stdout(std::process::Stdio::null())
+        .status()?;
+    anyhow::ensure!(status.success(), "touchdown run for {name} failed");
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("summary.json"))?)?;
+    summary["solver"]["evaluations"]
+        .as_f64()
+        .with_context(|| format!("{name}: no solver.evaluations in summary.json"))
+}
+
 fn millions(n: f64) -> String {
     format!("{:.3} M", n / 1e6)
 }
@@ -169,6 +190,8 @@ pub fn section(root: &Path, exe: &Path, default_toml: &Path, md: &mut String) ->
         fs::write(&short, toml::to_string(&scenario)?)?;
         Ok(landing(root, "10", Some(path(&short)?))? as f64)
     };
+    let valve_evaluations = evaluations(exe, &dir, None, "default")?;
+    let damped_evaluations = evaluations(exe, &dir, Some(&damped), "spencer-gear")?;
     let valve_short = short(default_toml, "default")?;
     let damped_short = short(&damped, "spencer-gear")?;
     let study = study_landing(root, exe, &dir, &[])?;
@@ -218,11 +241,15 @@ pub fn section(root: &Path, exe: &Path, default_toml: &Path, md: &mut String) ->
          at most 2x, {} there). Held, in the air after the top-out, the damper's states relax\n\
          at their pre-yield rate (1880 /s for this damper at 1.125 V) and take the implicit\n\
          kernel, so the steps grow there as the valve's do (docs/model.md, \"Step-size\n\
-         control\"). What is left is the stroke: its steps, which the accuracy sets where the\n\
-         hysteresis turns (the breakout, the reversal at the maximum stroke, where the valve's\n\
-         strut sticks and the damper's keeps turning small loops), and the damper's states\n\
-         beside the motion at each evaluation (`touchdown run FILE --set\n\
-         simulation.duration=0.4`: 258 steps and 1845 evaluations against 151 and 1026).\n\n",
+         control\"). What is left is the stroke's evaluations, {} over 1 s against the\n\
+         valve's {} ({:.2}x; `touchdown run FILE`, summary.json's `solver.evaluations`), and\n\
+         their cost, {:.2} k instructions each against {:.2} k. The evaluations are the model's:\n\
+         where the stroke turns at its maximum, the valve's strut sticks rigid and Spencer's\n\
+         creeps on its pre-yield stiffness, the wheel ringing on it, and there the steps follow\n\
+         the accuracy as much as the stability (docs/model.md, \"Step-size control\"). At the\n\
+         valve's cost per evaluation the damper's landing would cost {:.2}x; 2x asks at most\n\
+         {:.2} k instructions an evaluation, its gear's evaluation and its states' rates, the\n\
+         kernel, the guards and the metrics included.\n\n",
         damped_full / metrics,
         damped_short / valve_short,
         millions(damped_short),
@@ -232,6 +259,13 @@ pub fn section(root: &Path, exe: &Path, default_toml: &Path, md: &mut String) ->
         } else {
             "not met"
         },
+        damped_evaluations,
+        valve_evaluations,
+        damped_evaluations / valve_evaluations,
+        damped_full / damped_evaluations / 1e3,
+        metrics / valve_evaluations / 1e3,
+        damped_evaluations / valve_evaluations,
+        2.0 * metrics / damped_evaluations / 1e3,
     ));
     eprint!("{s}");
     md.push_str(&s);

@@ -305,9 +305,9 @@ impl<
     /// Where inside `step` the kink guard of a damper with states (its branch's margin) may
     /// dip below zero and back: the minimum of the cubic through its values `g` and its rates
     /// along the flow at the step's ends ([`hermite_dip`]), the rates by forward differences
-    /// and the start's that of the last step's end. One margin a step, where sampling its
-    /// inside took three interpolations and three margins, and a dip between the samples is
-    /// not missed.
+    /// and the start's that of the last step's end: one margin a step, where sampling its
+    /// inside at three points takes three interpolations and three margins; a dip the cubic
+    /// shows is checked wherever in the step it lies, not at three points.
     fn kink_dip(
         &self,
         step: &rk::Step<N>,
