@@ -165,6 +165,19 @@ pub trait Damper {
         f64::INFINITY
     }
 
+    /// How each state's error is measured in `segment`'s representation, as `(factor, range)`:
+    /// its absolute tolerance is `factor atol + rtol range`. A state in its physical unit has
+    /// factor 1; one carried in another (the loading branch's dimensionless `φ` for `z` [m])
+    /// the inverse of the physical state's largest slope in it, so that `atol` means one
+    /// physical error in every segment. `range` is the span a bounded state swings over (`z`'s
+    /// bound, the voltage's top): passing through zero, its error is then still measured
+    /// against its range, as the wheel's velocity is against the sprung mass's, not against
+    /// `atol` alone. `(1, 0)` for a state with neither.
+    fn state_error_scales(&self, segment: usize) -> [(f64, f64); 3] {
+        let _ = segment;
+        [(1.0, 0.0); 3]
+    }
+
     /// The segment the states enter from `segment` at `stroke` [m] and `rate` [m/s], the
     /// states rewritten in its representation (each representation is exact: the states
     /// mean the same physical state in both). `crossed`: at a located zero of the margin,
@@ -435,6 +448,7 @@ forward!(Damper {
     fn force_and_state_rates(&self, states: &DamperStates, segment: usize, stroke: f64, rate: f64, yield_stress: f64) -> (f64, DamperStates);
     fn state_margin(&self, segment: usize, states: &DamperStates, stroke: f64, rate: f64) -> f64;
     fn enter_state_segment(&self, segment: usize, states: &mut DamperStates, stroke: f64, rate: f64, crossed: bool) -> usize;
+    fn state_error_scales(&self, segment: usize) -> [(f64, f64); 3];
 });
 forward!(GasSpring {
     fn force(&self, stroke: f64) -> f64;

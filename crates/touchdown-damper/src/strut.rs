@@ -159,14 +159,27 @@ impl<H: Hysteretic> StrutDamper<H> {
     }
 }
 
-/// `tanh φ`, without the library's call where it is `±1` to the last bit (`|φ| >= 22`, the
-/// library's own bound): a loading branch spends most of its stroke saturated there.
+/// `tanh φ` by one exponential: `±1` where it is so to the last bit (`|φ| >= 22`, the
+/// library's own bound); below, `(1 - e) / (1 + e)` with `e = exp(-2|φ|)` where `e <= 1/3`
+/// leaves no cancellation (`|φ| >= 0.55`), else `-m / (2 + m)` with `m = expm1(-2|φ|)`. Both
+/// are within 3 ulp of the library's, whose call costs an `expm1` and as much again.
 #[inline]
 fn saturating_tanh(phi: f64) -> f64 {
-    if phi.abs() >= 22.0 {
-        phi.signum()
+    let a = phi.abs();
+    let t = if a >= 22.0 { 1.0 } else { unsaturated_tanh(a) };
+    t.copysign(phi)
+}
+
+/// `tanh a` for `0 <= a < 22` (NaN for NaN), out of line: inlined, it keeps the states' rates
+/// from inlining into the evaluation.
+#[inline(never)]
+fn unsaturated_tanh(a: f64) -> f64 {
+    if a >= 0.55 {
+        let e = (-2.0 * a).exp();
+        (1.0 - e) / (1.0 + e)
     } else {
-        phi.tanh()
+        let m = (-2.0 * a).exp_m1();
+        -m / (2.0 + m)
     }
 }
 
@@ -247,6 +260,19 @@ impl<H: Hysteretic> Damper for StrutDamper<H> {
             LOADING_UP | LOADING_DOWN => Self::direction(segment) * w,
             // Unloading while `w` and `z` have opposite signs (scaled to a velocity).
             _ => -w * s[Z] / r,
+        }
+    }
+
+    /// `z` against its bound, `φ` with `z`'s tolerance over `r` (`z`'s slope in it at
+    /// `φ = 0`, its largest) and its range `z`'s over `r`, 1; `y` as a displacement; `u`
+    /// against the top of the range.
+    fn state_error_scales(&self, segment: usize) -> [(f64, f64); 3] {
+        let bound = self.model.z_bound();
+        let z_range = if bound.is_finite() { bound } else { 0.0 };
+        let voltage = (1.0, self.range.voltage_max);
+        match (segment, self.loading_branch()) {
+            (LOADING_UP | LOADING_DOWN, Some((r, _))) => [(1.0 / r, 1.0), (1.0, 0.0), voltage],
+            _ => [(1.0, z_range), (1.0, 0.0), voltage],
         }
     }
 
@@ -415,13 +441,22 @@ mod tests {
         }
     }
 
-    /// The shortcut is the library's `tanh` to the bit, on both sides of its bound.
+    /// The shortcut is the library's `tanh` to the bit where it saturates, within 3 ulp
+    /// across the exponential's range and its two bounds, odd, and never beyond `±1`.
     #[test]
-    fn the_saturated_tanh_is_the_librarys() {
+    fn the_shortcut_tanh_is_the_librarys() {
         for i in 0..20_000 {
-            let phi = f64::from(i) * 2.3e-3 + 18.0;
+            let phi = f64::from(i) * 2.3e-3 + 22.0;
             for x in [phi, -phi, 1e3 * phi, f64::INFINITY] {
                 assert_eq!(saturating_tanh(x).to_bits(), x.tanh().to_bits(), "{x}");
+            }
+        }
+        for i in 0..200_000 {
+            let phi = f64::from(i) * 1.1e-4;
+            for x in [phi, -phi] {
+                let (t, exact) = (saturating_tanh(x), x.tanh());
+                assert!((t - exact).abs() <= 3.0 * f64::EPSILON * exact.abs(), "{x}");
+                assert!(t.abs() <= 1.0 && t.to_bits() == (-saturating_tanh(-x)).to_bits());
             }
         }
         assert!(saturating_tanh(f64::NAN).is_nan());

@@ -197,6 +197,11 @@ impl Damper for ScenarioValve {
     ) -> usize {
         each_valve!(self, v => v.enter_state_segment(segment, states, stroke, rate, crossed))
     }
+
+    #[inline(always)]
+    fn state_error_scales(&self, segment: usize) -> [(f64, f64); 3] {
+        each_valve!(self, v => v.state_error_scales(segment))
+    }
 }
 
 /// The lift schedule a scenario chose.

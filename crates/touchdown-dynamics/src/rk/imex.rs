@@ -200,7 +200,9 @@ const K: usize = 3;
 /// alone, which must agree with `f`'s. Both read the first `M` components.
 ///
 /// A stage whose Newton iteration does not converge returns a step of infinite error: the
-/// caller rejects it and shrinks the step, as for an error too large.
+/// caller rejects it and shrinks the step, as for an error too large. With `estimate`, the step
+/// carries the spectral radius of the Newton Jacobian formed last ([`Step::stiffness`]); a
+/// caller that does not read it (a held strut keeps this kernel) spares its estimate.
 #[allow(clippy::too_many_arguments)]
 pub fn step<const N: usize, const M: usize, const FIRST: usize>(
     f: &mut impl FnMut(f64, &SVector<f64, M>, bool) -> SVector<f64, N>,
@@ -210,6 +212,7 @@ pub fn step<const N: usize, const M: usize, const FIRST: usize>(
     f0: &SVector<f64, N>,
     h: f64,
     tol: &Tolerance<N>,
+    estimate: bool,
 ) -> Step<N> {
     const { assert!(M <= N, "the stages read at most the whole state") };
     if FIRST + K > M {
@@ -221,7 +224,7 @@ pub fn step<const N: usize, const M: usize, const FIRST: usize>(
     let stiff = first..first + K;
     let scale = |s: &[f64; K]| -> [f64; K] { std::array::from_fn(|q| tol.scale(first + q, s[q])) };
     let mut k = [*f0; STAGES];
-    let mut newton: Option<(Matrix3<f64>, f64)> = None;
+    let mut newton: Option<Newton> = None;
     let y0m = head::<N, M>(y0);
     for i in 1..STAGES {
         let t = t0 + C[i] * h;
@@ -273,8 +276,9 @@ pub fn step<const N: usize, const M: usize, const FIRST: usize>(
     }
     let error = tol.norm(&err, y0, &y1);
     let mut step = Step::hermite(t0, h, y0, f0, y1, f1, error);
-    // The radius of the Newton Jacobian formed last.
-    step.stiffness = newton.map_or(f64::NAN, |(_, radius)| radius);
+    if estimate && let Some(n) = newton {
+        step.stiffness = spectral_radius(&n.jacobian, &n.scale);
+    }
     step
 }
 
@@ -291,7 +295,7 @@ fn solve_stage<const M: usize>(
     h_gamma: f64,
     first: usize,
     scale: &impl Fn(&[f64; K]) -> [f64; K],
-    newton: &mut Option<(Matrix3<f64>, f64)>,
+    newton: &mut Option<Newton>,
 ) -> bool {
     let mut refreshed = false;
     let mut last: Option<f64> = None;
@@ -305,10 +309,10 @@ fn solve_stage<const M: usize>(
             *newton = newton_matrix(g, t, x, &rates, h_gamma, first, &scale(s));
             refreshed = true;
         }
-        let Some((inverse, _)) = newton else {
+        let Some(n) = newton else {
             return false;
         };
-        let delta = *inverse * residual;
+        let delta = n.inverse * residual;
         let w = scale(s);
         let size = (0..K)
             .map(|q| (delta[q] / w[q]).powi(2))
@@ -320,10 +324,19 @@ fn solve_stage<const M: usize>(
         for q in 0..K {
             s[q] -= delta[q];
         }
-        // Left after this correction: about θ/(1 - θ) of it, θ the contraction seen (the
-        // first correction counts itself, unknown θ).
-        let left = match last {
-            Some(previous) if size < previous => size * size / (previous - size),
+        // Left after this correction: about θ/(1 - θ) of it, θ the contraction seen. A
+        // stage's first correction takes the θ its matrix last showed, raised to the power
+        // 1/2 for safety (Hairer & Wanner's RADAU5 carries it so, to the power 0.8); unknown,
+        // the correction counts itself.
+        let left = match (last, n.contraction) {
+            (Some(previous), _) if size < previous => {
+                n.contraction = Some(size / previous);
+                size * size / (previous - size)
+            }
+            (None, Some(theta)) if theta.sqrt() < 1.0 => {
+                let theta = theta.sqrt();
+                size * theta / (1.0 - theta)
+            }
             _ => size,
         };
         if left <= NEWTON_TOLERANCE {
@@ -347,8 +360,19 @@ fn solve_stage<const M: usize>(
     false
 }
 
-/// The inverse of `I - hγ ∂g/∂s` at `x` and the spectral radius of `∂g/∂s`
-/// ([`states_jacobian`] at `x`, where `g` is `rates`); `None` when singular or not finite.
+/// A stage's Newton iteration matrix: the inverse of `I - hγ ∂g/∂s`, with the Jacobian
+/// `∂g/∂s` and the error scales it was formed at (what its spectral radius reads).
+#[derive(Clone, Copy)]
+struct Newton {
+    inverse: Matrix3<f64>,
+    jacobian: Matrix3<f64>,
+    scale: [f64; K],
+    /// The contraction its iterations last showed.
+    contraction: Option<f64>,
+}
+
+/// The Newton matrix at `x` ([`jacobian_from`] at `x`, where `g` is `rates`); `None` when
+/// singular or not finite.
 #[allow(clippy::too_many_arguments)]
 fn newton_matrix<const M: usize>(
     g: &mut impl FnMut(f64, &SVector<f64, M>) -> [f64; K],
@@ -358,13 +382,15 @@ fn newton_matrix<const M: usize>(
     h_gamma: f64,
     first: usize,
     w: &[f64; K],
-) -> Option<(Matrix3<f64>, f64)> {
+) -> Option<Newton> {
     let jacobian = jacobian_from(g, t, x, rates, first, w);
     let inverse = (Matrix3::identity() - jacobian * h_gamma).try_inverse()?;
-    inverse
-        .iter()
-        .all(|v| v.is_finite())
-        .then(|| (inverse, spectral_radius(&jacobian, w)))
+    inverse.iter().all(|v| v.is_finite()).then_some(Newton {
+        inverse,
+        jacobian,
+        scale: *w,
+        contraction: None,
+    })
 }
 
 /// The spectral radius [1/s] of the stiff components' Jacobian `∂g/∂s` at `x` (those from
@@ -535,7 +561,7 @@ mod tests {
         for i in 0..n {
             let t = i as f64 * h;
             let f0 = f(t, &y, false);
-            let s = step::<5, 5, 2>(&mut f, &mut g, t, &y, &f0, h, &tol);
+            let s = step::<5, 5, 2>(&mut f, &mut g, t, &y, &f0, h, &tol, true);
             assert!(s.error.is_finite(), "step {i} at λ = {lambda}");
             y = s.y1;
         }
@@ -566,8 +592,8 @@ mod tests {
         let (mut f, mut g) = (coupled(1.0), stiff_part(1.0));
         let y = V5::from([0.3, 0.9, 0.3, 0.9, 0.09]);
         let f0 = f(0.0, &y, false);
-        let e1 = step::<5, 5, 2>(&mut f, &mut g, 0.0, &y, &f0, 0.08, &tol).error;
-        let e2 = step::<5, 5, 2>(&mut f, &mut g, 0.0, &y, &f0, 0.04, &tol).error;
+        let e1 = step::<5, 5, 2>(&mut f, &mut g, 0.0, &y, &f0, 0.08, &tol, true).error;
+        let e2 = step::<5, 5, 2>(&mut f, &mut g, 0.0, &y, &f0, 0.04, &tol, true).error;
         let order = (e1 / e2).log2();
         assert!((4.6..5.4).contains(&order), "order {order}: {e1:e}, {e2:e}");
     }
@@ -578,7 +604,7 @@ mod tests {
         let (mut f, mut g) = (coupled(50.0), stiff_part(50.0));
         let y0 = V5::from([0.2, 0.8, 0.25, 0.7, 0.05]);
         let f0 = f(0.0, &y0, false);
-        let s = step::<5, 5, 2>(&mut f, &mut g, 0.0, &y0, &f0, 0.05, &tol);
+        let s = step::<5, 5, 2>(&mut f, &mut g, 0.0, &y0, &f0, 0.05, &tol, true);
         assert_eq!(s.interpolate(0.0), y0);
         let d = 1e-6;
         for i in 0..5 {
@@ -629,12 +655,12 @@ mod tests {
         let mut g = |_t: f64, _y: &V5| [f64::NAN; 3];
         let y0 = V5::from([0.0, 1.0, 0.0, 1.0, 0.0]);
         let f0 = f(0.0, &y0, false);
-        let s = step::<5, 5, 2>(&mut f, &mut g, 0.0, &y0, &f0, 0.1, &tol);
+        let s = step::<5, 5, 2>(&mut f, &mut g, 0.0, &y0, &f0, 0.1, &tol, true);
         assert!(s.error.is_infinite() && s.error > 0.0);
         assert_eq!(s.y1, y0);
         // Stiff components past what the stages read: no step either.
         let mut g = stiff_part(1.0);
-        let s = step::<5, 5, 3>(&mut f, &mut g, 0.0, &y0, &f0, 0.1, &tol);
+        let s = step::<5, 5, 3>(&mut f, &mut g, 0.0, &y0, &f0, 0.1, &tol, true);
         assert!(s.error.is_infinite() && s.error > 0.0);
     }
 }

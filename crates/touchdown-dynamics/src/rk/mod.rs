@@ -157,6 +157,14 @@ impl<const N: usize> Tolerance<N> {
         self
     }
 
+    /// Component `i`'s absolute tolerance, now `atol` (an index out of range changes
+    /// nothing): a component whose representation changes mid-run.
+    pub fn set_atol(&mut self, i: usize, atol: f64) {
+        if i < N {
+            self.atol[i] = atol;
+        }
+    }
+
     /// Component `i`'s error scale at magnitude `y` [its unit]: `atol[i] + rtol |y|`.
     pub fn scale(&self, i: usize, y: f64) -> f64 {
         self.atol[i] + self.rtol * y.abs()

@@ -6,7 +6,7 @@ use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
 use super::locate::{EVENT_THETA_TOL, hermite_dip, locate};
 use super::rhs::damper_states;
-use super::{Driver, Full, Strut, V_L, WITH_STATES, X_L};
+use super::{Driver, Full, HEAD, Strut, V_L, V_U, WITH_STATES, X_L};
 use crate::gear::{Direction, Evaluation, Mode};
 use crate::rk;
 
@@ -114,14 +114,15 @@ impl<
         [first, second, state(Guard::Contact), kink]
     }
 
-    /// The value of a guard of the state alone ([`Guard::of_state_alone`]); infinite for the
-    /// others.
-    pub(super) fn state_guard(
+    /// The value of a guard of the state alone ([`Guard::of_state_alone`]) at `y`, a vector
+    /// that leads with the motion (the kink guard of a damper with states reads them too);
+    /// infinite for the others.
+    pub(super) fn state_guard<const K: usize>(
         &self,
         kind: Guard,
         mode: Mode,
         on_ground: bool,
-        y: &SVector<f64, M>,
+        y: &SVector<f64, K>,
     ) -> f64 {
         let stroke = y.stroke();
         match (kind, mode) {
@@ -155,13 +156,26 @@ impl<
                 };
                 // A damper's states switch branch in every mode: held, its inner motion goes on.
                 let states = match damper_states(y) {
-                    Some(s) => damper.state_margin(self.valve_segment, &s, stroke, y.stroke_rate()),
+                    Some(s) => {
+                        let margin =
+                            damper.state_margin(self.valve_segment, &s, stroke, y.stroke_rate());
+                        margin + self.branch_margin_resolution(y)
+                    }
                     None => f64::INFINITY,
                 };
                 tyre.min(valve).min(states)
             }
             _ => f64::INFINITY,
         }
+    }
+
+    /// The velocity [m/s] within which a damper's branch margin (a velocity,
+    /// [`Damper::state_margin`]) is inside the integration's error at `y`: `atol + rtol
+    /// max(|ẋ_u|, |ẋ_l|)`. Its kink guard is the margin plus this, so a branch switches where
+    /// the margin passes it below zero. A held strut's states relax to rest, where the margin
+    /// hovers at zero by rounding; crossings there would switch the branch every step.
+    pub(super) fn branch_margin_resolution<const K: usize>(&self, y: &SVector<f64, K>) -> f64 {
+        self.settings.atol + self.settings.rtol * y[V_U].abs().max(y[V_L].abs())
     }
 
     /// How far below its starting value an unarmed guard (one that starts a phase at or below
@@ -211,9 +225,9 @@ impl<
         rates: Option<([f64; 2], [f64; 2])>,
     ) -> Option<(usize, f64)> {
         const INSIDE: [f64; 3] = [0.25, 0.5, 0.75];
-        // The guards of the state alone read what the stages read: the motion, and a
-        // damper's states.
-        let mut inside: [Option<SVector<f64, M>>; 3] = [None; 3];
+        // The sampled guards of the state alone read the motion alone: a damper's states
+        // only enter the kink guard, which a gear with them checks by its dip.
+        let mut inside: [Option<SVector<f64, HEAD>>; 3] = [None; 3];
         let mut best: Option<(usize, f64)> = None;
         for slot in 0..SLOTS {
             let (kind, offset) = (before[slot].0, offsets[slot]);
@@ -228,7 +242,7 @@ impl<
             } else if kind == Guard::Kink && N >= WITH_STATES {
                 self.kink_dip(step, start, (before[slot].1, after[slot].1))
                     .and_then(|theta| {
-                        let y = step.interpolate_head(theta);
+                        let y: SVector<f64, M> = step.interpolate_head(theta);
                         let g = self.state_guard(kind, self.mode, self.on_ground, &y) + offset;
                         (g <= 0.0).then_some((theta, g))
                     })
@@ -273,8 +287,14 @@ impl<
             let value = |u: f64| {
                 let theta = u * theta_end;
                 if state_only {
-                    let y = step.interpolate_head(theta);
-                    return self.state_guard(kind, self.mode, self.on_ground, &y) + offset;
+                    let g = if kind == Guard::Kink {
+                        let y: SVector<f64, M> = step.interpolate_head(theta);
+                        self.state_guard(kind, self.mode, self.on_ground, &y)
+                    } else {
+                        let y: SVector<f64, HEAD> = step.interpolate_head(theta);
+                        self.state_guard(kind, self.mode, self.on_ground, &y)
+                    };
+                    return g + offset;
                 }
                 let y = step.interpolate(theta);
                 let ev = self.evaluate(self.mode, step.t0 + theta * step.h, &y);

@@ -134,6 +134,7 @@ impl<
                 f0,
                 h,
                 &self.tolerance,
+                !mode.is_locked(),
             );
         }
         if N >= WITH_STATES {

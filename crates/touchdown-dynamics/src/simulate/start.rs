@@ -48,7 +48,7 @@ impl<
             .control()
             .sample_period()
             .filter(|p| p.is_finite() && *p > 0.0);
-        Self {
+        let mut driver = Self {
             gear,
             settings,
             // The wheel's velocity is measured against the larger of the two speeds: passing
@@ -125,6 +125,8 @@ impl<
                     settings.max_events,
                 )
             }),
-        }
+        };
+        driver.measure_states_in(driver.valve_segment);
+        driver
     }
 }

@@ -5,7 +5,9 @@ use touchdown_core::{Control, Damper, Friction, GasSpring, Lift, Tyre};
 
 use super::branch::Decision;
 use super::guards::Guard;
-use super::{BURST_LIMIT, BURST_WINDOW, Driver, Full, Point, Strut, V_L, V_U, X_L, X_U};
+use super::{
+    BURST_LIMIT, BURST_WINDOW, Driver, Full, Point, Strut, V_L, V_U, WITH_STATES, X_L, X_U,
+};
 use crate::findings::{Impact, Stop};
 use crate::gear::{Direction, Evaluation, Mode};
 use crate::settings::SolveError;
@@ -225,7 +227,8 @@ impl<
             // The branch the states enter, and the states in its representation.
             Some(mut s) => {
                 let crossed = at_kink && {
-                    let margin = damper.state_margin(self.valve_segment, &s, stroke, rate);
+                    let margin = damper.state_margin(self.valve_segment, &s, stroke, rate)
+                        + self.branch_margin_resolution(&self.y);
                     let head = Self::head(&self.y);
                     let least = self.state_guard(Guard::Kink, self.mode, self.on_ground, &head);
                     margin <= least
@@ -235,10 +238,24 @@ impl<
                 for (i, v) in s.into_iter().enumerate() {
                     self.y[super::DAMPER_STATES + i] = v;
                 }
+                self.measure_states_in(segment);
                 segment
             }
             None => damper.stroke_segment(stroke, rate),
         };
+    }
+
+    /// The damper's states' absolute tolerances in `segment`'s representation
+    /// ([`Damper::state_error_scales`]).
+    pub(super) fn measure_states_in(&mut self, segment: usize) {
+        if N < WITH_STATES {
+            return;
+        }
+        let scales = self.gear.damper().state_error_scales(segment);
+        for (i, (factor, range)) in scales.into_iter().enumerate() {
+            let atol = factor * self.settings.atol + self.settings.rtol * range;
+            self.tolerance.set_atol(super::DAMPER_STATES + i, atol);
+        }
     }
 
     pub(super) fn end_first_stroke(&mut self) {
