@@ -384,14 +384,43 @@ fn a_held_damper_relaxes_without_holding_the_steps() {
         .find(|e| e.kind == touchdown_dynamics::EventKind::TopOut)
         .unwrap();
     assert!(top_out.time < 0.5, "{top_out:?}");
-    // 0.6 s held in the air: the landing takes 597 steps with Tsitouras alone, 272 now, the
+    // 0.6 s held in the air: the landing takes 597 steps with Tsitouras alone, 249 now, the
     // valve's 163.
-    let valve = touchdown::simulate(&Scenario::default()).unwrap();
+    within_the_valves_steps(&run, &Scenario::default());
+    assert!(worst < 1e-5, "{worst:e}");
+}
+
+/// The damper's landing `run` takes fewer than 200 steps more than the valve's gear `valve`.
+fn within_the_valves_steps(run: &touchdown::Simulation, valve: &Scenario) {
+    let valve = touchdown::simulate(valve).unwrap();
     assert!(
         run.steps < valve.steps + 200,
         "{} against the valve's {}",
         run.steps,
         valve.steps
     );
+}
+
+/// Held after top-out, the states relax to rest, where the hysteresis's branch margin (a
+/// velocity) hovers at zero by rounding. A switch there is taken only past the speed
+/// resolution, so the hold does not switch branch at every step: at 3.5 m/s and 12.5 kPa the
+/// identified gear switched every 0.8 ms of its 0.6 s hold (918 steps) before; it lands in
+/// about as many more steps than the valve as at the default's speed and command.
+#[test]
+fn a_damper_at_rest_in_a_held_strut_does_not_switch_branch_by_rounding() {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenarios/spencer-gear.toml"
+    );
+    let mut scenario = Scenario::load(std::path::Path::new(file)).unwrap();
+    let mut valve = Scenario::default();
+    for s in [&mut scenario, &mut valve] {
+        s.aircraft.sink_speed = 3.5;
+        s.control = touchdown::scenario::ControlSpec::Constant {
+            yield_stress: 12.5e3,
+        };
+    }
+    let (run, worst) = against_a_tight_run(&scenario);
+    within_the_valves_steps(&run, &valve);
     assert!(worst < 1e-5, "{worst:e}");
 }

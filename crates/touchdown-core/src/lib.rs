@@ -40,6 +40,7 @@
 //! # Ok::<(), ParamError>(())
 //! ```
 
+mod damper;
 pub mod elementary;
 mod error;
 mod slit;

@@ -70,6 +70,16 @@ impl Hysteretic for BoucWen {
             + (self.alpha_a + self.alpha_b * u) * s[Z]
     }
 
+    /// `Ḟ = c0b u̇ ẋ + c0 ẍ + k0 ẋ + αb u̇ z + α ż`.
+    fn force_rate(&self, s: &States, sd: &States, _x: f64, xd: f64, xdd: f64) -> Option<f64> {
+        let (u, ud) = (s[U], sd[U]);
+        let c0 = self.c0a + self.c0b * u;
+        let alpha = self.alpha_a + self.alpha_b * u;
+        Some(
+            self.c0b * ud * xd + c0 * xdd + self.k0 * xd + self.alpha_b * ud * s[Z] + alpha * sd[Z],
+        )
+    }
+
     fn z_bound(&self) -> f64 {
         bound(self.a, self.beta, self.gamma, self.n)
     }

@@ -66,6 +66,14 @@ pub trait Hysteretic {
         self.force(s, x, xd)
     }
 
+    /// The force's rate [N/s] along the motion, at states `s` with rates `sd`, displacement
+    /// `x`, velocity `xd` and acceleration `xdd` [m/s²]; `None` where the model does not give
+    /// it in closed form (an integrator then differences its force).
+    fn force_rate(&self, s: &States, sd: &States, x: f64, xd: f64, xdd: f64) -> Option<f64> {
+        let _ = (s, sd, x, xd, xdd);
+        None
+    }
+
     /// The bound of `|z|` [m]: `(A / (β + γ))^(1/n)` where `β + γ > 0`.
     fn z_bound(&self) -> f64;
 

@@ -132,6 +132,24 @@ impl Hysteretic for Spencer {
         c1 * yd + p.k1 * (x - p.x0)
     }
 
+    /// `Ḟ = c1b u̇ ẏ + c1 ÿ + k1 ẋ`, with `ÿ = (Ṅ - ẏ (c0b + c1b) u̇) / (c0 + c1)` and
+    /// `Ṅ = αb u̇ z + α ż + c0b u̇ ẋ + c0 ẍ + k0 (ẋ - ẏ)` the rate of `ẏ`'s numerator.
+    fn force_rate(&self, s: &States, sd: &States, x: f64, xd: f64, xdd: f64) -> Option<f64> {
+        let p = &self.p;
+        let (u, ud) = (s[U], sd[U]);
+        let (alpha, c0, c1) = (
+            p.alpha_a + p.alpha_b * u,
+            p.c0a + p.c0b * u,
+            p.c1a + p.c1b * u,
+        );
+        let c = c0 + c1;
+        let yd = (alpha * s[Z] + c0 * xd + p.k0 * (x - s[Y])) / c;
+        let numerator_rate =
+            p.alpha_b * ud * s[Z] + alpha * sd[Z] + p.c0b * ud * xd + c0 * xdd + p.k0 * (xd - yd);
+        let ydd = (numerator_rate - yd * (p.c0b + p.c1b) * ud) / c;
+        Some(p.c1b * ud * yd + c1 * ydd + p.k1 * xd)
+    }
+
     fn z_bound(&self) -> f64 {
         bound(self.p.a, self.p.beta, self.p.gamma, self.p.n)
     }

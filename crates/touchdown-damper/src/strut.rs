@@ -250,6 +250,27 @@ impl<H: Hysteretic> Damper for StrutDamper<H> {
         (self.model.force_driven(&s, stroke, rate, yd), rates)
     }
 
+    /// The model's [`Hysteretic::force_rate`] at the physical states: the loading branch's
+    /// `ż = d r (1 - tanh² φ) φ̇`.
+    fn force_rate_with_states(
+        &self,
+        states: &DamperStates,
+        state_rates: &DamperStates,
+        segment: usize,
+        (stroke, rate, acceleration): (f64, f64, f64),
+    ) -> Option<f64> {
+        let (s, sd) = match (segment, self.loading_branch()) {
+            (LOADING_UP | LOADING_DOWN, Some((r, _))) => {
+                let (d, t) = (Self::direction(segment), saturating_tanh(states[Z]));
+                let mut sd = *state_rates;
+                sd[Z] = d * r * (1.0 - t * t) * state_rates[Z];
+                ([d * r * t, states[Y], states[U]], sd)
+            }
+            _ => (*states, *state_rates),
+        };
+        self.model.force_rate(&s, &sd, stroke, rate, acceleration)
+    }
+
     fn state_margin(&self, segment: usize, states: &DamperStates, stroke: f64, rate: f64) -> f64 {
         let Some((r, _)) = self.loading_branch() else {
             return f64::INFINITY;
@@ -412,6 +433,37 @@ mod tests {
         Ok(())
     }
 
+    /// The force's rate in closed form against its central difference along the flow of the
+    /// states (in the representation they are held in), the stroke, its rate and an
+    /// acceleration `xdd`.
+    fn the_force_rate_is_the_forces_derivative<H: Hysteretic>(
+        d: &StrutDamper<H>,
+        (z_fraction, x, xd, xdd, tau): (f64, f64, f64, f64, f64),
+    ) -> Result<(), TestCaseError> {
+        let r = d.model.z_bound();
+        let v = RANGE.voltage(tau);
+        let mut states: States = [z_fraction * r, x + 1e-3 * z_fraction, 0.5 * v];
+        let seg = d.enter_state_segment(DIRECT, &mut states, x, xd, false);
+        let rates = d.state_rates(&states, seg, x, xd, tau);
+        let exact = d.force_rate_with_states(&states, &rates, seg, (x, xd, xdd));
+        let exact = exact.ok_or_else(|| TestCaseError::fail("no closed form"))?;
+        let delta = 1e-9;
+        let at = |k: f64| {
+            let s: States = std::array::from_fn(|i| states[i] + k * delta * rates[i]);
+            d.force_with_states(&s, seg, x + k * delta * xd, xd + k * delta * xdd, tau)
+        };
+        let difference = (at(1.0) - at(-1.0)) / (2.0 * delta);
+        let scale = exact.abs() + 1e-9 * at(0.0).abs() / delta;
+        prop_assert!(
+            (exact - difference).abs() <= 1e-5 * scale,
+            "segment {} exact {} difference {}",
+            seg,
+            exact,
+            difference
+        );
+        Ok(())
+    }
+
     proptest! {
         #[test]
         fn spencer_representations_agree(
@@ -419,6 +471,23 @@ mod tests {
             x in -0.3..0.3_f64, xd in -5.0..5.0_f64, tau in 0.0..6e4_f64,
         ) {
             representations_agree(&spencer(scale, shape), zf, x, xd, tau)?;
+        }
+
+        #[test]
+        fn spencer_force_rates_are_exact(
+            scale in 1.0..100.0_f64, shape in 0.3..3.0_f64, zf in -0.999..0.999_f64,
+            x in -0.3..0.3_f64, xd in -5.0..5.0_f64, xdd in -300.0..300.0_f64,
+            tau in 0.0..6e4_f64,
+        ) {
+            the_force_rate_is_the_forces_derivative(&spencer(scale, shape), (zf, x, xd, xdd, tau))?;
+        }
+
+        #[test]
+        fn bouc_wen_force_rates_are_exact(
+            zf in -0.999..0.999_f64, x in -0.3..0.3_f64, xd in -5.0..5.0_f64,
+            xdd in -300.0..300.0_f64, tau in 0.0..6e4_f64,
+        ) {
+            the_force_rate_is_the_forces_derivative(&bouc_wen(), (zf, x, xd, xdd, tau))?;
         }
 
         #[test]
@@ -460,6 +529,41 @@ mod tests {
             }
         }
         assert!(saturating_tanh(f64::NAN).is_nan());
+    }
+
+    /// Each state's error scale: `z` against its bound, `φ` in `z`'s units with its range
+    /// one (`z`'s over `r`), `y` alone, `u` against the range's top; a hysteresis without a
+    /// bound (`β + γ = 0`) measures `z` against `atol` alone.
+    #[test]
+    fn the_states_errors_are_measured_against_their_ranges() {
+        let d = spencer(1.0, 1.0);
+        let r = d.model().z_bound();
+        let p = SPENCER_1997;
+        assert!((r - (p.a / (p.beta + p.gamma)).sqrt()).abs() < 1e-15);
+        let (up, direct) = (
+            d.state_error_scales(LOADING_UP),
+            d.state_error_scales(DIRECT),
+        );
+        assert_eq!(up, [(1.0 / r, 1.0), (1.0, 0.0), (1.0, 2.25)]);
+        assert_eq!(d.state_error_scales(LOADING_DOWN), up);
+        assert_eq!(direct, [(1.0, r), (1.0, 0.0), (1.0, 2.25)]);
+        // n = 1.5 stays direct; a hysteresis of no bound.
+        let model = BoucWen {
+            n: 1.5,
+            ..crate::tests::bouc_wen()
+        };
+        let z_bound = model.z_bound();
+        assert!(z_bound.is_finite() && z_bound > 0.0);
+        let bound = StrutDamper::new(model, RANGE).state_error_scales(DIRECT);
+        assert_eq!(bound[0], (1.0, z_bound));
+        let unbounded = BoucWen {
+            beta: 0.0,
+            gamma: 0.0,
+            ..crate::tests::bouc_wen()
+        };
+        assert!(unbounded.z_bound().is_infinite());
+        let scales = StrutDamper::new(unbounded, RANGE).state_error_scales(DIRECT);
+        assert_eq!(scales[0], (1.0, 0.0));
     }
 
     /// A law without the closed-form branch (`n != 2`) stays in the direct representation.

@@ -199,6 +199,17 @@ impl Damper for ScenarioValve {
     }
 
     #[inline(always)]
+    fn force_rate_with_states(
+        &self,
+        states: &DamperStates,
+        state_rates: &DamperStates,
+        segment: usize,
+        motion: (f64, f64, f64),
+    ) -> Option<f64> {
+        each_valve!(self, v => v.force_rate_with_states(states, state_rates, segment, motion))
+    }
+
+    #[inline(always)]
     fn state_error_scales(&self, segment: usize) -> [(f64, f64); 3] {
         each_valve!(self, v => v.state_error_scales(segment))
     }

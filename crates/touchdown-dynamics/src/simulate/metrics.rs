@@ -272,15 +272,23 @@ impl<
         let Mode::Stroking(direction) = mode else {
             return None;
         };
-        self.fixed_yield_stress?;
         if self.in_stop.is_some() {
             return None;
         }
         let sign = direction.sign();
         let (rate, acceleration) = (y.stroke_rate(), f.stroke_rate());
         let forces = &ev.forces;
-        // Past `ṡ = 0` the valve law is continued at its breakaway value: no slope.
-        let valve_rate = if sign * rate > 0.0 {
+        let valve_rate = if let (Some(s), Some(ds)) = (damper_states(y), damper_states(f)) {
+            // A damper with states: its force's rate from its states' rates, under any law
+            // (the command moves the force through the voltage's rate alone).
+            let motion = (y.stroke(), rate, acceleration);
+            self.gear
+                .damper()
+                .force_rate_with_states(&s, &ds, self.valve_segment, motion)?
+        } else if self.fixed_yield_stress.is_none() {
+            return None;
+        } else if sign * rate > 0.0 {
+            // Past `ṡ = 0` the valve law is continued at its breakaway value: no slope.
             let valve = forces.hydraulic - forces.friction;
             let slope = self
                 .gear
