@@ -325,16 +325,17 @@ fn solve_stage<const M: usize>(
             s[q] -= delta[q];
         }
         // Left after this correction: about θ/(1 - θ) of it, θ the contraction seen. A
-        // stage's first correction takes the θ its matrix last showed, raised to the power
-        // 1/2 for safety (Hairer & Wanner's RADAU5 carries it so, to the power 0.8); unknown,
-        // the correction counts itself.
+        // stage's first correction takes the θ its matrix last showed, at least 1e-4 and
+        // raised to the power 1/2 for safety (Hairer & Wanner's RADAU5 carries it so, to the
+        // power 0.8), so a first correction passes alone only below a tenth of the error
+        // scale; unknown, the correction counts itself.
         let left = match (last, n.contraction) {
             (Some(previous), _) if size < previous => {
                 n.contraction = Some(size / previous);
                 size * size / (previous - size)
             }
             (None, Some(theta)) if theta.sqrt() < 1.0 => {
-                let theta = theta.sqrt();
+                let theta = theta.max(1e-4).sqrt();
                 size * theta / (1.0 - theta)
             }
             _ => size,
